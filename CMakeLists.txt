@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.22)
+project(hopnav VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless told otherwise: the registration core is compute bound.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(HOPNAV_BUILD_TESTS "Build the test suite" ON)
+option(HOPNAV_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect)
+find_package(GDAL 3 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+
+# Where the repository's own data lives, so programs and tests find the demo
+# map from any working directory.
+set(HOPNAV_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(src)
+
+if(HOPNAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

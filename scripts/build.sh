@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Configures and builds hopnav (Release) into build/. Used by demo.sh and test.sh.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" > build.log 2>&1 || { cat build.log; exit 1; }
+cmake --build build -j"$(nproc)" 2>&1 | tee -a build.log | grep -E "warning|error|FAILED" || true
+test "${PIPESTATUS[0]}" -eq 0

@@ -1,0 +1,30 @@
+# The core library: pure computation on maps and frames. No DDS, no HTTP.
+add_library(hopnav_core
+  hopnav/config/json_reader.cpp
+  hopnav/config/hop_config.cpp
+  hopnav/geo/georaster.cpp
+  hopnav/geo/map.cpp
+  hopnav/geo/map_builder.cpp
+  hopnav/geo/map_options.cpp
+  hopnav/features/hog_options.cpp
+  hopnav/features/hog_lookup.cpp
+  hopnav/features/descriptor_distance.cpp
+  hopnav/search/particle_search_options.cpp
+  hopnav/search/particle_search.cpp
+  hopnav/search/search_scores.cpp
+  hopnav/search/global_search.cpp
+  hopnav/search/global_search_options.cpp
+  hopnav/search/registrar.cpp
+  hopnav/eval/crop_trials.cpp
+)
+target_include_directories(hopnav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hopnav_core
+  PUBLIC ${OpenCV_LIBS} nlohmann_json::nlohmann_json
+  PRIVATE GDAL::GDAL)
+target_compile_definitions(hopnav_core PUBLIC HOPNAV_SOURCE_DIR="${HOPNAV_SOURCE_DIR}")
+
+add_executable(hop-locate apps/hop_locate.cpp apps/cli_args.cpp)
+target_link_libraries(hop-locate PRIVATE hopnav_core)
+
+add_executable(hop-demo apps/hop_demo.cpp apps/cli_args.cpp)
+target_link_libraries(hop-demo PRIVATE hopnav_core)

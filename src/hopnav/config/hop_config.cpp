@@ -1,0 +1,69 @@
+#include "hopnav/config/hop_config.hpp"
+
+#include <filesystem>
+
+#include "hopnav/config/json_reader.hpp"
+#include "hopnav/core/error.hpp"
+
+namespace hopnav {
+
+HopConfig HopConfig::from_preset(const std::string& name) {
+  HopConfig c;
+  c.preset = name;
+  if (name == "paper") {
+    // Every struct's defaults are the paper's values (method.md, "Parameters").
+    return c;
+  }
+  if (name == "hopnav") {
+    // Measured best (README, "Accuracy"): 16-px cells halve the two-date error
+    // of the paper's 32-px cells, and the sub-pixel refinement removes the
+    // Delta_c = 4 px grid quantisation.
+    c.hog.cell = 16;
+    c.hog.block = 32;
+    c.hog.stride = 16;
+    c.search.refine = "subpixel";
+    return c;
+  }
+  throw Error("config: 'preset' = \"" + name + "\" is not one of: paper, hopnav");
+}
+
+HopConfig HopConfig::from_json(const nlohmann::json& j, const std::string& base_dir) {
+  JsonReader in(j, "");
+  HopConfig c = from_preset(in.choice("preset", "hopnav", {"paper", "hopnav"}));
+  JsonReader map = in.child("map");
+  c.map.read(map);
+  map.finish();
+  for (auto& r : c.map.rasters) {
+    if (!r.empty() && std::filesystem::path(r).is_relative()) {
+      r = (std::filesystem::path(base_dir) / r).lexically_normal().string();
+    }
+  }
+  JsonReader hog = in.child("hog");
+  c.hog.read(hog);
+  hog.finish();
+  JsonReader search = in.child("search");
+  c.search.read(search);
+  search.finish();
+  JsonReader global = in.child("global");
+  c.global.read(global);
+  global.finish();
+  in.finish();
+  return c;
+}
+
+HopConfig HopConfig::load(const std::string& file) {
+  const std::string base = std::filesystem::path(file).parent_path().string();
+  return from_json(read_json_file(file), base.empty() ? "." : base);
+}
+
+nlohmann::json HopConfig::to_json() const {
+  return {{"preset", preset},
+          {"map", map.to_json()},
+          {"hog", hog.to_json()},
+          {"search", search.to_json()},
+          {"global", global.to_json()}};
+}
+
+std::string source_dir() { return HOPNAV_SOURCE_DIR; }
+
+}  // namespace hopnav

@@ -1,0 +1,143 @@
+#include "hopnav/config/json_reader.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "hopnav/core/error.hpp"
+
+namespace hopnav {
+namespace {
+const nlohmann::json& empty_object() {
+  static const nlohmann::json empty = nlohmann::json::object();
+  return empty;
+}
+}  // namespace
+
+JsonReader::JsonReader(const nlohmann::json& object, std::string path)
+    : object_(object.is_null() ? empty_object() : object), path_(std::move(path)) {
+  if (!object_.is_object()) {
+    throw Error("config: '" + (path_.empty() ? std::string("(top level)") : path_) +
+                "' must be a JSON object");
+  }
+}
+
+std::string JsonReader::key_path(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+bool JsonReader::has(const std::string& key) const { return object_.contains(key); }
+
+const nlohmann::json* JsonReader::find(const std::string& key) {
+  used_.insert(key);
+  auto it = object_.find(key);
+  return it == object_.end() ? nullptr : &*it;
+}
+
+double JsonReader::number(const std::string& key, double current, double min, double max) {
+  const nlohmann::json* value = find(key);
+  if (value == nullptr) return current;
+  if (!value->is_number()) throw Error("config: '" + key_path(key) + "' must be a number");
+  const double v = value->get<double>();
+  if (!std::isfinite(v) || v < min || v > max) {
+    std::ostringstream msg;
+    msg << "config: '" << key_path(key) << "' = " << v << " is out of range [" << min << ", "
+        << max << "]";
+    throw Error(msg.str());
+  }
+  return v;
+}
+
+std::optional<double> JsonReader::optional_number(const std::string& key,
+                                                 std::optional<double> current, double min,
+                                                 double max) {
+  auto it = object_.find(key);
+  if (it != object_.end() && it->is_null()) {
+    used_.insert(key);
+    return std::nullopt;
+  }
+  if (it == object_.end()) {
+    used_.insert(key);
+    return current;
+  }
+  return number(key, 0.0, min, max);
+}
+
+int JsonReader::integer(const std::string& key, int current, int min, int max) {
+  const nlohmann::json* value = find(key);
+  if (value == nullptr) return current;
+  if (!value->is_number_integer()) {
+    throw Error("config: '" + key_path(key) + "' must be an integer");
+  }
+  const long long v = value->get<long long>();
+  if (v < min || v > max) {
+    std::ostringstream msg;
+    msg << "config: '" << key_path(key) << "' = " << v << " is out of range [" << min << ", "
+        << max << "]";
+    throw Error(msg.str());
+  }
+  return static_cast<int>(v);
+}
+
+bool JsonReader::boolean(const std::string& key, bool current) {
+  const nlohmann::json* value = find(key);
+  if (value == nullptr) return current;
+  if (!value->is_boolean()) throw Error("config: '" + key_path(key) + "' must be true or false");
+  return value->get<bool>();
+}
+
+std::string JsonReader::text(const std::string& key, const std::string& current) {
+  const nlohmann::json* value = find(key);
+  if (value == nullptr) return current;
+  if (!value->is_string()) throw Error("config: '" + key_path(key) + "' must be a string");
+  return value->get<std::string>();
+}
+
+std::string JsonReader::choice(const std::string& key, const std::string& current,
+                               const std::vector<std::string>& allowed) {
+  const std::string v = text(key, current);
+  for (const auto& a : allowed) {
+    if (a == v) return v;
+  }
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  throw Error("config: '" + key_path(key) + "' = \"" + v + "\" is not one of: " + list);
+}
+
+std::vector<std::string> JsonReader::texts(const std::string& key,
+                                           const std::vector<std::string>& current) {
+  const nlohmann::json* value = find(key);
+  if (value == nullptr) return current;
+  if (!value->is_array()) throw Error("config: '" + key_path(key) + "' must be an array of strings");
+  std::vector<std::string> out;
+  for (const auto& item : *value) {
+    if (!item.is_string()) throw Error("config: '" + key_path(key) + "' must be an array of strings");
+    out.push_back(item.get<std::string>());
+  }
+  return out;
+}
+
+JsonReader JsonReader::child(const std::string& key) {
+  const nlohmann::json* value = find(key);
+  return JsonReader(value == nullptr ? empty_object() : *value, key_path(key));
+}
+
+void JsonReader::finish() const {
+  for (auto it = object_.begin(); it != object_.end(); ++it) {
+    if (used_.count(it.key()) == 0) {
+      throw Error("config: unknown key '" + key_path(it.key()) + "'");
+    }
+  }
+}
+
+nlohmann::json read_json_file(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw Error("config: cannot open '" + file + "'");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error("config: '" + file + "' is not valid JSON: " + e.what());
+  }
+}
+
+}  // namespace hopnav

@@ -1,0 +1,153 @@
+#include "hopnav/features/hog_lookup.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "hopnav/core/error.hpp"
+
+namespace hopnav {
+namespace {
+
+// Weight of pixel offset j (0..block-1) within a block into cell c along one
+// axis: OpenCV's bilinear interpolation between cell centres; offsets beyond
+// the outermost cell centres keep only their share of the nearest cell.
+float cell_weight(int c, int j, int cell, int cells) {
+  float t = (static_cast<float>(j) + 0.5f) / static_cast<float>(cell) - 0.5f;
+  const int i0 = static_cast<int>(std::floor(t));
+  const float f = t - static_cast<float>(i0);
+  float w = 0.0f;
+  if (c == i0 && i0 >= 0 && i0 < cells) w += 1.0f - f;
+  if (c == i0 + 1 && i0 + 1 < cells) w += f;
+  return w;
+}
+
+// The separable factor of OpenCV's per-block Gaussian, exp(-(j - block/2)^2 * scale).
+float gaussian_weight(int j, int block, float scale) {
+  const float d = static_cast<float>(j) - static_cast<float>(block) * 0.5f;
+  return std::exp(-(d * d) * scale);
+}
+
+// cv::HOGDescriptor's normalizeBlockHistogram: L2, clip, L2 again.
+void normalise_l2hys(float* hist, size_t n, float threshold) {
+  float sum = 0.0f;
+  for (size_t i = 0; i < n; ++i) sum += hist[i] * hist[i];
+  float scale = 1.0f / (std::sqrt(sum) + static_cast<float>(n) * 0.1f);
+  sum = 0.0f;
+  for (size_t i = 0; i < n; ++i) {
+    hist[i] = std::min(hist[i] * scale, threshold);
+    sum += hist[i] * hist[i];
+  }
+  scale = 1.0f / (std::sqrt(sum) + 1e-3f);
+  for (size_t i = 0; i < n; ++i) hist[i] *= scale;
+}
+
+}  // namespace
+
+HogLookupTable::HogLookupTable(const cv::Mat& grey_map, const HogOptions& options, cv::Rect area)
+    : options_(options), area_(area.area() > 0 ? area : cv::Rect(0, 0, grey_map.cols, grey_map.rows)) {
+  const auto start = std::chrono::steady_clock::now();
+  options_.validate();
+  if (grey_map.type() != CV_8UC1) throw Error("hog: the map must be 8-bit grey");
+  if ((area_ & cv::Rect(0, 0, grey_map.cols, grey_map.rows)) != area_) {
+    throw Error("hog: the tabulated area lies outside the map");
+  }
+  if (area_.width < options_.window || area_.height < options_.window) {
+    throw Error("hog: the map (or tabulated area) is smaller than one window");
+  }
+  const cv::Mat region = grey_map(area_);  // a view: borders read the pixels around it
+  const int block = options_.block, cell = options_.cell, bins = options_.bins;
+  const int cells = options_.cells_per_block_side();
+  block_cols_ = region.cols - block + 1;
+  block_rows_ = region.rows - block + 1;
+  block_size_ = static_cast<size_t>(options_.block_histogram_size());
+
+  const cv::HOGDescriptor hog = options_.make_descriptor();
+  cv::Mat grad, qangle;  // per pixel: two (magnitude share, bin) votes
+  hog.computeGradient(region, grad, qangle);
+
+  // One vote image per orientation bin.
+  std::vector<cv::Mat> votes(static_cast<size_t>(bins));
+  for (auto& v : votes) v = cv::Mat::zeros(region.size(), CV_32F);
+  for (int y = 0; y < region.rows; ++y) {
+    const float* g = grad.ptr<float>(y);
+    const uchar* q = qangle.ptr<uchar>(y);
+    for (int x = 0; x < region.cols; ++x) {
+      votes[q[2 * x]].ptr<float>(y)[x] += g[2 * x];
+      votes[q[2 * x + 1]].ptr<float>(y)[x] += g[2 * x + 1];
+    }
+  }
+
+  const double sigma = hog.getWinSigma();
+  const float scale = static_cast<float>(1.0 / (sigma * sigma * 2.0));
+  std::vector<cv::Mat> kernels(static_cast<size_t>(cells));  // kernel of cell c, both axes
+  for (int c = 0; c < cells; ++c) {
+    kernels[static_cast<size_t>(c)].create(block, 1, CV_32F);
+    for (int j = 0; j < block; ++j) {
+      kernels[static_cast<size_t>(c)].at<float>(j) =
+          gaussian_weight(j, block, scale) * cell_weight(c, j, cell, cells);
+    }
+  }
+  const cv::Mat one = cv::Mat::ones(1, 1, CV_32F);
+
+  blocks_.assign(static_cast<size_t>(block_cols_) * block_rows_ * block_size_, 0.0f);
+  for (int b = 0; b < bins; ++b) {
+    for (int cx = 0; cx < cells; ++cx) {
+      // Anchor (0, 0): output(x, y) sums the block whose top-left is (x, y).
+      cv::Mat across;
+      cv::sepFilter2D(votes[static_cast<size_t>(b)], across, CV_32F, kernels[static_cast<size_t>(cx)],
+                      one, cv::Point(0, 0), 0, cv::BORDER_CONSTANT);
+      for (int cy = 0; cy < cells; ++cy) {
+        cv::Mat both;
+        cv::sepFilter2D(across, both, CV_32F, one, kernels[static_cast<size_t>(cy)],
+                        cv::Point(0, 0), 0, cv::BORDER_CONSTANT);
+        // OpenCV's in-block order: cell column, cell row, bin.
+        const size_t k = static_cast<size_t>((cx * cells + cy) * bins + b);
+        for (int y = 0; y < block_rows_; ++y) {
+          const float* src = both.ptr<float>(y);
+          float* dst = &blocks_[static_cast<size_t>(y) * block_cols_ * block_size_ + k];
+          for (int x = 0; x < block_cols_; ++x) dst[static_cast<size_t>(x) * block_size_] = src[x];
+        }
+      }
+    }
+  }
+  const float threshold = static_cast<float>(hog.L2HysThreshold);
+  block_sums_.resize(2 * blocks_.size() / block_size_);
+  for (size_t i = 0, k = 0; i < blocks_.size(); i += block_size_, k += 2) {
+    normalise_l2hys(&blocks_[i], block_size_, threshold);
+    float sum = 0.0f, sum2 = 0.0f;
+    for (size_t j = 0; j < block_size_; ++j) sum += blocks_[i + j], sum2 += blocks_[i + j] * blocks_[i + j];
+    block_sums_[k] = sum;
+    block_sums_[k + 1] = sum2;
+  }
+  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::vector<float> HogLookupTable::descriptor(int x, int y) const {
+  if (!contains_window(x, y)) throw Error("hog: window outside the map");
+  std::vector<float> out;
+  out.reserve(static_cast<size_t>(options_.descriptor_size()));
+  const int n = options_.blocks_per_side();
+  for (int bx = 0; bx < n; ++bx) {    // OpenCV: block columns outer,
+    for (int by = 0; by < n; ++by) {  // block rows inner
+      const float* h = block(x + bx * options_.stride, y + by * options_.stride);
+      out.insert(out.end(), h, h + block_size_);
+    }
+  }
+  return out;
+}
+
+std::vector<float> compute_window_descriptor(const cv::Mat& grey, cv::Point origin,
+                                             const HogOptions& options) {
+  const cv::Rect window(origin, cv::Size(options.window, options.window));
+  if ((window & cv::Rect(0, 0, grey.cols, grey.rows)) != window) {
+    throw Error("hog: the frame window lies outside the image");
+  }
+  if (grey.type() != CV_8UC1) throw Error("hog: the frame must be 8-bit grey");
+  std::vector<float> out;
+  // A ROI view: HOGDescriptor reads the pixels around it for border gradients.
+  options.make_descriptor().compute(grey(window), out);
+  return out;
+}
+
+}  // namespace hopnav

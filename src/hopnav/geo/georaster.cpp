@@ -1,0 +1,107 @@
+#include "hopnav/geo/georaster.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include "hopnav/core/error.hpp"
+#include "hopnav/geo/gdal_handles.hpp"
+
+namespace hopnav {
+namespace gdal {
+
+void register_drivers_once() {
+  static std::once_flag once;
+  std::call_once(once, [] { GDALAllRegister(); });
+}
+
+GDALDatasetUniquePtr open_raster(const std::string& path) {
+  register_drivers_once();
+  return GDALDatasetUniquePtr(GDALDataset::FromHandle(
+      GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
+}
+
+OGRSpatialReference wgs84_lonlat() {
+  OGRSpatialReference srs;
+  srs.importFromEPSG(4326);
+  srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  return srs;
+}
+
+TransformPtr make_transform(const OGRSpatialReference& from, const OGRSpatialReference& to) {
+  QuietErrors quiet;
+  TransformPtr t(OGRCreateCoordinateTransformation(&from, &to));
+  if (!t) throw Error("geo: no coordinate transformation available: " + QuietErrors::last_message());
+  return t;
+}
+
+}  // namespace gdal
+
+namespace {
+
+// GDAL's PNG/JPEG drivers read a world file but not the .prj beside it; a
+// reader that accepts "PNG + world file + .prj" must look for it itself.
+std::string crs_from_prj_sidecar(const std::filesystem::path& raster) {
+  std::filesystem::path prj = raster;
+  prj.replace_extension(".prj");
+  if (!std::filesystem::exists(prj)) return {};
+  std::ifstream in(prj);
+  std::stringstream text;
+  text << in.rdbuf();
+  OGRSpatialReference srs;
+  gdal::QuietErrors quiet;
+  if (srs.SetFromUserInput(text.str().c_str()) != OGRERR_NONE) {
+    throw Error("geo: '" + raster.string() + "': CRS in '" + prj.string() +
+                "' is not understood: " + gdal::QuietErrors::last_message());
+  }
+  char* wkt = nullptr;
+  srs.exportToWkt(&wkt);
+  std::string out = wkt == nullptr ? "" : wkt;
+  CPLFree(wkt);
+  return out;
+}
+
+}  // namespace
+
+RasterInfo inspect_raster(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw Error("geo: map raster '" + path + "' does not exist");
+  gdal::QuietErrors quiet;
+  GDALDatasetUniquePtr ds = gdal::open_raster(path);
+  if (!ds) {
+    throw Error("geo: '" + path + "' is not a raster GDAL can read: " +
+                gdal::QuietErrors::last_message());
+  }
+  RasterInfo info;
+  info.path = path;
+  info.width = ds->GetRasterXSize();
+  info.height = ds->GetRasterYSize();
+  const int bands = ds->GetRasterCount();
+  if (bands < 1 || info.width < 1 || info.height < 1) throw Error("geo: '" + path + "' has no pixels");
+  info.has_alpha = bands > 1 && ds->GetRasterBand(bands)->GetColorInterpretation() == GCI_AlphaBand;
+  info.colour_bands = bands - (info.has_alpha ? 1 : 0);
+  for (int b = 1; b <= bands; ++b) {
+    if (ds->GetRasterBand(b)->GetRasterDataType() != GDT_Byte) info.is_8bit = false;
+  }
+  if (ds->GetGeoTransform(info.geotransform.data()) != CE_None) {
+    throw Error("geo: '" + path + "' has no georeference (no embedded geotransform, no world file)");
+  }
+  const double det = info.geotransform[1] * info.geotransform[5] -
+                     info.geotransform[2] * info.geotransform[4];
+  if (det == 0.0) throw Error("geo: '" + path + "' has a degenerate geotransform");
+
+  if (const OGRSpatialReference* srs = ds->GetSpatialRef(); srs != nullptr && !srs->IsEmpty()) {
+    char* wkt = nullptr;
+    srs->exportToWkt(&wkt);
+    info.crs_wkt = wkt == nullptr ? "" : wkt;
+    CPLFree(wkt);
+  } else {
+    info.crs_wkt = crs_from_prj_sidecar(path);
+  }
+  if (info.crs_wkt.empty()) {
+    throw Error("geo: '" + path + "' has a geotransform but no CRS (no embedded CRS, no .prj)");
+  }
+  return info;
+}
+
+}  // namespace hopnav

@@ -1,0 +1,83 @@
+#include "hopnav/geo/map.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "hopnav/core/error.hpp"
+#include "hopnav/geo/gdal_handles.hpp"
+
+namespace hopnav {
+
+std::string MapGrid::proj_definition() const {
+  std::ostringstream s;
+  s << std::setprecision(12) << "+proj=tmerc +lat_0=" << centre.lat << " +lon_0=" << centre.lon
+    << " +k=1 +x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs";
+  return s.str();
+}
+
+bool MapGrid::operator==(const MapGrid& o) const {
+  return centre.lat == o.centre.lat && centre.lon == o.centre.lon && px_per_m == o.px_per_m &&
+         width == o.width && height == o.height && origin_east == o.origin_east &&
+         origin_north == o.origin_north;
+}
+
+// OGR transforms are not thread-safe; a Map is used from one thread at a time.
+struct Map::Projection {
+  gdal::TransformPtr to_lonlat;
+  gdal::TransformPtr to_local;
+};
+
+Map::Map(MapGrid grid, cv::Mat grey, cv::Mat valid, std::vector<std::string> sources)
+    : grid_(grid), grey_(std::move(grey)), valid_(std::move(valid)), sources_(std::move(sources)) {
+  if (grey_.type() != CV_8UC1 || grey_.cols != grid_.width || grey_.rows != grid_.height ||
+      valid_.size() != grey_.size() || valid_.type() != CV_8UC1) {
+    throw Error("geo: map image does not match its grid");
+  }
+  gdal::register_drivers_once();
+  OGRSpatialReference local;
+  if (local.importFromProj4(grid_.proj_definition().c_str()) != OGRERR_NONE) {
+    throw Error("geo: cannot build the local projection " + grid_.proj_definition());
+  }
+  local.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  const OGRSpatialReference lonlat = gdal::wgs84_lonlat();
+  projection_ = std::make_unique<Projection>();
+  projection_->to_lonlat = gdal::make_transform(local, lonlat);
+  projection_->to_local = gdal::make_transform(lonlat, local);
+}
+
+Map::~Map() = default;
+Map::Map(Map&&) noexcept = default;
+Map& Map::operator=(Map&&) noexcept = default;
+
+cv::Point2d Map::pixel_to_local(cv::Point2d p) const {
+  return {grid_.origin_east + (p.x + 0.5) / grid_.px_per_m,
+          grid_.origin_north - (p.y + 0.5) / grid_.px_per_m};
+}
+
+cv::Point2d Map::local_to_pixel(cv::Point2d en) const {
+  return {(en.x - grid_.origin_east) * grid_.px_per_m - 0.5,
+          (grid_.origin_north - en.y) * grid_.px_per_m - 0.5};
+}
+
+LatLon Map::pixel_to_latlon(cv::Point2d pixel) const {
+  cv::Point2d en = pixel_to_local(pixel);
+  double x = en.x, y = en.y;
+  if (!projection_->to_lonlat->Transform(1, &x, &y)) {
+    throw Error("geo: pixel cannot be projected to lat/lon");
+  }
+  return {y, x};
+}
+
+cv::Point2d Map::latlon_to_pixel(LatLon position) const {
+  if (!std::isfinite(position.lat) || !std::isfinite(position.lon) || std::abs(position.lat) > 90.0) {
+    throw Error("geo: invalid latitude/longitude");
+  }
+  double x = position.lon, y = position.lat;
+  if (!projection_->to_local->Transform(1, &x, &y)) {
+    throw Error("geo: lat/lon cannot be projected onto the map grid");
+  }
+  return local_to_pixel({x, y});
+}
+
+}  // namespace hopnav

@@ -1,0 +1,27 @@
+#pragma once
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hopnav {
+class JsonReader;
+
+// How the reference map is built from one or several georeferenced rasters.
+struct MapOptions {
+  std::vector<std::string> rasters;  // GeoTIFF, JPEG2000, VRT, PNG/JPEG + world file + .prj
+  // Pixels per metre of the map grid; 0 takes the finest input. The paper's
+  // Google map was 3.15 px/m.
+  double px_per_m = 0.0;
+  // Input value to treat as "no data" when the file declares none (e.g. 0
+  // outside the Sentinel-2 footprint); unset means every pixel is data.
+  std::optional<double> nodata;
+  // "auto": area average when an input is finer than the grid (no aliasing),
+  // bilinear otherwise.
+  std::string resampling = "auto";
+
+  void read(JsonReader& in);
+  nlohmann::json to_json() const;
+};
+
+}  // namespace hopnav

@@ -1,0 +1,17 @@
+#include "hopnav/search/global_search_options.hpp"
+
+#include "hopnav/config/json_reader.hpp"
+
+namespace hopnav {
+
+void GlobalSearchOptions::read(JsonReader& in) {
+  signal = in.choice("signal", signal, {"grey", "gradient", "orientation", "orientation2"});
+  blur_sigma = in.number("blur_sigma", blur_sigma, 0.0, 50.0);
+  psr_exclusion_px = in.number("psr_exclusion_px", psr_exclusion_px, 0.0, 1000.0);
+}
+
+nlohmann::json GlobalSearchOptions::to_json() const {
+  return {{"signal", signal}, {"blur_sigma", blur_sigma}, {"psr_exclusion_px", psr_exclusion_px}};
+}
+
+}  // namespace hopnav

@@ -1,0 +1,27 @@
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace hopnav {
+class JsonReader;
+
+// Global localisation by FFT correlation of the frame with the whole map.
+struct GlobalSearchOptions {
+  // What is correlated (normalised cross-correlation in every case):
+  //   "grey"        grey levels;
+  //   "gradient"    gradient magnitude;
+  //   "orientation" gradient direction as a unit vector (gx, gy)/|g|, so
+  //                 every edge counts alike whatever its contrast;
+  //   "orientation2" the same with doubled angles (cos 2t, sin 2t): also blind
+  //                 to contrast reversal between dates.
+  // The default is the best of these on two-date LEVIR crops; the
+  // measurement is in README "Global search: what is correlated".
+  std::string signal = "orientation2";
+  double blur_sigma = 1.0;         // px, Gaussian before gradients: sensor noise
+  double psr_exclusion_px = 5.0;   // PSR sidelobe excludes this radius around the peak
+
+  void read(JsonReader& in);
+  nlohmann::json to_json() const;
+};
+
+}  // namespace hopnav

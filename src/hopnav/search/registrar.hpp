@@ -1,0 +1,53 @@
+#pragma once
+#include <memory>
+#include <opencv2/core.hpp>
+#include <optional>
+
+#include "hopnav/config/hop_config.hpp"
+#include "hopnav/features/hog_lookup.hpp"
+#include "hopnav/geo/map.hpp"
+#include "hopnav/search/global_search.hpp"
+#include "hopnav/search/particle_search.hpp"
+
+namespace hopnav {
+
+// One registered frame, in map pixels and geographic coordinates.
+struct Registration {
+  bool fixed = false;        // MD <= tau_d: the position is a measurement
+  SearchLevel level = SearchLevel::none;
+  cv::Point2d centre;        // map pixel of the frame window's centre
+  LatLon position;           // the same, lat/lon
+  cv::Point2d best_centre;   // best candidate even when rejected (diagnostics)
+  double md = 1.0;           // HOG distance at the decision (for global: at the peak)
+  double psr = 0.0;          // particle PSR; for global, the correlation PSR
+  int evaluated = 0;         // particles (0 for global)
+};
+
+// Registers already north-up, map-scale frames on a map: locally around a
+// prediction (particle search) or over the whole map (FFT correlation). The
+// frame's centre window (hog.window square) is what is matched.
+class Registrar {
+ public:
+  // `table_area`: restrict the HOG table to a part of the map (empty: all).
+  Registrar(const Map& map, const HopConfig& config, cv::Rect table_area = cv::Rect());
+
+  Registration locate_near(const cv::Mat& frame_grey, cv::Point2d predicted_centre);
+  Registration locate_global(const cv::Mat& frame_grey);
+
+  const HogLookupTable& table() const { return table_; }
+  // Top-left of the window whose centre is `centre`, and back.
+  cv::Point2d top_left_of(cv::Point2d centre) const;
+  cv::Point2d centre_of(cv::Point2d top_left) const;
+
+ private:
+  FrameDescriptor frame_descriptor(const cv::Mat& frame_grey) const;
+  cv::Mat frame_window(const cv::Mat& frame_grey) const;
+
+  const Map& map_;
+  HopConfig config_;
+  HogLookupTable table_;
+  ParticleSearch search_;
+  std::unique_ptr<GlobalSearch> global_;  // built on first use: it costs the map's FFT
+};
+
+}  // namespace hopnav

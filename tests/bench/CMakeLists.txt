@@ -1,0 +1,2 @@
+add_executable(hop-bench-accuracy registration_accuracy.cpp ${PROJECT_SOURCE_DIR}/src/apps/cli_args.cpp)
+target_link_libraries(hop-bench-accuracy PRIVATE hopnav_core)

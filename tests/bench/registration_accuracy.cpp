@@ -1,0 +1,125 @@
+// Prints the accuracy of registering crops of one raster set (world) on a map
+// of another (or the same), and how well MD and PSR separate right from wrong
+// matches. A measuring program, not a test: it asserts nothing.
+#include <cstdio>
+#include <iostream>
+
+#include "../../src/apps/cli_args.hpp"
+#include "hopnav/config/hop_config.hpp"
+#include "hopnav/eval/crop_trials.hpp"
+#include "hopnav/geo/map_builder.hpp"
+
+namespace {
+const char* kUsage = R"(usage: hop-bench-accuracy --map RASTER... [--world RASTER...] [options]
+  --px-per-m K        grid (default: finest input)
+  --preset NAME       paper | hopnav (default hopnav), or --config FILE
+  --cell N            HOG cell N, block 2N, stride N
+  --refine MODE       none | subpixel
+  --particles N       coarse particles N
+  --tau D             distance threshold tau_d
+  --count N           crops (default 200)   --shift PX   prediction error (default 15)
+  --min-texture T     skip crops with mean gradient below T (default 0)
+  --global            also measure the whole-map search
+  --signal S          global search signal (grey | gradient | orientation | orientation2)
+)";
+
+int run(int argc, char** argv) {
+  const hopnav::cli::Args args(argc, argv, {"map", "world", "px-per-m", "preset", "config", "cell",
+                                            "refine", "count", "shift", "min-texture", "global",
+                                            "signal", "seed", "particles", "tau", "help"});
+  if (args.has("help") || !args.has("map")) {
+    std::cout << kUsage;
+    return args.has("help") ? 0 : 1;
+  }
+  hopnav::HopConfig c = args.has("config") ? hopnav::HopConfig::load(args.one("config"))
+                                           : hopnav::HopConfig::from_preset(args.one("preset", "hopnav"));
+  c.map.rasters = args.all("map");
+  c.map.px_per_m = args.number("px-per-m", c.map.px_per_m);
+  if (args.has("cell")) {
+    c.hog.cell = static_cast<int>(args.number("cell", 32));
+    c.hog.block = 2 * c.hog.cell;
+    c.hog.stride = c.hog.cell;
+    c.hog.validate();
+  }
+  c.search.refine = args.one("refine", c.search.refine);
+  c.search.particles = static_cast<int>(args.number("particles", c.search.particles));
+  c.search.distance_threshold = args.number("tau", c.search.distance_threshold);
+  c.global.signal = args.one("signal", c.global.signal);
+  hopnav::MapOptions world_options = c.map;
+  if (args.has("world")) world_options.rasters = args.all("world");
+
+  const hopnav::Map map = hopnav::build_map(c.map);
+  const hopnav::Map world = hopnav::build_map_on_grid(world_options, map.grid());
+  hopnav::Registrar registrar(map, c);
+  std::printf("map %d x %d at %.3f px/m; HOG table %.2f s, %.0f MiB; hog %s; search %s\n", map.width(),
+              map.height(), map.px_per_m(), registrar.table().build_seconds(),
+              registrar.table().memory_bytes() / 1048576.0, c.hog.to_json().dump().c_str(),
+              c.search.to_json().dump().c_str());
+
+  hopnav::CropTrialOptions o;
+  o.count = static_cast<int>(args.number("count", 200));
+  o.max_shift_px = args.number("shift", 15);
+  o.min_texture = args.number("min-texture", 0);
+  o.seed = static_cast<unsigned>(args.number("seed", 1));
+  const auto right = hopnav::run_crop_trials(map, world, registrar, o, false);
+  hopnav::CropTrialOptions wrong_o = o;
+  wrong_o.wrong_offset_px = 120.0;
+  wrong_o.seed = o.seed + 1;
+  const auto wrong = hopnav::run_crop_trials(map, world, registrar, wrong_o, false);
+
+  std::vector<double> md_right, md_wrong, psr_right, psr_wrong;
+  double ms = 0;
+  cv::Point2d mean;
+  for (const auto& t : right) mean += (t.result.centre - t.truth) / static_cast<double>(right.size());
+  std::printf("local mean offset (%.2f, %.2f) px\n", mean.x, mean.y);
+  for (const auto& t : right) md_right.push_back(t.result.md), psr_right.push_back(-t.result.psr), ms += t.ms;
+  for (const auto& t : wrong) md_wrong.push_back(t.result.md), psr_wrong.push_back(-t.result.psr);
+  std::printf("local: %zu crops: within 1 px %.1f %%, within 3 px %.1f %%, fixed %.1f %%, "
+              "fixed+within 3 px %.1f %%, median error %.2f px, %.2f ms/search\n",
+              right.size(), 100 * hopnav::fraction_within(right, 1, false),
+              100 * hopnav::fraction_within(right, 3, false),
+              100 * hopnav::fraction_within(right, 1e9, true),
+              100 * hopnav::fraction_within(right, 3, true), hopnav::median_error_px(right),
+              ms / static_cast<double>(right.size()));
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<double> best_errors;
+  size_t best_within3 = 0;
+  for (const auto& t : right) {
+    best_errors.push_back(cv::norm(t.result.best_centre - t.truth));
+    best_within3 += best_errors.back() <= 3.0;
+  }
+  std::printf("best candidate (accepted or not): median error %.2f px, within 3 px %.1f %%\n",
+              median(best_errors), 100.0 * best_within3 / static_cast<double>(right.size()));
+  std::printf("separation: MD right median %.3f, wrong median %.3f, AUC %.3f; PSR right median %.2f, "
+              "wrong median %.2f, AUC %.3f; wrong searches accepted %.1f %%\n",
+              median(md_right), median(md_wrong), hopnav::auc_lower_is_positive(md_right, md_wrong),
+              -median(psr_right), -median(psr_wrong),
+              hopnav::auc_lower_is_positive(psr_right, psr_wrong),
+              100 * hopnav::fraction_within(wrong, 1e9, true));
+  if (args.has("global")) {
+    hopnav::CropTrialOptions g = o;
+    g.count = std::min(o.count, 60);
+    const auto glob = hopnav::run_crop_trials(map, world, registrar, g, true);
+    double gms = 0;
+    cv::Point2d mean;
+    for (const auto& t : glob) gms += t.ms, mean += (t.result.centre - t.truth) / static_cast<double>(glob.size());
+    std::printf("global mean offset (%.2f, %.2f) px\n", mean.x, mean.y);
+    std::printf("global (%s): %zu crops: within 3 px %.1f %%, median error %.2f px, %.0f ms/search\n",
+                c.global.signal.c_str(), glob.size(), 100 * hopnav::fraction_within(glob, 3, false),
+                hopnav::median_error_px(glob), gms / static_cast<double>(glob.size()));
+  }
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "hop-bench-accuracy: " << e.what() << "\n";
+    return 1;
+  }
+}
