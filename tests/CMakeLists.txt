@@ -1,4 +1,5 @@
 add_subdirectory(unit)
+add_subdirectory(integration)
 if(HOPNAV_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

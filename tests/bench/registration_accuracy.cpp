@@ -20,13 +20,14 @@ const char* kUsage = R"(usage: hop-bench-accuracy --map RASTER... [--world RASTE
   --count N           crops (default 200)   --shift PX   prediction error (default 15)
   --min-texture T     skip crops with mean gradient below T (default 0)
   --global            also measure the whole-map search
+  --blur SIGMA        global search pre-smoothing
   --signal S          global search signal (grey | gradient | orientation | orientation2)
 )";
 
 int run(int argc, char** argv) {
   const hopnav::cli::Args args(argc, argv, {"map", "world", "px-per-m", "preset", "config", "cell",
                                             "refine", "count", "shift", "min-texture", "global",
-                                            "signal", "seed", "particles", "tau", "help"});
+                                            "signal", "seed", "particles", "tau", "blur", "verbose", "help"});
   if (args.has("help") || !args.has("map")) {
     std::cout << kUsage;
     return args.has("help") ? 0 : 1;
@@ -45,6 +46,7 @@ int run(int argc, char** argv) {
   c.search.particles = static_cast<int>(args.number("particles", c.search.particles));
   c.search.distance_threshold = args.number("tau", c.search.distance_threshold);
   c.global.signal = args.one("signal", c.global.signal);
+  c.global.blur_sigma = args.number("blur", c.global.blur_sigma);
   hopnav::MapOptions world_options = c.map;
   if (args.has("world")) world_options.rasters = args.all("world");
 
@@ -107,8 +109,15 @@ int run(int argc, char** argv) {
     cv::Point2d mean;
     for (const auto& t : glob) gms += t.ms, mean += (t.result.centre - t.truth) / static_cast<double>(glob.size());
     std::printf("global mean offset (%.2f, %.2f) px\n", mean.x, mean.y);
-    std::printf("global (%s): %zu crops: within 3 px %.1f %%, median error %.2f px, %.0f ms/search\n",
-                c.global.signal.c_str(), glob.size(), 100 * hopnav::fraction_within(glob, 3, false),
+    if (args.has("verbose")) {
+      for (const auto& t : glob) {
+        std::printf("  truth %7.1f %7.1f  offset %7.2f %7.2f  score %.3f\n", t.truth.x, t.truth.y,
+                    t.result.centre.x - t.truth.x, t.result.centre.y - t.truth.y, t.result.psr);
+      }
+    }
+    std::printf("global (%s, blur %.1f): %zu crops: within 3 px %.1f %%, within 10 px %.1f %%, median error %.2f px, %.0f ms/search\n",
+                c.global.signal.c_str(), c.global.blur_sigma, glob.size(), 100 * hopnav::fraction_within(glob, 3, false),
+                100 * hopnav::fraction_within(glob, 10, false),
                 hopnav::median_error_px(glob), gms / static_cast<double>(glob.size()));
   }
   return 0;

@@ -16,8 +16,8 @@ struct GlobalSearchOptions {
   //                 to contrast reversal between dates.
   // The default is the best of these on two-date LEVIR crops; the
   // measurement is in README "Global search: what is correlated".
-  std::string signal = "orientation2";
-  double blur_sigma = 1.0;         // px, Gaussian before gradients: sensor noise
+  std::string signal = "orientation";
+  double blur_sigma = 2.0;         // px, Gaussian first: detail that changes between dates
   double psr_exclusion_px = 5.0;   // PSR sidelobe excludes this radius around the peak
 
   void read(JsonReader& in);

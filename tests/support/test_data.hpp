@@ -1,0 +1,43 @@
+#pragma once
+// Where tests find data: the repository's own demo data always; the shared
+// real-imagery sets (../shared/data beside the checkout, or $HOPNAV_SHARED_DATA)
+// only when present: tests that need them skip with a message otherwise.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "hopnav/config/hop_config.hpp"
+
+namespace hopnav::test {
+
+inline std::string repo_path(const std::string& relative) {
+  return (std::filesystem::path(hopnav::source_dir()) / relative).string();
+}
+
+inline std::string demo_map_raster() { return repo_path("data/demo/s2_ref_2016-06-08.tif"); }
+inline std::string demo_world_raster() { return repo_path("data/demo/s2_tgt_2016-05-29.tif"); }
+
+inline std::string shared_data_dir() {
+  if (const char* env = std::getenv("HOPNAV_SHARED_DATA"); env != nullptr && *env != '\0') return env;
+  return (std::filesystem::path(hopnav::source_dir()) / ".." / "shared" / "data").lexically_normal().string();
+}
+
+inline std::string shared_path(const std::string& relative) {
+  return (std::filesystem::path(shared_data_dir()) / relative).string();
+}
+
+inline bool shared_data_available() {
+  return std::filesystem::exists(std::filesystem::path(shared_data_dir()) / "README.md");
+}
+
+}  // namespace hopnav::test
+
+#define HOPNAV_REQUIRE_SHARED_DATA()                                                      \
+  do {                                                                                    \
+    if (!hopnav::test::shared_data_available()) {                                         \
+      GTEST_SKIP() << "shared real-imagery data not found at " << hopnav::test::shared_data_dir() \
+                   << " (set HOPNAV_SHARED_DATA)";                                        \
+    }                                                                                     \
+  } while (0)

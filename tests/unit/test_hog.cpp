@@ -1,0 +1,142 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "hopnav/core/error.hpp"
+#include "hopnav/features/descriptor_distance.hpp"
+#include "hopnav/features/hog_lookup.hpp"
+#include "hopnav/geo/map_builder.hpp"
+#include "support/test_data.hpp"
+
+namespace {
+
+const cv::Mat& demo_grey() {
+  static const cv::Mat grey = [] {
+    hopnav::MapOptions o;
+    o.rasters = {hopnav::test::demo_map_raster()};
+    o.nodata = 0.0;
+    return hopnav::build_map(o).grey().clone();
+  }();
+  return grey;
+}
+
+hopnav::HogOptions layout(int cell, int window) {
+  hopnav::HogOptions o;
+  o.cell = cell;
+  o.block = 2 * cell;
+  o.stride = cell;
+  o.window = window;
+  return o;
+}
+
+// Largest difference between the table's descriptor and OpenCV's own, over
+// random offsets and the four extreme ones.
+double worst_difference(const hopnav::HogLookupTable& table, const cv::Mat& grey, unsigned seed) {
+  const cv::HOGDescriptor hog = table.options().make_descriptor();
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> px(table.min_x(), table.max_x()), py(table.min_y(), table.max_y());
+  std::vector<cv::Point> offsets = {{table.min_x(), table.min_y()}, {table.max_x(), table.min_y()},
+                                    {table.min_x(), table.max_y()}, {table.max_x(), table.max_y()}};
+  for (int i = 0; i < 300; ++i) offsets.emplace_back(px(rng), py(rng));
+  double worst = 0.0;
+  for (const auto& p : offsets) {
+    std::vector<float> expected;
+    hog.compute(grey(cv::Rect(p, cv::Size(table.window(), table.window()))), expected);
+    const std::vector<float> got = table.descriptor(p.x, p.y);
+    EXPECT_EQ(got.size(), expected.size());
+    for (size_t i = 0; i < got.size() && i < expected.size(); ++i) {
+      worst = std::max(worst, static_cast<double>(std::abs(got[i] - expected[i])));
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+class HogLayouts : public ::testing::TestWithParam<std::pair<int, int>> {};
+
+TEST_P(HogLayouts, TableEqualsOpenCvAtRandomOffsetsOfARealMap) {
+  const auto [cell, window] = GetParam();
+  const hopnav::HogLookupTable table(demo_grey(), layout(cell, window));
+  EXPECT_LT(worst_difference(table, demo_grey(), 7), 2e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperAndOurs, HogLayouts,
+                         ::testing::Values(std::pair{32, 192}, std::pair{32, 160}, std::pair{16, 192},
+                                           std::pair{8, 192}));
+
+TEST(HogTable, GammaCorrectedLayoutAlsoMatches) {
+  hopnav::HogOptions o = layout(32, 192);
+  o.gamma_correction = true;
+  const hopnav::HogLookupTable table(demo_grey(), o);
+  EXPECT_LT(worst_difference(table, demo_grey(), 11), 2e-5);
+}
+
+TEST(HogTable, AreaTableHoldsTheSameValuesAsTheWholeMap) {
+  const hopnav::HogOptions o = layout(32, 192);
+  const cv::Rect area(200, 150, 300, 260);
+  const hopnav::HogLookupTable part(demo_grey(), o, area);
+  EXPECT_EQ(part.min_x(), 200);
+  EXPECT_EQ(part.max_x(), 200 + 300 - 192);
+  EXPECT_FALSE(part.contains_window(199, 150));
+  EXPECT_LT(worst_difference(part, demo_grey(), 3), 2e-5);
+}
+
+TEST(HogTable, ReportsItsMemory) {
+  const hopnav::HogOptions o = layout(32, 192);
+  const hopnav::HogLookupTable table(demo_grey(), o);
+  const size_t positions = static_cast<size_t>(demo_grey().cols - 63) * (demo_grey().rows - 63);
+  EXPECT_EQ(table.memory_bytes(), positions * (36 + 2) * sizeof(float));
+  EXPECT_GT(table.build_seconds(), 0.0);
+}
+
+TEST(HogTable, RejectsWindowsOffTheMapAndBadInput) {
+  const hopnav::HogLookupTable table(demo_grey(), layout(32, 192));
+  EXPECT_THROW(table.descriptor(table.max_x() + 1, 0), hopnav::Error);
+  EXPECT_THROW(table.descriptor(-1, 0), hopnav::Error);
+  EXPECT_THROW(hopnav::HogLookupTable(cv::Mat(100, 100, CV_8UC1, cv::Scalar(0)), layout(32, 192)),
+               hopnav::Error);
+  EXPECT_THROW(hopnav::HogLookupTable(cv::Mat(300, 300, CV_32FC1, cv::Scalar(0)), layout(32, 192)),
+               hopnav::Error);
+  EXPECT_THROW(hopnav::compute_window_descriptor(demo_grey(), {demo_grey().cols - 100, 0}, layout(32, 192)),
+               hopnav::Error);
+}
+
+TEST(HogDistance, IsZeroForTheSameWindowAndBounded) {
+  const hopnav::HogOptions o = layout(32, 192);
+  const hopnav::HogLookupTable table(demo_grey(), o);
+  const hopnav::FrameDescriptor here(hopnav::compute_window_descriptor(demo_grey(), {300, 250}, o));
+  EXPECT_LT(hopnav::hog_distance_at(table, 300, 250, here), 1e-5);
+  EXPECT_GT(hopnav::hog_distance_at(table, 304, 250, here), 0.01);  // one grid step away
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> p(0, table.max_x());
+  double far_sum = 0;
+  for (int i = 0; i < 100; ++i) {
+    const double d = hopnav::hog_distance_at(table, p(rng), p(rng) % (table.max_y() + 1), here);
+    EXPECT_GE(d, 0.0);
+    EXPECT_LE(d, 1.0);
+    far_sum += d;
+  }
+  // Unrelated places mostly fail tau_d = 0.75 (a correlation below 0.25).
+  EXPECT_GT(far_sum / 100, 0.75);
+}
+
+TEST(HogDistance, VectorFormAgreesWithTheTable) {
+  const hopnav::HogOptions o = layout(16, 192);
+  const hopnav::HogLookupTable table(demo_grey(), o);
+  const hopnav::FrameDescriptor a(table.descriptor(100, 120));
+  const hopnav::FrameDescriptor b(table.descriptor(400, 300));
+  EXPECT_NEAR(hopnav::hog_distance(a, b), hopnav::hog_distance_at(table, 100, 120, b), 1e-5);
+  EXPECT_NEAR(hopnav::hog_distance(a, a), 0.0, 1e-5);  // float sums
+}
+
+TEST(HogDistance, FlatFrameMatchesNothingAndLayoutsMustAgree) {
+  const hopnav::HogOptions o = layout(32, 192);
+  const hopnav::HogLookupTable table(demo_grey(), o);
+  const cv::Mat flat(192, 192, CV_8UC1, cv::Scalar(128));
+  const hopnav::FrameDescriptor f(hopnav::compute_window_descriptor(flat, {0, 0}, o));
+  EXPECT_EQ(hopnav::hog_distance_at(table, 10, 10, f), 1.0);
+  const hopnav::FrameDescriptor small(std::vector<float>(10, 0.5f));
+  EXPECT_THROW(hopnav::hog_distance_at(table, 10, 10, small), hopnav::Error);
+  EXPECT_THROW(hopnav::hog_distance(f, small), hopnav::Error);
+}
