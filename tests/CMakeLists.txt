@@ -1,3 +1,14 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per component; CTest sees every test case.
+function(hopnav_unit_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE hopnav_core GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
 add_subdirectory(unit)
 add_subdirectory(integration)
 if(HOPNAV_BUILD_BENCHMARKS)

@@ -1,14 +1,3 @@
-find_package(GTest REQUIRED)
-include(GoogleTest)
-
-# One executable per component; CTest sees every test case.
-function(hopnav_unit_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE hopnav_core GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
-endfunction()
-
 hopnav_unit_test(test_config test_config.cpp)
 hopnav_unit_test(test_map test_map.cpp)
 target_link_libraries(test_map PRIVATE GDAL::GDAL)

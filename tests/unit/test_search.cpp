@@ -179,7 +179,7 @@ TEST(GlobalSearch, FindsSecondDateCrops) {
 }
 
 TEST(GlobalSearch, ConfidenceMapAndInputChecks) {
-  const hopnav::GlobalSearch g(demo().map.grey(), demo().map.valid(), {});
+  hopnav::GlobalSearch g(demo().map.grey(), demo().map.valid(), {});
   const cv::Mat frame = demo().map.grey()(cv::Rect(300, 200, 192, 192));
   const hopnav::GlobalResult res = g.locate(frame);
   ASSERT_TRUE(res.found);
@@ -199,7 +199,7 @@ class GlobalSignals : public ::testing::TestWithParam<std::string> {};
 TEST_P(GlobalSignals, EverySignalFindsASameImageCrop) {
   hopnav::GlobalSearchOptions o;
   o.signal = GetParam();
-  const hopnav::GlobalSearch g(demo().map.grey(), demo().map.valid(), o);
+  hopnav::GlobalSearch g(demo().map.grey(), demo().map.valid(), o);
   const hopnav::GlobalResult res = g.locate(demo().map.grey()(cv::Rect(420, 333, 160, 160)));
   EXPECT_NEAR(res.top_left.x, 420, 0.5);
   EXPECT_NEAR(res.top_left.y, 333, 0.5);

@@ -10,6 +10,12 @@ namespace hopnav {
 namespace {
 // Gradients weaker than this (grey levels per px) carry no direction.
 constexpr float kMinGradient = 1.0f;
+// Map windows with less energy than this are flat: they are not searched.
+constexpr double kMinEnergy = 1e-6;
+// Automatic pyramid: halve while the map exceeds this many pixels...
+constexpr double kAutoMaxCoarsePixels = 2.0e6;
+// ...and while the frame stays at least this wide at the coarse level.
+constexpr int kAutoMinCoarseFrame = 64;
 
 double parabola_offset(double left, double centre, double right) {
   const double curvature = left - 2.0 * centre + right;
@@ -17,11 +23,53 @@ double parabola_offset(double left, double centre, double right) {
   return std::clamp(0.5 * (left - right) / curvature, -0.5, 0.5);
 }
 
-// Sum over the w x h box with top-left (x, y) from an integral image.
-inline double box(const cv::Mat& integral, int x, int y, int w, int h) {
-  return integral.at<double>(y + h, x + w) - integral.at<double>(y, x + w) -
-         integral.at<double>(y + h, x) + integral.at<double>(y, x);
+// Sums over the w x h boxes of an integral image whose top-lefts fill `out`
+// (a rectangle of top-left positions; by default from (0, 0)).
+cv::Mat box_sums(const cv::Mat& integral, cv::Size window, cv::Rect out) {
+  const cv::Rect a(out.x + window.width, out.y + window.height, out.width, out.height);
+  const cv::Rect b(out.x, out.y + window.height, out.width, out.height);
+  const cv::Rect c(out.x + window.width, out.y, out.width, out.height);
+  const cv::Rect d(out.x, out.y, out.width, out.height);
+  return integral(a) - integral(b) - integral(c) + integral(d);
 }
+
+// Halve an image `levels` times (Gaussian pyramid); the mask keeps a pixel
+// only where all the pixels it summarises had data.
+void downsample(const cv::Mat& grey, const cv::Mat& valid, int levels, cv::Mat& grey_out,
+                cv::Mat& valid_out) {
+  grey_out = grey;
+  valid_out = valid;
+  for (int i = 0; i < levels; ++i) {
+    cv::Mat g, v;
+    cv::pyrDown(grey_out, g);
+    cv::erode(valid_out, v, cv::Mat::ones(5, 5, CV_8U));
+    cv::resize(v, v, g.size(), 0, 0, cv::INTER_NEAREST);
+    grey_out = g;
+    valid_out = v;
+  }
+}
+
+int auto_levels(cv::Size map, int frame) {
+  int levels = 0;
+  double pixels = static_cast<double>(map.area());
+  while (pixels > kAutoMaxCoarsePixels && (frame >> (levels + 1)) >= kAutoMinCoarseFrame) {
+    ++levels;
+    pixels /= 4.0;
+  }
+  return levels;
+}
+
+// Where the frame has data after downsampling: an uneven size loses a pixel.
+cv::Mat downsample_frame(const cv::Mat& frame, int levels) {
+  cv::Mat f = frame;
+  for (int i = 0; i < levels; ++i) {
+    cv::Mat g;
+    cv::pyrDown(f, g);
+    f = g;
+  }
+  return f;
+}
+
 }  // namespace
 
 std::vector<cv::Mat> GlobalSearch::channels(const cv::Mat& grey) const {
@@ -44,104 +92,194 @@ std::vector<cv::Mat> GlobalSearch::channels(const cv::Mat& grey) const {
   return {ux.mul(ux) - uy.mul(uy), 2.0f * ux.mul(uy)};
 }
 
-GlobalSearch::GlobalSearch(const cv::Mat& map_grey, const cv::Mat& map_valid,
-                           GlobalSearchOptions options)
-    : options_(std::move(options)), map_size_(map_grey.size()) {
-  if (map_grey.type() != CV_8UC1 || map_valid.size() != map_grey.size()) {
-    throw Error("global search: the map must be 8-bit grey with a validity mask");
-  }
-  dft_size_ = {cv::getOptimalDFTSize(map_size_.width), cv::getOptimalDFTSize(map_size_.height)};
-  cv::Mat invalid = (map_valid == 0) / 255;
-  cv::integral(invalid, invalid_count_, CV_64F);
-  for (cv::Mat c : channels(map_grey)) {
-    c.setTo(0, map_valid == 0);
+void GlobalSearch::prepare(Level& level, const cv::Mat& grey, const cv::Mat& valid,
+                           bool with_spectra) const {
+  level.size = grey.size();
+  level.dft_size = {cv::getOptimalDFTSize(level.size.width), cv::getOptimalDFTSize(level.size.height)};
+  cv::Mat invalid = (valid == 0) / 255;
+  cv::integral(invalid, level.invalid_count, CV_64F);
+  for (cv::Mat c : channels(grey)) {
+    c.setTo(0, valid == 0);
     cv::Mat sum, sq;
     cv::integral(c, sum, sq, CV_64F, CV_64F);
-    map_sum_.push_back(sum);
-    map_sum_squares_.push_back(sq);
-    cv::Mat padded = cv::Mat::zeros(dft_size_, CV_32F);
-    c.copyTo(padded(cv::Rect(cv::Point(0, 0), map_size_)));
+    level.sums.push_back(sum);
+    level.sum_squares.push_back(sq);
+    if (!with_spectra) continue;
+    cv::Mat padded = cv::Mat::zeros(level.dft_size, CV_32F);
+    c.copyTo(padded(cv::Rect(cv::Point(0, 0), level.size)));
     cv::Mat spectrum;
-    cv::dft(padded, spectrum, 0, map_size_.height);
-    map_spectra_.push_back(spectrum);
+    cv::dft(padded, spectrum, 0, level.size.height);
+    level.spectra.push_back(spectrum);
   }
 }
 
-GlobalResult GlobalSearch::locate(const cv::Mat& frame_grey) const {
+GlobalSearch::GlobalSearch(const cv::Mat& map_grey, const cv::Mat& map_valid,
+                           GlobalSearchOptions options)
+    : options_(std::move(options)) {
+  if (map_grey.type() != CV_8UC1 || map_valid.size() != map_grey.size() || map_grey.empty()) {
+    throw Error("global search: the map must be 8-bit grey with a validity mask");
+  }
+  // The automatic level is chosen for a typical 192 px frame; locate() uses
+  // fewer halvings when a frame is smaller.
+  level_ = options_.pyramid_levels >= 0 ? options_.pyramid_levels : auto_levels(map_grey.size(), 192);
+  prepare(full_, map_grey, map_valid, level_ == 0);
+  if (level_ > 0) {
+    cv::Mat grey, valid;
+    downsample(map_grey, map_valid, level_, grey, valid);
+    prepare(coarse_, grey, valid, true);
+    full_channels_ = channels(map_grey);
+    for (auto& c : full_channels_) c.setTo(0, map_valid == 0);
+  }
+}
+
+cv::Mat GlobalSearch::inverse_energy_in(const Level& level, cv::Size window, cv::Rect out) {
+  const double n = static_cast<double>(window.area());
+  cv::Mat energy = cv::Mat::zeros(out.size(), CV_64F);
+  for (size_t c = 0; c < level.sums.size(); ++c) {
+    const cv::Mat s = box_sums(level.sums[c], window, out);
+    energy += box_sums(level.sum_squares[c], window, out) - s.mul(s) / n;
+  }
+  const cv::Mat searchable = (box_sums(level.invalid_count, window, out) < 0.5) & (energy > kMinEnergy);
+  cv::Mat inverse;
+  cv::sqrt(cv::max(energy, kMinEnergy), inverse);
+  inverse = 1.0 / inverse;
+  inverse.setTo(0.0, ~searchable);
+  inverse.convertTo(inverse, CV_32F);
+  return inverse;
+}
+
+const cv::Mat& GlobalSearch::inverse_energy(Level& level, cv::Size window) {
+  if (window == level.cached_window) return level.cached_inverse_energy;
+  const cv::Rect out(0, 0, level.size.width - window.width + 1, level.size.height - window.height + 1);
+  level.cached_inverse_energy = inverse_energy_in(level, window, out);
+  level.cached_window = window;
+  return level.cached_inverse_energy;
+}
+
+cv::Mat GlobalSearch::correlate(Level& level, const std::vector<cv::Mat>& frame_channels,
+                                double* frame_energy) const {
+  // G = sum over channels of M (.) F*; one inverse transform (it is linear).
+  const cv::Size window = frame_channels.front().size();
+  cv::Mat spectrum_sum;
+  *frame_energy = 0.0;
+  for (size_t c = 0; c < frame_channels.size(); ++c) {
+    cv::Mat f = frame_channels[c] - cv::mean(frame_channels[c])[0];  // zero mean: NCC's numerator
+    *frame_energy += f.dot(f);
+    cv::Mat padded = cv::Mat::zeros(level.dft_size, CV_32F);
+    f.copyTo(padded(cv::Rect(cv::Point(0, 0), window)));
+    cv::Mat spectrum, product;
+    cv::dft(padded, spectrum, 0, window.height);
+    cv::mulSpectrums(level.spectra[c], spectrum, product, 0, true);
+    if (spectrum_sum.empty()) spectrum_sum = product;
+    else spectrum_sum += product;
+  }
+  cv::Mat correlation;
+  cv::idft(spectrum_sum, correlation, cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
+  return correlation;
+}
+
+cv::Point2d GlobalSearch::refine(const cv::Mat& frame_grey, cv::Point2d coarse_top_left, double* score) {
+  // The same NCC at full resolution, directly, over the square the coarse
+  // pixel stands for (plus a pixel of slack each side).
+  const int reach = (1 << level_) + 1;
+  const cv::Size window = frame_grey.size();
+  const cv::Point centre(static_cast<int>(std::lround(coarse_top_left.x * (1 << level_))),
+                         static_cast<int>(std::lround(coarse_top_left.y * (1 << level_))));
+  const cv::Rect full_area(0, 0, full_.size.width, full_.size.height);
+  const cv::Rect region = cv::Rect(centre.x - reach, centre.y - reach, window.width + 2 * reach,
+                                    window.height + 2 * reach) & full_area;
+  const std::vector<cv::Mat> f = channels(frame_grey);
+  cv::Mat numerator;
+  double frame_energy = 0.0;
+  for (size_t c = 0; c < f.size(); ++c) {
+    cv::Mat zero_mean = f[c] - cv::mean(f[c])[0];
+    frame_energy += zero_mean.dot(zero_mean);
+    cv::Mat r;
+    cv::matchTemplate(full_channels_[c](region), zero_mean, r, cv::TM_CCORR);
+    if (numerator.empty()) numerator = r;
+    else numerator += r;
+  }
+  const cv::Rect out_rect(region.x, region.y, numerator.cols, numerator.rows);
+  const cv::Mat inverse = inverse_energy_in(full_, window, out_rect);
+  cv::Mat ncc = numerator.mul(inverse) / std::sqrt(std::max(frame_energy, kMinEnergy));
+  const cv::Mat searchable = inverse > 0.0f;
+  if (cv::countNonZero(searchable) == 0) {
+    *score = -1.0;
+    return coarse_top_left * (1 << level_);
+  }
+  double best = 0.0;
+  cv::Point at;
+  cv::minMaxLoc(ncc, nullptr, &best, nullptr, &at, searchable);
+  *score = best;
+  cv::Point2d p(at);
+  auto v = [&](int x, int y) { return static_cast<double>(ncc.at<float>(y, x)); };
+  if (at.x > 0 && at.x + 1 < ncc.cols && searchable.at<uchar>(at.y, at.x - 1) && searchable.at<uchar>(at.y, at.x + 1)) {
+    p.x += parabola_offset(v(at.x - 1, at.y), best, v(at.x + 1, at.y));
+  }
+  if (at.y > 0 && at.y + 1 < ncc.rows && searchable.at<uchar>(at.y - 1, at.x) && searchable.at<uchar>(at.y + 1, at.x)) {
+    p.y += parabola_offset(v(at.x, at.y - 1), best, v(at.x, at.y + 1));
+  }
+  return p + cv::Point2d(region.tl());
+}
+
+GlobalResult GlobalSearch::locate(const cv::Mat& frame_grey) {
   if (frame_grey.type() != CV_8UC1 || frame_grey.empty()) {
     throw Error("global search: the frame must be 8-bit grey");
   }
-  if (frame_grey.cols > map_size_.width || frame_grey.rows > map_size_.height) {
+  if (frame_grey.cols > full_.size.width || frame_grey.rows > full_.size.height) {
     throw Error("global search: the frame is larger than the map");
   }
-  const int w = frame_grey.cols, h = frame_grey.rows;
-  const double n = static_cast<double>(w) * h;
-  const int out_w = map_size_.width - w + 1, out_h = map_size_.height - h + 1;
-
-  // Numerator: sum over channels of correlation(map, zero-mean frame).
-  cv::Mat correlation = cv::Mat::zeros(dft_size_, CV_32F);
-  double frame_energy = 0.0;
-  const std::vector<cv::Mat> frame_channels = channels(frame_grey);
-  for (size_t c = 0; c < frame_channels.size(); ++c) {
-    cv::Mat f = frame_channels[c] - cv::mean(frame_channels[c])[0];
-    frame_energy += f.dot(f);
-    cv::Mat padded = cv::Mat::zeros(dft_size_, CV_32F);
-    f.copyTo(padded(cv::Rect(0, 0, w, h)));
-    cv::Mat spectrum, product, corr;
-    cv::dft(padded, spectrum, 0, h);
-    cv::mulSpectrums(map_spectra_[c], spectrum, product, 0, true);  // G = M (.) F*
-    cv::idft(product, corr, cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
-    correlation += corr;
+  Level& level = level_ > 0 ? coarse_ : full_;
+  const cv::Mat frame = level_ > 0 ? downsample_frame(frame_grey, level_) : frame_grey;
+  const cv::Size window = frame.size();
+  if (window.width > level.size.width || window.height > level.size.height) {
+    throw Error("global search: the frame is larger than the map");
   }
+  const cv::Size out(level.size.width - window.width + 1, level.size.height - window.height + 1);
 
   GlobalResult result;
-  result.confidence = cv::Mat(out_h, out_w, CV_32F, cv::Scalar(-1.0f));
-  cv::Point best(-1, -1);
-  float best_score = -2.0f;
-  for (int y = 0; y < out_h; ++y) {
-    const float* num = correlation.ptr<float>(y);
-    float* conf = result.confidence.ptr<float>(y);
-    for (int x = 0; x < out_w; ++x) {
-      if (box(invalid_count_, x, y, w, h) > 0.0) continue;
-      double map_energy = 0.0;
-      for (size_t c = 0; c < map_sum_.size(); ++c) {
-        const double s = box(map_sum_[c], x, y, w, h);
-        map_energy += box(map_sum_squares_[c], x, y, w, h) - s * s / n;
-      }
-      const double denom = std::sqrt(std::max(map_energy, 0.0) * frame_energy);
-      conf[x] = denom > 0.0 ? static_cast<float>(num[x] / denom) : 0.0f;
-      if (conf[x] > best_score) best_score = conf[x], best = {x, y};
-    }
+  result.level = level_;
+  double frame_energy = 0.0;
+  const cv::Mat correlation = correlate(level, channels(frame), &frame_energy);
+  const cv::Mat& inverse = inverse_energy(level, window);
+  const cv::Mat searchable = inverse > 0.0f;
+  if (frame_energy <= 0.0 || cv::countNonZero(searchable) == 0) {
+    result.confidence = cv::Mat(out, CV_32F, cv::Scalar(-1.0f));
+    return result;
   }
-  if (best.x < 0) return result;
+  result.confidence = correlation(cv::Rect(cv::Point(0, 0), out)).mul(inverse) / std::sqrt(frame_energy);
+  result.confidence.setTo(-1.0f, ~searchable);
 
+  double best_score = 0.0;
+  cv::Point best;
+  cv::minMaxLoc(result.confidence, nullptr, &best_score, nullptr, &best, searchable);
   result.found = true;
+
+  // PSR over the searchable positions outside the peak's exclusion disc
+  // (the radius is in full-resolution pixels).
+  cv::Mat sidelobe = searchable.clone();
+  const int radius = static_cast<int>(std::round(options_.psr_exclusion_px / (1 << level_)));
+  cv::circle(sidelobe, best, std::max(radius, 1), cv::Scalar(0), cv::FILLED);
+  if (cv::countNonZero(sidelobe) >= 2) {
+    cv::Scalar mean, sd;
+    cv::meanStdDev(result.confidence, mean, sd, sidelobe);
+    if (sd[0] > 0.0) result.psr = (best_score - mean[0]) / sd[0];
+  }
+
+  if (level_ > 0) {
+    result.top_left = refine(frame_grey, cv::Point2d(best), &result.score);
+    return result;
+  }
+  // Full resolution: sub-pixel vertex of the peak.
   result.score = best_score;
   const cv::Mat& conf = result.confidence;
   auto at = [&](int x, int y) { return static_cast<double>(conf.at<float>(y, x)); };
   result.top_left = cv::Point2d(best);
-  if (best.x > 0 && best.x + 1 < out_w && at(best.x - 1, best.y) > -1.0 && at(best.x + 1, best.y) > -1.0) {
+  if (best.x > 0 && best.x + 1 < out.width && at(best.x - 1, best.y) > -1.0 && at(best.x + 1, best.y) > -1.0) {
     result.top_left.x += parabola_offset(at(best.x - 1, best.y), best_score, at(best.x + 1, best.y));
   }
-  if (best.y > 0 && best.y + 1 < out_h && at(best.x, best.y - 1) > -1.0 && at(best.x, best.y + 1) > -1.0) {
+  if (best.y > 0 && best.y + 1 < out.height && at(best.x, best.y - 1) > -1.0 && at(best.x, best.y + 1) > -1.0) {
     result.top_left.y += parabola_offset(at(best.x, best.y - 1), best_score, at(best.x, best.y + 1));
-  }
-
-  double sum = 0.0, sum2 = 0.0, count = 0.0;
-  const double r2 = options_.psr_exclusion_px * options_.psr_exclusion_px;
-  for (int y = 0; y < out_h; ++y) {
-    const float* row = conf.ptr<float>(y);
-    for (int x = 0; x < out_w; ++x) {
-      if (row[x] <= -1.0f) continue;
-      const double dx = x - best.x, dy = y - best.y;
-      if (dx * dx + dy * dy <= r2) continue;
-      sum += row[x], sum2 += static_cast<double>(row[x]) * row[x], count += 1.0;
-    }
-  }
-  if (count >= 2.0) {
-    const double mean = sum / count;
-    const double sd = std::sqrt(std::max(0.0, sum2 / count - mean * mean));
-    if (sd > 0.0) result.psr = (best_score - mean) / sd;
   }
   return result;
 }

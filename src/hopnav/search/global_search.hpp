@@ -8,35 +8,56 @@ namespace hopnav {
 
 struct GlobalResult {
   bool found = false;     // false when no window position is fully on valid map
-  cv::Point2d top_left;   // sub-pixel peak of the confidence map (map px)
+  cv::Point2d top_left;   // sub-pixel peak, full-resolution map px
   double score = -1.0;    // normalised cross-correlation at the peak, in [-1, 1]
-  double psr = 0.0;       // (peak - sidelobe mean) / sidelobe std
-  cv::Mat confidence;     // CV_32F, NCC per window top-left; -1 where not searchable
+  double psr = 0.0;       // (peak - sidelobe mean) / sidelobe std, on the coarse level
+  int level = 0;          // pyramid halvings of the correlation
+  cv::Mat confidence;     // CV_32F, NCC per window top-left at that level; -1: not searchable
 };
 
-// G = F (.) H*: the map's spectrum is computed once; each frame costs one
-// forward transform per signal channel and one inverse. The correlation is
-// normalised by the local energy of the map under the window (integral
-// images), so bright or high-contrast areas do not win by themselves.
+// G = F (.) H*, coarse to fine. The map's spectrum (at the pyramid level) is
+// computed once; each frame costs one forward transform per signal channel
+// and one inverse. The correlation is normalised by the map's local energy
+// under the window (integral images), so bright or high-contrast areas do not
+// win by themselves. The peak is then refined at full resolution by the same
+// normalised correlation over a few pixels around it.
 class GlobalSearch {
  public:
   GlobalSearch(const cv::Mat& map_grey, const cv::Mat& map_valid, GlobalSearchOptions options);
 
   // frame_grey: 8-bit grey, north-up at map scale, not larger than the map.
-  GlobalResult locate(const cv::Mat& frame_grey) const;
+  // Not thread-safe: the map's energy under a window is cached per frame size.
+  GlobalResult locate(const cv::Mat& frame_grey);
 
   const GlobalSearchOptions& options() const { return options_; }
+  int level() const { return level_; }
 
  private:
+  // One resolution of the map, ready for correlation.
+  struct Level {
+    cv::Size size;
+    cv::Size dft_size;
+    std::vector<cv::Mat> spectra;      // per channel, CCS packed
+    std::vector<cv::Mat> sums;         // integral of each channel
+    std::vector<cv::Mat> sum_squares;  // integral of each channel squared
+    cv::Mat invalid_count;             // integral of the invalid mask
+    cv::Size cached_window;
+    cv::Mat cached_inverse_energy;     // 1/sqrt(energy), 0 where not searchable
+  };
+
   std::vector<cv::Mat> channels(const cv::Mat& grey) const;
+  void prepare(Level& level, const cv::Mat& grey, const cv::Mat& valid, bool with_spectra) const;
+  static const cv::Mat& inverse_energy(Level& level, cv::Size window);
+  // The same over a rectangle of window top-lefts, uncached.
+  static cv::Mat inverse_energy_in(const Level& level, cv::Size window, cv::Rect out);
+  cv::Mat correlate(Level& level, const std::vector<cv::Mat>& frame_channels, double* frame_energy) const;
+  cv::Point2d refine(const cv::Mat& frame_grey, cv::Point2d coarse_top_left, double* score);
 
   GlobalSearchOptions options_;
-  cv::Size map_size_;
-  cv::Size dft_size_;
-  std::vector<cv::Mat> map_spectra_;      // one per channel, CCS packed
-  std::vector<cv::Mat> map_sum_;          // integral of each channel
-  std::vector<cv::Mat> map_sum_squares_;  // integral of each channel squared
-  cv::Mat invalid_count_;                 // integral of the invalid mask
+  int level_ = 0;
+  Level full_;                       // full resolution (spectra only when level_ == 0)
+  Level coarse_;                     // the correlation level when level_ > 0
+  std::vector<cv::Mat> full_channels_;  // full-resolution signal, for the refinement
 };
 
 }  // namespace hopnav

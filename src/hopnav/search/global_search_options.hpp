@@ -19,6 +19,11 @@ struct GlobalSearchOptions {
   std::string signal = "orientation";
   double blur_sigma = 2.0;         // px, Gaussian first: detail that changes between dates
   double psr_exclusion_px = 5.0;   // PSR sidelobe excludes this radius around the peak
+  // The correlation runs on the map halved this many times (each halving
+  // quarters its cost), then the peak is refined at full resolution in a
+  // small square. -1: as many halvings as bring the map under 2 Mpx while the
+  // frame stays at least 64 px wide.
+  int pyramid_levels = -1;
 
   void read(JsonReader& in);
   nlohmann::json to_json() const;

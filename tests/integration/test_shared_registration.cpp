@@ -1,0 +1,178 @@
+// Registration on real imagery: single source (the frame is a crop of the
+// map's own image) and two dates (LEVIR-CD A as map, B as frames). The floors
+// asserted here were measured with hop-bench-accuracy (README, "Accuracy").
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "hopnav/eval/crop_trials.hpp"
+#include "hopnav/geo/map_builder.hpp"
+#include "hopnav/search/global_search.hpp"
+#include "support/test_data.hpp"
+
+using hopnav::test::shared_path;
+
+namespace {
+
+hopnav::Map load(const std::vector<std::string>& rasters, double px_per_m) {
+  hopnav::MapOptions o;
+  for (const auto& r : rasters) o.rasters.push_back(shared_path(r));
+  o.px_per_m = px_per_m;
+  return hopnav::build_map(o);
+}
+
+hopnav::Map load_on(const hopnav::Map& map, const std::vector<std::string>& rasters) {
+  hopnav::MapOptions o;
+  for (const auto& r : rasters) o.rasters.push_back(shared_path(r));
+  return hopnav::build_map_on_grid(o, map.grid());
+}
+
+hopnav::CropTrialOptions crops(int count, unsigned seed, double min_texture = 0.0) {
+  hopnav::CropTrialOptions o;
+  o.count = count;
+  o.seed = seed;
+  o.max_shift_px = 15.0;
+  o.min_texture = min_texture;
+  return o;
+}
+
+hopnav::HopConfig config(const std::string& preset, int window, const std::string& refine) {
+  hopnav::HopConfig c = hopnav::HopConfig::from_preset(preset);
+  c.hog.window = window;
+  c.search.refine = refine;
+  return c;
+}
+
+// Crops whose mean gradient is below this are blank fields (README, "Accuracy").
+constexpr double kTextured = 4.0;
+
+struct SingleSource {
+  const char* name;
+  std::vector<std::string> rasters;
+  double px_per_m;
+};
+
+const std::vector<SingleSource>& single_sources() {
+  static const std::vector<SingleSource> sets = {
+      {"turku", {"turku/sat_map_02.png", "turku/sat_map_03.png", "turku/sat_map_04.png"}, 3.15},
+      {"levir A", {"levir-buda/A/test_1.png"}, 2.0},
+  };
+  return sets;
+}
+
+}  // namespace
+
+class SingleSourceWindows : public ::testing::TestWithParam<int> {};
+
+TEST_P(SingleSourceWindows, PaperParametersFindCropsWithinThreePixels) {
+  HOPNAV_REQUIRE_SHARED_DATA();
+  for (const auto& set : single_sources()) {
+    const hopnav::Map map = load(set.rasters, set.px_per_m);
+    hopnav::Registrar paper(map, config("paper", GetParam(), "none"));
+    const auto t = hopnav::run_crop_trials(map, map, paper, crops(150, 11, kTextured), false);
+    ASSERT_EQ(t.size(), 150u) << set.name;
+    const double within3 = hopnav::fraction_within(t, 3.0, true);
+    std::printf("%s, window %d, paper: %.1f %% within 3 px, %.1f %% within 6 px\n", set.name, GetParam(),
+                100 * within3, 100 * hopnav::fraction_within(t, 6.0, true));
+    // The paper's Delta_c = 4 grid with 50 of its 121 nodes drawn: the best
+    // drawn node is up to ~6 px from the truth and sigma = 0.01 keeps it.
+    EXPECT_GE(within3, 0.55) << set.name;  // measured 64-71 %
+    EXPECT_GE(hopnav::fraction_within(t, 6.0, true), 0.87) << set.name;  // measured 90-97 %
+  }
+}
+
+TEST_P(SingleSourceWindows, SubpixelRefinementFindsTexturedCropsWithinOnePixel) {
+  HOPNAV_REQUIRE_SHARED_DATA();
+  for (const auto& set : single_sources()) {
+    const hopnav::Map map = load(set.rasters, set.px_per_m);
+    hopnav::Registrar refined(map, config("paper", GetParam(), "subpixel"));
+    const auto t = hopnav::run_crop_trials(map, map, refined, crops(150, 12, kTextured), false);
+    EXPECT_GE(hopnav::fraction_within(t, 1.0, true), 0.99) << set.name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Windows160And192, SingleSourceWindows, ::testing::Values(160, 192));
+
+class TwoDates : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!hopnav::test::shared_data_available()) return;
+    map_ = std::make_unique<hopnav::Map>(load({"levir-buda/A/test_1.png", "levir-buda/A/test_2.png"}, 2.0));
+    world_ = std::make_unique<hopnav::Map>(load_on(*map_, {"levir-buda/B/test_1.png", "levir-buda/B/test_2.png"}));
+  }
+  static void TearDownTestSuite() { map_.reset(), world_.reset(); }
+  static std::unique_ptr<hopnav::Map> map_, world_;
+};
+std::unique_ptr<hopnav::Map> TwoDates::map_, TwoDates::world_;
+
+TEST_F(TwoDates, LocalSearchSuccessRate) {
+  HOPNAV_REQUIRE_SHARED_DATA();
+  struct Case {
+    const char* preset;
+    double floor_within_3px;   // measured: paper 9 %, hopnav 21 % (100 crops, seed 21)
+    double floor_within_10px;  // measured: paper 42 %, hopnav 38 % (more rejected by tau_d)
+  };
+  for (const Case c : {Case{"paper", 0.06, 0.35}, Case{"hopnav", 0.16, 0.30}}) {
+    hopnav::Registrar r(*map_, hopnav::HopConfig::from_preset(c.preset));
+    const auto t = hopnav::run_crop_trials(*map_, *world_, r, crops(100, 21), false);
+    const double ok3 = hopnav::fraction_within(t, 3.0, true), ok10 = hopnav::fraction_within(t, 10.0, true);
+    std::printf("levir two dates, %s: fixed and within 3 px %.1f %%, within 10 px %.1f %%, median %.2f px\n",
+                c.preset, 100 * ok3, 100 * ok10, hopnav::median_error_px(t));
+    EXPECT_GE(ok3, c.floor_within_3px) << c.preset;
+    EXPECT_GE(ok10, c.floor_within_10px) << c.preset;
+  }
+}
+
+TEST_F(TwoDates, MinimumDistanceSeparatesRightFromWrongBetterThanPsr) {
+  HOPNAV_REQUIRE_SHARED_DATA();
+  for (const char* preset : {"paper", "hopnav"}) {
+    hopnav::Registrar r(*map_, hopnav::HopConfig::from_preset(preset));
+    const auto right = hopnav::run_crop_trials(*map_, *world_, r, crops(100, 31), false);
+    hopnav::CropTrialOptions far = crops(100, 32);
+    far.wrong_offset_px = 120.0;  // the true place is outside every search square
+    const auto wrong = hopnav::run_crop_trials(*map_, *world_, r, far, false);
+    std::vector<double> md_right, md_wrong, psr_right, psr_wrong;
+    for (const auto& t : right) md_right.push_back(t.result.md), psr_right.push_back(-t.result.psr);
+    for (const auto& t : wrong) md_wrong.push_back(t.result.md), psr_wrong.push_back(-t.result.psr);
+    const double md_auc = hopnav::auc_lower_is_positive(md_right, md_wrong);
+    const double psr_auc = hopnav::auc_lower_is_positive(psr_right, psr_wrong);
+    std::printf("levir two dates, %s: AUC of MD %.3f, of PSR %.3f\n", preset, md_auc, psr_auc);
+    EXPECT_GE(md_auc, 0.70) << preset;  // measured 0.75 (paper), 0.79 (hopnav)
+    EXPECT_GT(md_auc, psr_auc + 0.1) << preset;  // as the paper found: MD, not PSR
+  }
+}
+
+TEST_F(TwoDates, GlobalSearchFindsSecondDateCropsOnTheJoinedMap) {
+  HOPNAV_REQUIRE_SHARED_DATA();
+  ASSERT_GE(map_->width(), 2048);
+  hopnav::Registrar r(*map_, hopnav::HopConfig::from_preset("hopnav"));
+  const auto t = hopnav::run_crop_trials(*map_, *world_, r, crops(40, 41), true);
+  double ms = 0;
+  for (const auto& trial : t) ms += trial.ms;
+  const double ok3 = hopnav::fraction_within(t, 3.0, false), ok10 = hopnav::fraction_within(t, 10.0, false);
+  std::printf("levir two dates, global: within 3 px %.1f %%, within 10 px %.1f %%, %.0f ms/frame\n",
+              100 * ok3, 100 * ok10, ms / static_cast<double>(t.size()));
+  // A and B are displaced against each other by a smooth 1-7 px field (README,
+  // "Global search"), so within 3 px of the georeference is not "most".
+  EXPECT_GE(ok3, 0.30);
+  EXPECT_GE(ok10, 0.65);
+  EXPECT_LT(ms / static_cast<double>(t.size()), 1000.0);
+}
+
+TEST(SharedGlobal, LargestMapIsSearchedWellUnderASecond) {
+  HOPNAV_REQUIRE_SHARED_DATA();
+  // The largest raster: Sentinel-2 ref, 2400 x 3200 px at 10 m (~2500 x 3300 on our grid).
+  hopnav::MapOptions o;
+  o.rasters = {shared_path("sentinel2-pair/geotiff/ref_S2A_20160608T153121_T33UUU_sub.tif")};
+  o.nodata = 0.0;
+  const hopnav::Map map = hopnav::build_map(o);
+  hopnav::GlobalSearch g(map.grey(), map.valid(), hopnav::GlobalSearchOptions{});
+  const cv::Point truth(1500, 1800);
+  const auto start = std::chrono::steady_clock::now();
+  const auto res = g.locate(map.grey()(cv::Rect(truth, cv::Size(192, 192))));
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("global search on %d x %d: %.3f s\n", map.width(), map.height(), s);
+  EXPECT_LT(cv::norm(res.top_left - cv::Point2d(truth)), 1.0);
+  EXPECT_LT(s, 1.0);
+}
