@@ -66,6 +66,7 @@ void draw(const hopnav::Map& map, const std::vector<Trial>& trials, int window,
     cv::drawMarker(canvas, t.local.centre, t.local.fixed ? fixed : outlier, cv::MARKER_CROSS, 12, 2);
     cv::circle(canvas, t.truth, 3, truth, cv::FILLED);
   }
+  cv::rectangle(canvas, cv::Rect(0, 0, 290, 78), cv::Scalar(0, 0, 0), cv::FILLED);
   int y = 18;
   for (auto [label, colour] : {std::pair{"truth: frame footprint and centre", truth},
                                std::pair{"local search fix", fixed},

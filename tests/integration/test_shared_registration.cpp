@@ -153,10 +153,11 @@ TEST_F(TwoDates, GlobalSearchFindsSecondDateCropsOnTheJoinedMap) {
   const double ok3 = hopnav::fraction_within(t, 3.0, false), ok10 = hopnav::fraction_within(t, 10.0, false);
   std::printf("levir two dates, global: within 3 px %.1f %%, within 10 px %.1f %%, %.0f ms/frame\n",
               100 * ok3, 100 * ok10, ms / static_cast<double>(t.size()));
-  // A and B are displaced against each other by a smooth 1-7 px field (README,
-  // "Global search"), so within 3 px of the georeference is not "most".
-  EXPECT_GE(ok3, 0.30);
-  EXPECT_GE(ok10, 0.65);
+  // Measured 60 % within 3 px, 78 % within 10 px. A and B are displaced
+  // against each other by a smooth 1-7 px field (README, "Global search"),
+  // which bounds what "within 3 px of the georeference" can reach.
+  EXPECT_GE(ok3, 0.45);
+  EXPECT_GE(ok10, 0.70);
   EXPECT_LT(ms / static_cast<double>(t.size()), 1000.0);
 }
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 
 #include "hopnav/core/error.hpp"
@@ -58,7 +59,9 @@ class HogLayouts : public ::testing::TestWithParam<std::pair<int, int>> {};
 TEST_P(HogLayouts, TableEqualsOpenCvAtRandomOffsetsOfARealMap) {
   const auto [cell, window] = GetParam();
   const hopnav::HogLookupTable table(demo_grey(), layout(cell, window));
-  EXPECT_LT(worst_difference(table, demo_grey(), 7), 2e-5);
+  const double worst = worst_difference(table, demo_grey(), 7);
+  std::printf("cell %d, window %d: largest difference from OpenCV %.3g\n", cell, window, worst);
+  EXPECT_LT(worst, 2e-5);
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperAndOurs, HogLayouts,

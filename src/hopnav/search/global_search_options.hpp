@@ -14,8 +14,11 @@ struct GlobalSearchOptions {
   //                 every edge counts alike whatever its contrast;
   //   "orientation2" the same with doubled angles (cos 2t, sin 2t): also blind
   //                 to contrast reversal between dates.
-  // The default is the best of these on two-date LEVIR crops; the
-  // measurement is in README "Global search: what is correlated".
+  // Measured (hop-bench-accuracy --global, LEVIR test_1+2, map A, 60 crops of
+  // B, 192 px): within 3 px / within 10 px of the georeference
+  //   blur 1: grey 28/72 %, gradient 32/70 %, orientation 48/72 %, orientation2 42/73 %
+  //   blur 2: grey 27/73 %, gradient 35/72 %, orientation 45/75 %, orientation2 43/72 %
+  // so the default is "orientation" with blur 2 (README, "Global search").
   std::string signal = "orientation";
   double blur_sigma = 2.0;         // px, Gaussian first: detail that changes between dates
   double psr_exclusion_px = 5.0;   // PSR sidelobe excludes this radius around the peak

@@ -1,0 +1,92 @@
+// Per-stage costs of the registration core on the embedded demo map (Google
+// Benchmark). Run: build/bin/hop-bench-core [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include "hopnav/config/hop_config.hpp"
+#include "hopnav/features/descriptor_distance.hpp"
+#include "hopnav/geo/map_builder.hpp"
+#include "hopnav/search/global_search.hpp"
+#include "hopnav/search/particle_search.hpp"
+
+namespace {
+
+const hopnav::Map& demo_map() {
+  static const hopnav::Map map = [] {
+    hopnav::MapOptions o;
+    o.rasters = {hopnav::source_dir() + "/data/demo/s2_ref_2016-06-08.tif"};
+    o.nodata = 0.0;
+    return hopnav::build_map(o);
+  }();
+  return map;
+}
+
+hopnav::HogOptions hog_of(const std::string& preset) { return hopnav::HopConfig::from_preset(preset).hog; }
+
+void BM_MapBuild(benchmark::State& state) {
+  hopnav::MapOptions o;
+  o.rasters = {hopnav::source_dir() + "/data/demo/s2_ref_2016-06-08.tif"};
+  o.nodata = 0.0;
+  for (auto _ : state) benchmark::DoNotOptimize(hopnav::build_map(o));
+}
+BENCHMARK(BM_MapBuild)->Unit(benchmark::kMillisecond);
+
+void BM_HogTableBuild(benchmark::State& state, const std::string& preset) {
+  size_t bytes = 0;
+  for (auto _ : state) {
+    hopnav::HogLookupTable table(demo_map().grey(), hog_of(preset));
+    bytes = table.memory_bytes();
+    benchmark::DoNotOptimize(table.block(0, 0));
+  }
+  const double mpx = demo_map().width() * static_cast<double>(demo_map().height()) / 1e6;
+  state.counters["table_MiB"] = static_cast<double>(bytes) / 1048576.0;
+  state.counters["map_Mpx"] = mpx;
+  state.counters["s_per_Mpx"] = benchmark::Counter(mpx, benchmark::Counter::kIsIterationInvariantRate |
+                                                             benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_HogTableBuild, paper, std::string("paper"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_HogTableBuild, hopnav, std::string("hopnav"))->Unit(benchmark::kMillisecond);
+
+void BM_FrameDescriptor(benchmark::State& state, const std::string& preset) {
+  const hopnav::HogOptions hog = hog_of(preset);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(hopnav::compute_window_descriptor(demo_map().grey(), {300, 300}, hog));
+  }
+}
+BENCHMARK_CAPTURE(BM_FrameDescriptor, paper, std::string("paper"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FrameDescriptor, hopnav, std::string("hopnav"))->Unit(benchmark::kMicrosecond);
+
+void BM_DistanceFromTable(benchmark::State& state, const std::string& preset) {
+  const hopnav::HogOptions hog = hog_of(preset);
+  const hopnav::HogLookupTable table(demo_map().grey(), hog);
+  const hopnav::FrameDescriptor frame(hopnav::compute_window_descriptor(demo_map().grey(), {300, 300}, hog));
+  int x = 280;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(hopnav::hog_distance_at(table, x, 300, frame));
+    x = x == 320 ? 280 : x + 1;
+  }
+}
+BENCHMARK_CAPTURE(BM_DistanceFromTable, paper, std::string("paper"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_DistanceFromTable, hopnav, std::string("hopnav"))->Unit(benchmark::kMicrosecond);
+
+void BM_ParticleSearch(benchmark::State& state, const std::string& preset) {
+  const hopnav::HopConfig c = hopnav::HopConfig::from_preset(preset);
+  const hopnav::HogLookupTable table(demo_map().grey(), c.hog);
+  hopnav::ParticleSearch search(table, c.search);
+  const hopnav::FrameDescriptor frame(hopnav::compute_window_descriptor(demo_map().grey(), {300, 300}, c.hog));
+  for (auto _ : state) benchmark::DoNotOptimize(search.search(frame, {307.0, 294.0}));
+}
+BENCHMARK_CAPTURE(BM_ParticleSearch, paper, std::string("paper"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ParticleSearch, hopnav, std::string("hopnav"))->Unit(benchmark::kMicrosecond);
+
+void BM_GlobalSearch(benchmark::State& state) {
+  hopnav::GlobalSearchOptions o;
+  o.pyramid_levels = static_cast<int>(state.range(0));
+  hopnav::GlobalSearch g(demo_map().grey(), demo_map().valid(), o);
+  const cv::Mat frame = demo_map().grey()(cv::Rect(300, 300, 192, 192)).clone();
+  for (auto _ : state) benchmark::DoNotOptimize(g.locate(frame));
+}
+BENCHMARK(BM_GlobalSearch)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
