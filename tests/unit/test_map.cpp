@@ -6,6 +6,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <unistd.h>
 
+#include <gdal.h>
+#include <gdal_utils.h>
+
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_builder.hpp"
 #include "support/test_data.hpp"
@@ -179,6 +182,34 @@ TEST_F(MapErrors, WorldFilePlusPrjLoads) {
   const cv::Point2d inward(1.5, 1.5);
   EXPECT_TRUE(valid_at(map, ul + inward));
   EXPECT_FALSE(valid_at(map, ul - inward));
+}
+
+TEST_F(MapErrors, JpegWithWorldFileLoads) {
+  cv::Mat img(64, 64, CV_8UC3);
+  cv::randu(img, 0, 255);
+  cv::imwrite((dir_ / "photo.jpg").string(), img);
+  write("photo.jgw", "10\n0\n0\n-10\n340045\n5856795\n");
+  write("photo.prj", kUtm33Prj);
+  const hopnav::Map map = hopnav::build_map(options_for("photo.jpg"));
+  EXPECT_TRUE(valid_at(map, map.latlon_to_pixel(kDemoUpperLeft) + cv::Point2d(1.5, 1.5)));
+}
+
+TEST_F(MapErrors, VirtualRasterLoadsLikeItsSource) {
+  // A GDAL VRT of the demo raster: the same map, through the VRT driver.
+  const std::string vrt = (dir_ / "demo.vrt").string();
+  GDALAllRegister();
+  GDALDatasetH src = GDALOpen(hopnav::test::demo_map_raster().c_str(), GA_ReadOnly);
+  ASSERT_NE(src, nullptr);
+  GDALDatasetH out = GDALBuildVRT(vrt.c_str(), 1, &src, nullptr, nullptr, nullptr);
+  ASSERT_NE(out, nullptr);
+  GDALClose(out);
+  GDALClose(src);
+  hopnav::MapOptions o = demo_options();
+  const hopnav::Map direct = hopnav::build_map(o);
+  o.rasters = {vrt};
+  const hopnav::Map virtual_map = hopnav::build_map(o);
+  ASSERT_TRUE(direct.grid() == virtual_map.grid());
+  EXPECT_EQ(cv::countNonZero(direct.grey() != virtual_map.grey()), 0);
 }
 
 TEST(Map, EmptyRasterListIsAnError) {
