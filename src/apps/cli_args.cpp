@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 
 #include "hopnav/core/error.hpp"
 
@@ -47,6 +48,16 @@ double Args::number(const std::string& name, double fallback) const {
     return v;
   } catch (...) {
     throw Error("--" + name + " expects a number, got '" + text + "'");
+  }
+}
+
+int run_main(const char* name, int argc, char** argv, const std::function<int(int, char**)>& body,
+             int error_exit) {
+  try {
+    return body(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return error_exit;
   }
 }
 

@@ -1,4 +1,5 @@
 #pragma once
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -19,5 +20,10 @@ class Args {
  private:
   std::map<std::string, std::vector<std::string>> values_;
 };
+
+// Runs a program's body; any exception becomes "NAME: message" on stderr
+// and `error_exit`, so no program dies with an uncaught exception.
+int run_main(const char* name, int argc, char** argv, const std::function<int(int, char**)>& body,
+             int error_exit = 1);
 
 }  // namespace hopnav::cli

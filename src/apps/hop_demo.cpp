@@ -188,11 +188,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "hop-demo: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return hopnav::cli::run_main("hop-demo", argc, argv, run); }

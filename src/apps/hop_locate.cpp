@@ -113,11 +113,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "hop-locate: " << e.what() << "\n";
-    return kExitError;
-  }
-}
+int main(int argc, char** argv) { return hopnav::cli::run_main("hop-locate", argc, argv, run, kExitError); }

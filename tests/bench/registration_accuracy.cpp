@@ -124,11 +124,4 @@ int run(int argc, char** argv) {
 }
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "hop-bench-accuracy: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return hopnav::cli::run_main("hop-bench-accuracy", argc, argv, run); }

@@ -7,9 +7,11 @@
 
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_builder.hpp"
+#include "support/map_checks.hpp"
 #include "support/test_data.hpp"
 
 using hopnav::LatLon;
+using hopnav::test::valid_at;
 using hopnav::test::shared_path;
 
 namespace {
@@ -34,11 +36,6 @@ hopnav::Map load(const std::vector<std::string>& rasters, double px_per_m, std::
   return hopnav::build_map(o);
 }
 
-bool valid_at(const hopnav::Map& map, cv::Point2d p) {
-  const cv::Point q(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
-  if (q.x < 0 || q.y < 0 || q.x >= map.width() || q.y >= map.height()) return false;
-  return map.valid().at<uchar>(q) != 0;
-}
 
 // `margin` map px inside the corner is data, `margin` px outside is not.
 void expect_corner(const hopnav::Map& map, LatLon corner, cv::Point2d towards_inside, double margin,

@@ -11,10 +11,12 @@
 
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_builder.hpp"
+#include "support/map_checks.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
 using hopnav::LatLon;
+using hopnav::test::valid_at;
 
 namespace {
 
@@ -30,11 +32,6 @@ hopnav::MapOptions demo_options() {
 constexpr LatLon kDemoUpperLeft{52.8371722974296, 12.6252043990672};
 constexpr LatLon kDemoLowerRight{52.7711061649221, 12.741479028676};
 
-bool valid_at(const hopnav::Map& map, cv::Point2d p) {
-  const cv::Point q(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
-  if (q.x < 0 || q.y < 0 || q.x >= map.width() || q.y >= map.height()) return false;
-  return map.valid().at<uchar>(q) != 0;
-}
 
 std::string error_of(const hopnav::MapOptions& o) {
   try {

@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hopnav/core/error.hpp"
+#include "hopnav/search/parabola.hpp"
 
 namespace hopnav {
 namespace {
@@ -17,10 +18,21 @@ constexpr double kAutoMaxCoarsePixels = 2.0e6;
 // ...and while the frame stays at least this wide at the coarse level.
 constexpr int kAutoMinCoarseFrame = 64;
 
-double parabola_offset(double left, double centre, double right) {
-  const double curvature = left - 2.0 * centre + right;
-  if (curvature >= 0.0) return 0.0;  // a maximum needs negative curvature
-  return std::clamp(0.5 * (left - right) / curvature, -0.5, 0.5);
+// Sub-pixel vertex of a peak of `score`, along each axis where both
+// neighbours are searchable.
+cv::Point2d subpixel_peak(const cv::Mat& score, const cv::Mat& searchable, cv::Point at) {
+  auto v = [&](int x, int y) { return static_cast<double>(score.at<float>(y, x)); };
+  auto ok = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < score.cols && y < score.rows && searchable.at<uchar>(y, x) != 0;
+  };
+  cv::Point2d p(at);
+  if (ok(at.x - 1, at.y) && ok(at.x + 1, at.y)) {
+    p.x += parabola_vertex_offset(v(at.x - 1, at.y), v(at.x, at.y), v(at.x + 1, at.y));
+  }
+  if (ok(at.x, at.y - 1) && ok(at.x, at.y + 1)) {
+    p.y += parabola_vertex_offset(v(at.x, at.y - 1), v(at.x, at.y), v(at.x, at.y + 1));
+  }
+  return p;
 }
 
 // Sums over the w x h boxes of an integral image whose top-lefts fill `out`
@@ -211,14 +223,7 @@ cv::Point2d GlobalSearch::refine(const cv::Mat& frame_grey, cv::Point2d coarse_t
   cv::Point at;
   cv::minMaxLoc(ncc, nullptr, &best, nullptr, &at, searchable);
   *score = best;
-  cv::Point2d p(at);
-  auto v = [&](int x, int y) { return static_cast<double>(ncc.at<float>(y, x)); };
-  if (at.x > 0 && at.x + 1 < ncc.cols && searchable.at<uchar>(at.y, at.x - 1) && searchable.at<uchar>(at.y, at.x + 1)) {
-    p.x += parabola_offset(v(at.x - 1, at.y), best, v(at.x + 1, at.y));
-  }
-  if (at.y > 0 && at.y + 1 < ncc.rows && searchable.at<uchar>(at.y - 1, at.x) && searchable.at<uchar>(at.y + 1, at.x)) {
-    p.y += parabola_offset(v(at.x, at.y - 1), best, v(at.x, at.y + 1));
-  }
+  const cv::Point2d p = subpixel_peak(ncc, searchable, at);
   return p + cv::Point2d(region.tl());
 }
 
@@ -272,15 +277,7 @@ GlobalResult GlobalSearch::locate(const cv::Mat& frame_grey) {
   }
   // Full resolution: sub-pixel vertex of the peak.
   result.score = best_score;
-  const cv::Mat& conf = result.confidence;
-  auto at = [&](int x, int y) { return static_cast<double>(conf.at<float>(y, x)); };
-  result.top_left = cv::Point2d(best);
-  if (best.x > 0 && best.x + 1 < out.width && at(best.x - 1, best.y) > -1.0 && at(best.x + 1, best.y) > -1.0) {
-    result.top_left.x += parabola_offset(at(best.x - 1, best.y), best_score, at(best.x + 1, best.y));
-  }
-  if (best.y > 0 && best.y + 1 < out.height && at(best.x, best.y - 1) > -1.0 && at(best.x, best.y + 1) > -1.0) {
-    result.top_left.y += parabola_offset(at(best.x, best.y - 1), best_score, at(best.x, best.y + 1));
-  }
+  result.top_left = subpixel_peak(result.confidence, searchable, best);
   return result;
 }
 

@@ -5,6 +5,7 @@
 
 #include "hopnav/core/error.hpp"
 #include "hopnav/features/descriptor_distance.hpp"
+#include "hopnav/search/parabola.hpp"
 
 namespace hopnav {
 
@@ -44,13 +45,6 @@ std::vector<Particle> ParticleSearch::evaluate(const std::vector<cv::Point>& nod
 // Bounds the 1-px descent of the sub-pixel refinement (moves per grid step).
 constexpr int kDescentMovesPerStep = 4;
 
-// Parabola vertex through three equally spaced samples, clamped to +-0.5.
-static double parabola_offset(double left, double centre, double right) {
-  const double curvature = left - 2.0 * centre + right;
-  if (curvature <= 0.0) return 0.0;
-  return std::clamp(0.5 * (left - right) / curvature, -0.5, 0.5);
-}
-
 cv::Point2d ParticleSearch::refine_subpixel(cv::Point best, int step,
                                             const FrameDescriptor& frame, double* md,
                                             int* evaluated) const {
@@ -79,10 +73,10 @@ cv::Point2d ParticleSearch::refine_subpixel(cv::Point best, int step,
   auto d_at = [&](int x, int y) { return hog_distance_at(table_, x, y, frame); };
   cv::Point2d out(at.x, at.y);
   if (table_.contains_window(at.x - 1, at.y) && table_.contains_window(at.x + 1, at.y)) {
-    out.x += parabola_offset(d_at(at.x - 1, at.y), best_d, d_at(at.x + 1, at.y));
+    out.x += parabola_vertex_offset(d_at(at.x - 1, at.y), best_d, d_at(at.x + 1, at.y));
   }
   if (table_.contains_window(at.x, at.y - 1) && table_.contains_window(at.x, at.y + 1)) {
-    out.y += parabola_offset(d_at(at.x, at.y - 1), best_d, d_at(at.x, at.y + 1));
+    out.y += parabola_vertex_offset(d_at(at.x, at.y - 1), best_d, d_at(at.x, at.y + 1));
   }
   return out;
 }
