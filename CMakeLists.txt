@@ -18,6 +18,7 @@ option(HOPNAV_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect)
 find_package(GDAL 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_compile_options(-Wall -Wextra)
 

@@ -16,10 +16,19 @@ add_library(hopnav_core
   hopnav/search/global_search_options.cpp
   hopnav/search/registrar.cpp
   hopnav/eval/crop_trials.cpp
+  hopnav/sim/scenario.cpp
+  hopnav/sim/trajectory.cpp
+  hopnav/sim/camera_model.cpp
+  hopnav/sim/frame_renderer.cpp
+  hopnav/sim/photometric.cpp
+  hopnav/sim/sensors.cpp
+  hopnav/sim/dataset.cpp
+  hopnav/sim/placement.cpp
+  hopnav/sim/simulator.cpp
 )
 target_include_directories(hopnav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hopnav_core
-  PUBLIC ${OpenCV_LIBS} nlohmann_json::nlohmann_json
+  PUBLIC ${OpenCV_LIBS} nlohmann_json::nlohmann_json Eigen3::Eigen
   PRIVATE GDAL::GDAL)
 target_compile_definitions(hopnav_core PUBLIC HOPNAV_SOURCE_DIR="${HOPNAV_SOURCE_DIR}")
 
@@ -28,3 +37,6 @@ target_link_libraries(hop-locate PRIVATE hopnav_core)
 
 add_executable(hop-demo apps/hop_demo.cpp apps/cli_args.cpp)
 target_link_libraries(hop-demo PRIVATE hopnav_core)
+
+add_executable(hop-sim apps/hop_sim.cpp apps/cli_args.cpp)
+target_link_libraries(hop-sim PRIVATE hopnav_core)

@@ -79,6 +79,23 @@ int JsonReader::integer(const std::string& key, int current, int min, int max) {
   return static_cast<int>(v);
 }
 
+std::array<double, 2> JsonReader::number_pair(const std::string& key, std::array<double, 2> current,
+                                              double min, double max) {
+  const nlohmann::json* value = find(key);
+  if (value == nullptr) return current;
+  if (!value->is_array() || value->size() != 2 || !(*value)[0].is_number() || !(*value)[1].is_number()) {
+    throw Error("config: '" + key_path(key) + "' must be [low, high]");
+  }
+  const std::array<double, 2> v{(*value)[0].get<double>(), (*value)[1].get<double>()};
+  if (!(v[0] >= min && v[0] <= v[1] && v[1] <= max)) {
+    std::ostringstream msg;
+    msg << "config: '" << key_path(key) << "' = [" << v[0] << ", " << v[1] << "] must satisfy " << min
+        << " <= low <= high <= " << max;
+    throw Error(msg.str());
+  }
+  return v;
+}
+
 bool JsonReader::boolean(const std::string& key, bool current) {
   const nlohmann::json* value = find(key);
   if (value == nullptr) return current;

@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -21,6 +22,9 @@ class JsonReader {
   std::optional<double> optional_number(const std::string& key, std::optional<double> current,
                                         double min, double max);
   int integer(const std::string& key, int current, int min, int max);
+  // [low, high] with min <= low <= high <= max.
+  std::array<double, 2> number_pair(const std::string& key, std::array<double, 2> current,
+                                    double min, double max);
   bool boolean(const std::string& key, bool current);
   std::string choice(const std::string& key, const std::string& current,
                      const std::vector<std::string>& allowed);

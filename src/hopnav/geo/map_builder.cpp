@@ -264,3 +264,23 @@ Map build_map_on_grid(const MapOptions& options, const MapGrid& grid) {
 }
 
 }  // namespace hopnav
+
+namespace hopnav {
+
+double finest_input_px_per_m(const MapOptions& options, const MapGrid& grid) {
+  const OGRSpatialReference local = local_crs(grid);
+  double finest = 0.0;
+  for (const auto& r : locate_all(options)) finest = std::max(finest, 1.0 / input_metres_per_pixel(r, local));
+  return finest;
+}
+
+MapGrid rescaled_grid(const MapGrid& grid, double px_per_m) {
+  if (!(px_per_m > 0.0)) throw Error("geo: a grid needs a positive px_per_m");
+  MapGrid out = grid;
+  out.px_per_m = px_per_m;
+  out.width = static_cast<int>(std::ceil(grid.width / grid.px_per_m * px_per_m));
+  out.height = static_cast<int>(std::ceil(grid.height / grid.px_per_m * px_per_m));
+  return out;
+}
+
+}  // namespace hopnav

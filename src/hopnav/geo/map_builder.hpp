@@ -16,4 +16,10 @@ Map build_map(const MapOptions& options);
 // grid of a reference map. Pixels no input covers are marked invalid.
 Map build_map_on_grid(const MapOptions& options, const MapGrid& grid);
 
+// The finest resolution among the inputs, in px per metre of `grid`'s projection.
+double finest_input_px_per_m(const MapOptions& options, const MapGrid& grid);
+
+// The same projection, origin and extent at another resolution.
+MapGrid rescaled_grid(const MapGrid& grid, double px_per_m);
+
 }  // namespace hopnav

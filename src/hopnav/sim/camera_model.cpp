@@ -1,0 +1,48 @@
+#include "hopnav/sim/camera_model.hpp"
+
+namespace hopnav {
+
+Eigen::Matrix3d body_from_camera() {
+  Eigen::Matrix3d r;
+  r << 0, -1, 0,  // body x (forward) = -camera y
+      1, 0, 0,    // body y (right)   =  camera x
+      0, 0, 1;    // body z (down)    =  camera z
+  return r;
+}
+
+Eigen::Matrix3d ground_from_frame(const CameraOptions& c, const CameraPose& pose) {
+  Eigen::Matrix3d k_inverse;
+  k_inverse << 1.0 / c.fx, 0, -c.cx / c.fx, 0, 1.0 / c.fy, -c.cy / c.fy, 0, 0, 1;
+  Eigen::Matrix3d ned_to_end;  // reorder (north, east, down) -> (east, north, down)
+  ned_to_end << 0, 1, 0, 1, 0, 0, 0, 0, 1;
+  // A ray d (east, north, down) from height h meets the ground at
+  // (e + h d_e / d_d, n + h d_n / d_d): homogeneous [h 0 e; 0 h n; 0 0 1] d.
+  Eigen::Matrix3d intersect;
+  intersect << pose.altitude, 0, pose.east_north.x, 0, pose.altitude, pose.east_north.y, 0, 0, 1;
+  return intersect * ned_to_end * pose.attitude.toRotationMatrix() * body_from_camera() * k_inverse;
+}
+
+Eigen::Matrix3d grid_from_ground(const MapGrid& g) {
+  Eigen::Matrix3d m;
+  m << g.px_per_m, 0, -g.origin_east * g.px_per_m - 0.5, 0, -g.px_per_m, g.origin_north * g.px_per_m - 0.5, 0, 0, 1;
+  return m;
+}
+
+std::optional<cv::Point2d> ground_point(const CameraOptions& c, const CameraPose& pose, cv::Point2d pixel) {
+  const Eigen::Vector3d g = ground_from_frame(c, pose) * Eigen::Vector3d(pixel.x, pixel.y, 1.0);
+  if (!(g.z() > 1e-9)) return std::nullopt;  // the ray points at or above the horizon
+  return cv::Point2d(g.x() / g.z(), g.y() / g.z());
+}
+
+std::optional<std::vector<cv::Point2d>> footprint(const CameraOptions& c, const CameraPose& pose) {
+  std::vector<cv::Point2d> corners;
+  for (const cv::Point2d p : {cv::Point2d(-0.5, -0.5), cv::Point2d(c.width - 0.5, -0.5),
+                              cv::Point2d(c.width - 0.5, c.height - 0.5), cv::Point2d(-0.5, c.height - 0.5)}) {
+    const auto g = ground_point(c, pose, p);
+    if (!g) return std::nullopt;
+    corners.push_back(*g);
+  }
+  return corners;
+}
+
+}  // namespace hopnav

@@ -1,0 +1,37 @@
+#pragma once
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <vector>
+
+#include "hopnav/geo/map.hpp"
+#include "hopnav/sim/scenario.hpp"
+
+namespace hopnav {
+
+// Where the camera is: map-local metres (east, north), height above the flat
+// ground, and the body attitude (body forward-right-down into local NED).
+struct CameraPose {
+  cv::Point2d east_north;
+  double altitude = 0.0;
+  Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();
+};
+
+// The camera is fixed to the body looking straight down, image top towards
+// the nose: camera x = body right, camera y = body backward, camera z = body down.
+Eigen::Matrix3d body_from_camera();
+
+// Homography from frame pixels (u, v, 1) to ground (east, north, 1) metres,
+// for a pinhole camera over flat ground.
+Eigen::Matrix3d ground_from_frame(const CameraOptions& camera, const CameraPose& pose);
+
+// Homography from ground (east, north, 1) metres to pixels of a map grid.
+Eigen::Matrix3d grid_from_ground(const MapGrid& grid);
+
+// The ground point seen at a frame pixel; empty when the ray misses the ground.
+std::optional<cv::Point2d> ground_point(const CameraOptions& camera, const CameraPose& pose, cv::Point2d pixel);
+
+// The ground points under the four frame corners (empty if one misses).
+std::optional<std::vector<cv::Point2d>> footprint(const CameraOptions& camera, const CameraPose& pose);
+
+}  // namespace hopnav

@@ -1,0 +1,31 @@
+#pragma once
+#include <opencv2/core.hpp>
+#include <random>
+#include <vector>
+
+#include "hopnav/sim/scenario.hpp"
+
+namespace hopnav {
+
+// Photometric change and sensor effects of the simulated camera, in order:
+// gain and gamma (drawn per segment of noise.segment_s seconds and drifting
+// linearly between segments), vignetting, blur, Gaussian noise, JPEG.
+class PhotometricModel {
+ public:
+  PhotometricModel(const NoiseOptions& noise, double start_s, double end_s, std::mt19937_64& rng);
+
+  // `frame`: 8-bit grey; `t` seconds; rng supplies the pixel noise.
+  cv::Mat apply(const cv::Mat& frame, double t, std::mt19937_64& rng) const;
+
+  double gain_at(double t) const;
+  double gamma_at(double t) const;
+
+ private:
+  double interpolate(const std::vector<double>& values, double t) const;
+
+  NoiseOptions noise_;
+  double start_;
+  std::vector<double> gains_, gammas_;  // one per segment boundary
+};
+
+}  // namespace hopnav

@@ -1,0 +1,127 @@
+#include "hopnav/sim/scenario.hpp"
+
+#include <filesystem>
+
+#include "hopnav/config/json_reader.hpp"
+#include "hopnav/core/error.hpp"
+
+namespace hopnav {
+namespace {
+
+std::string resolve(const std::string& path, const std::string& base) {
+  if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(base) / path).lexically_normal().string();
+}
+
+}  // namespace
+
+Scenario Scenario::from_json(const nlohmann::json& j, const std::string& base) {
+  Scenario s;
+  JsonReader in(j, "");
+  s.name = in.text("name", "");
+  if (s.name.empty()) throw Error("scenario: 'name' is required");
+  s.seed = static_cast<unsigned>(in.integer("seed", 1, 0, 2147483647));
+  s.imu_rate_hz = in.number("imu_rate_hz", s.imu_rate_hz, 1.0, 1000.0);
+  s.altitude_rate_hz = in.number("altitude_rate_hz", s.altitude_rate_hz, 0.5, 1000.0);
+  s.max_frames = in.integer("max_frames", 0, 0, 10000000);
+
+  JsonReader map = in.child("map");
+  s.map.read(map);
+  map.finish();
+  if (s.map.rasters.empty()) throw Error("scenario: 'map.rasters' is required");
+  for (auto& r : s.map.rasters) r = resolve(r, base);
+
+  JsonReader world = in.child("world");
+  s.world = s.map;
+  s.world.rasters.clear();
+  s.world.px_per_m = 0.0;
+  s.world.read(world);
+  world.finish();
+  if (s.world.rasters.empty()) s.world.rasters = s.map.rasters;
+  else for (auto& r : s.world.rasters) r = resolve(r, base);
+
+  JsonReader t = in.child("trajectory");
+  TrajectoryOptions& tr = s.trajectory;
+  tr.kind = t.choice("kind", tr.kind, {"log", "lawnmower"});
+  tr.file = resolve(t.text("file", ""), base);
+  tr.from_index = t.integer("from_index", tr.from_index, 0, 100000000);
+  tr.to_index = t.integer("to_index", tr.to_index, -1, 100000000);
+  tr.airborne_only = t.boolean("airborne_only", tr.airborne_only);
+  tr.placement = t.choice("placement", tr.placement, {"fit"});
+  tr.altitude_m = t.number("altitude_m", tr.altitude_m, 1.0, 100000.0);
+  tr.speed_mps = t.number("speed_mps", tr.speed_mps, 0.1, 1000.0);
+  tr.line_spacing_m = t.number("line_spacing_m", tr.line_spacing_m, 1.0, 1e6);
+  tr.margin_m = t.number("margin_m", tr.margin_m, 0.0, 1e6);
+  tr.yaw_follows_track = t.boolean("yaw_follows_track", tr.yaw_follows_track);
+  t.finish();
+  if (tr.kind == "log" && tr.file.empty()) throw Error("scenario: 'trajectory.file' is required for kind \"log\"");
+  if (tr.to_index >= 0 && tr.to_index < tr.from_index) {
+    throw Error("scenario: 'trajectory.to_index' is before 'trajectory.from_index'");
+  }
+
+  JsonReader c = in.child("camera");
+  CameraOptions& cam = s.camera;
+  cam.width = c.integer("width", cam.width, 16, 10000);
+  cam.height = c.integer("height", cam.height, 16, 10000);
+  cam.fx = c.number("fx", cam.fx, 1.0, 1e6);
+  cam.fy = c.number("fy", cam.fy, 1.0, 1e6);
+  cam.cx = c.number("cx", cam.cx, -1e5, 1e5);
+  cam.cy = c.number("cy", cam.cy, -1e5, 1e5);
+  cam.rate_hz = c.number("rate_hz", cam.rate_hz, 0.01, 1000.0);
+  c.finish();
+
+  JsonReader n = in.child("noise");
+  NoiseOptions& no = s.noise;
+  no.image_sigma = n.number("image_sigma", no.image_sigma, 0.0, 255.0);
+  no.blur_px = n.number("blur_px", no.blur_px, 0.0, 50.0);
+  no.jpeg_quality = n.integer("jpeg_quality", no.jpeg_quality, 0, 100);
+  no.gain = n.number_pair("gain", no.gain, 0.05, 20.0);
+  no.gamma = n.number_pair("gamma", no.gamma, 0.05, 20.0);
+  no.vignetting = n.number("vignetting", no.vignetting, 0.0, 1.0);
+  no.segment_s = n.number("segment_s", no.segment_s, 0.1, 1e6);
+  no.attitude_sigma_deg = n.number("attitude_sigma_deg", no.attitude_sigma_deg, 0.0, 90.0);
+  no.yaw_bias_deg = n.number("yaw_bias_deg", no.yaw_bias_deg, -180.0, 180.0);
+  no.gyro_sigma_dps = n.number("gyro_sigma_dps", no.gyro_sigma_dps, 0.0, 1000.0);
+  no.altitude_sigma_m = n.number("altitude_sigma_m", no.altitude_sigma_m, 0.0, 1000.0);
+  no.altitude_bias_m = n.number("altitude_bias_m", no.altitude_bias_m, -1e4, 1e4);
+  n.finish();
+  in.finish();
+  return s;
+}
+
+Scenario Scenario::load(const std::string& file) {
+  const std::string base = std::filesystem::path(file).parent_path().string();
+  try {
+    return from_json(read_json_file(file), base.empty() ? "." : base);
+  } catch (const Error& e) {
+    throw Error(std::string("scenario '") + file + "': " + e.what());
+  }
+}
+
+nlohmann::json Scenario::to_json() const {
+  return {{"name", name},
+          {"seed", seed},
+          {"imu_rate_hz", imu_rate_hz},
+          {"altitude_rate_hz", altitude_rate_hz},
+          {"max_frames", max_frames},
+          {"map", map.to_json()},
+          {"world", world.to_json()},
+          {"trajectory",
+           {{"kind", trajectory.kind}, {"file", trajectory.file}, {"from_index", trajectory.from_index},
+            {"to_index", trajectory.to_index}, {"airborne_only", trajectory.airborne_only},
+            {"placement", trajectory.placement}, {"altitude_m", trajectory.altitude_m},
+            {"speed_mps", trajectory.speed_mps}, {"line_spacing_m", trajectory.line_spacing_m},
+            {"margin_m", trajectory.margin_m}, {"yaw_follows_track", trajectory.yaw_follows_track}}},
+          {"camera",
+           {{"width", camera.width}, {"height", camera.height}, {"fx", camera.fx}, {"fy", camera.fy},
+            {"cx", camera.cx}, {"cy", camera.cy}, {"rate_hz", camera.rate_hz}}},
+          {"noise",
+           {{"image_sigma", noise.image_sigma}, {"blur_px", noise.blur_px},
+            {"jpeg_quality", noise.jpeg_quality}, {"gain", noise.gain}, {"gamma", noise.gamma},
+            {"vignetting", noise.vignetting}, {"segment_s", noise.segment_s},
+            {"attitude_sigma_deg", noise.attitude_sigma_deg}, {"yaw_bias_deg", noise.yaw_bias_deg},
+            {"gyro_sigma_dps", noise.gyro_sigma_dps}, {"altitude_sigma_m", noise.altitude_sigma_m},
+            {"altitude_bias_m", noise.altitude_bias_m}}}};
+}
+
+}  // namespace hopnav

@@ -1,0 +1,42 @@
+#pragma once
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <random>
+#include <vector>
+
+#include "hopnav/sim/scenario.hpp"
+
+namespace hopnav {
+
+struct ImuSample {
+  std::int64_t t_ns = 0;
+  Eigen::Quaterniond attitude;  // measured: body FRD into local NED
+  Eigen::Vector3d body_rates;   // rad/s, body axes
+};
+
+struct AltitudeSample {
+  std::int64_t t_ns = 0;
+  double altitude_m = 0.0;  // barometric, above the flat ground
+};
+
+using AttitudeAt = std::function<Eigen::Quaterniond(double t)>;
+using AltitudeAt = std::function<double(double t)>;
+
+// Body rates of a rotating body: omega = 2 log(q(t-h)^-1 q(t+h)) / 2h.
+Eigen::Vector3d body_rates(const AttitudeAt& attitude, double t);
+
+// IMU at `rate_hz` starting `phase_s` after `start_s`: attitude with white
+// noise and a constant yaw bias, body rates from the true attitude's
+// derivative plus white noise.
+std::vector<ImuSample> simulate_imu(const AttitudeAt& attitude, double start_s, double end_s, double rate_hz,
+                                    double phase_s, const NoiseOptions& noise, std::mt19937_64& rng);
+
+// Barometric altitude at `rate_hz`: truth + constant bias + white noise.
+std::vector<AltitudeSample> simulate_altitude(const AltitudeAt& altitude, double start_s, double end_s,
+                                              double rate_hz, double phase_s, const NoiseOptions& noise,
+                                              std::mt19937_64& rng);
+
+std::int64_t to_ns(double seconds);
+
+}  // namespace hopnav
