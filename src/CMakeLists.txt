@@ -40,3 +40,6 @@ target_link_libraries(hop-demo PRIVATE hopnav_core)
 
 add_executable(hop-sim apps/hop_sim.cpp apps/cli_args.cpp)
 target_link_libraries(hop-sim PRIVATE hopnav_core)
+
+add_executable(hop-sim-preview apps/hop_sim_preview.cpp apps/cli_args.cpp)
+target_link_libraries(hop-sim-preview PRIVATE hopnav_core)
