@@ -1,0 +1,70 @@
+// The standard scenarios of config/scenarios/ on the shared real data.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "hopnav/config/json_reader.hpp"
+#include "hopnav/sim/dataset.hpp"
+#include "hopnav/sim/simulator.hpp"
+#include "hopnav/sim/trajectory.hpp"
+#include "support/test_data.hpp"
+
+namespace fs = std::filesystem;
+
+TEST(SharedScenarios, EveryStandardScenarioLoadsUnderItsName) {
+  HOPNAV_REQUIRE_SHARED_DATA();
+  for (const char* name : {"turku-single", "levir-2date", "sentinel-2date", "demo"}) {
+    const hopnav::Scenario s =
+        hopnav::Scenario::load(hopnav::test::repo_path(std::string("config/scenarios/") + name + ".json"));
+    EXPECT_EQ(s.name, name);
+    for (const auto& r : s.map.rasters) EXPECT_TRUE(fs::exists(r)) << r;
+    for (const auto& r : s.world.rasters) EXPECT_TRUE(fs::exists(r)) << r;
+    if (s.trajectory.kind == "log") {
+      EXPECT_TRUE(fs::exists(s.trajectory.file)) << s.trajectory.file;
+    }
+  }
+}
+
+TEST(SharedScenarios, ImavLogAirbornePartMatchesItsNotes) {
+  HOPNAV_REQUIRE_SHARED_DATA();
+  hopnav::TrajectoryOptions o;
+  o.file = hopnav::test::shared_path("imav2014-flight/uavpose_subset.txt");
+  const auto poses = hopnav::load_imav_log(o);
+  // NOTES.md: airborne (D < -5 m) from t2 546.7 to 1228.1 s; repeated times dropped.
+  EXPECT_NEAR(poses.front().t, 546.7, 0.1);
+  EXPECT_NEAR(poses.back().t, 1228.1, 0.1);
+  for (size_t i = 1; i < poses.size(); ++i) ASSERT_GT(poses[i].t, poses[i - 1].t);
+  EXPECT_GT(poses.size(), 3000u);
+  double lowest = 0;
+  for (const auto& p : poses) lowest = std::min(lowest, p.down);
+  EXPECT_NEAR(lowest, -88.8, 0.1);
+  o.airborne_only = false;
+  o.from_index = 1723;
+  o.to_index = 1800;
+  const auto part = hopnav::load_imav_log(o);
+  EXPECT_LT(part.size(), 80u);
+}
+
+TEST(SharedScenarios, TurkuFlightIsPlacedOnTheMapAndRendered) {
+  HOPNAV_REQUIRE_SHARED_DATA();
+  nlohmann::json j = hopnav::read_json_file(hopnav::test::repo_path("config/scenarios/turku-single.json"));
+  j["max_frames"] = 25;
+  j["trajectory"]["from_index"] = 2400;  // cruising, not the take-off
+  j["trajectory"]["to_index"] = 2600;
+  const hopnav::Scenario s = hopnav::Scenario::from_json(j, hopnav::test::repo_path("config/scenarios"));
+  const fs::path out = fs::temp_directory_path() / ("hopnav_turku_" + std::to_string(::getpid()));
+  const auto summary = hopnav::simulate(s, out.string(), nullptr);
+  const hopnav::Dataset d = hopnav::read_dataset(out.string());
+  EXPECT_EQ(summary.frames, 25);
+  EXPECT_EQ(d.frames.size(), 25u);
+  // The paper's flight: 60-90 m up, so a 640 px frame covers about 85-120 m.
+  EXPECT_GT(summary.mean_altitude_m, 50.0);
+  EXPECT_LT(summary.mean_altitude_m, 95.0);
+  EXPECT_EQ(d.meta["map"]["px_per_m"], 3.15);
+  for (const auto& g : d.groundtruth) {
+    EXPECT_NEAR(g.lat, 60.4025, 0.002);  // over the Turku block
+    EXPECT_NEAR(g.lon, 22.466, 0.004);
+  }
+  fs::remove_all(out);
+}
