@@ -15,7 +15,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(HOPNAV_BUILD_TESTS "Build the test suite" ON)
 option(HOPNAV_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect video calib3d)
 find_package(GDAL 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

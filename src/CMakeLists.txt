@@ -15,10 +15,19 @@ add_library(hopnav_core
   hopnav/search/global_search.cpp
   hopnav/search/global_search_options.cpp
   hopnav/search/registrar.cpp
+  hopnav/search/ncc_search.cpp
   hopnav/eval/crop_trials.cpp
+  hopnav/eval/evaluator.cpp
+  hopnav/eval/plots.cpp
   hopnav/sim/scenario.cpp
   hopnav/sim/trajectory.cpp
-  hopnav/sim/camera_model.cpp
+  hopnav/frame/camera_model.cpp
+  hopnav/frame/frame_rectifier.cpp
+  hopnav/motion/feature_tracker.cpp
+  hopnav/motion/translation.cpp
+  hopnav/localizer/localizer_options.cpp
+  hopnav/localizer/sensor_buffer.cpp
+  hopnav/localizer/localizer.cpp
   hopnav/sim/frame_renderer.cpp
   hopnav/sim/photometric.cpp
   hopnav/sim/sensors.cpp
@@ -43,3 +52,6 @@ target_link_libraries(hop-sim PRIVATE hopnav_core)
 
 add_executable(hop-sim-preview apps/hop_sim_preview.cpp apps/cli_args.cpp)
 target_link_libraries(hop-sim-preview PRIVATE hopnav_core)
+
+add_executable(hop-eval apps/hop_eval.cpp apps/cli_args.cpp)
+target_link_libraries(hop-eval PRIVATE hopnav_core)

@@ -9,7 +9,7 @@
 #include "hopnav/config/json_reader.hpp"
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_builder.hpp"
-#include "hopnav/sim/camera_model.hpp"
+#include "hopnav/frame/camera_model.hpp"
 #include "hopnav/sim/dataset.hpp"
 #include "hopnav/sim/trajectory.hpp"
 

@@ -47,6 +47,9 @@ HopConfig HopConfig::from_json(const nlohmann::json& j, const std::string& base_
   JsonReader global = in.child("global");
   c.global.read(global);
   global.finish();
+  JsonReader localizer = in.child("localizer");
+  c.localizer.read(localizer);
+  localizer.finish();
   in.finish();
   return c;
 }
@@ -61,7 +64,8 @@ nlohmann::json HopConfig::to_json() const {
           {"map", map.to_json()},
           {"hog", hog.to_json()},
           {"search", search.to_json()},
-          {"global", global.to_json()}};
+          {"global", global.to_json()},
+          {"localizer", localizer.to_json()}};
 }
 
 std::string source_dir() { return HOPNAV_SOURCE_DIR; }

@@ -4,6 +4,7 @@
 
 #include "hopnav/features/hog_options.hpp"
 #include "hopnav/geo/map_options.hpp"
+#include "hopnav/localizer/localizer_options.hpp"
 #include "hopnav/search/global_search_options.hpp"
 #include "hopnav/search/particle_search_options.hpp"
 
@@ -19,6 +20,7 @@ struct HopConfig {
   HogOptions hog;
   ParticleSearchOptions search;
   GlobalSearchOptions global;
+  LocalizerOptions localizer;
 
   static HopConfig from_preset(const std::string& name);
   // Relative raster paths resolve against base_dir (the config file's folder).

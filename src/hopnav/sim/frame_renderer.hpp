@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "hopnav/geo/map.hpp"
-#include "hopnav/sim/camera_model.hpp"
+#include "hopnav/frame/camera_model.hpp"
 
 namespace hopnav {
 

@@ -4,7 +4,7 @@
 #include <opencv2/core.hpp>
 
 #include "hopnav/geo/map.hpp"
-#include "hopnav/sim/camera_model.hpp"
+#include "hopnav/frame/camera_model.hpp"
 #include "hopnav/sim/trajectory.hpp"
 
 namespace hopnav {

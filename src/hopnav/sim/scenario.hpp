@@ -3,18 +3,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "hopnav/frame/camera_model.hpp"
 #include "hopnav/geo/map_options.hpp"
 
 namespace hopnav {
-
-// Pinhole camera of the simulated UAV, looking down (image top = nose).
-struct CameraOptions {
-  int width = 640;
-  int height = 480;
-  // The paper's Chameleon calibration (1280 x 960) scaled to 640 x 480.
-  double fx = 464.528, fy = 464.039, cx = 311.025, cy = 217.922;
-  double rate_hz = 5.0;
-};
 
 struct TrajectoryOptions {
   std::string kind = "log";  // "log" (IMAV 2014 format) or "lawnmower"

@@ -5,9 +5,18 @@
 #include <vector>
 
 #include "hopnav/geo/map.hpp"
-#include "hopnav/sim/scenario.hpp"
 
 namespace hopnav {
+
+// Pinhole camera looking down from the UAV (image top = nose).
+struct CameraOptions {
+  int width = 640;
+  int height = 480;
+  // The paper's Chameleon calibration (1280 x 960) scaled to 640 x 480.
+  double fx = 464.528, fy = 464.039, cx = 311.025, cy = 217.922;
+  double rate_hz = 5.0;
+};
+
 
 // Where the camera is: map-local metres (east, north), height above the flat
 // ground, and the body attitude (body forward-right-down into local NED).

@@ -1,4 +1,4 @@
-#include "hopnav/sim/camera_model.hpp"
+#include "hopnav/frame/camera_model.hpp"
 
 namespace hopnav {
 

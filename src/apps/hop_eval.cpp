@@ -1,0 +1,79 @@
+// hop-eval: runs every method on one dataset and reports them side by side.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "cli_args.hpp"
+#include "hopnav/eval/evaluator.hpp"
+#include "hopnav/eval/plots.hpp"
+
+namespace {
+
+const char* kUsage = R"(usage: hop-eval DATASET [--methods hop,hop_no_of,of_only,ncc] [--config FILE]
+                [--json REPORT] [--plots DIR]
+
+Runs each method over the dataset folder (made by hop-sim) in one process, on
+one thread, and prints a table of horizontal errors against ground truth
+(after the first fix), registration failures and time per frame.
+)";
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+int run(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help") {
+    std::cout << kUsage;
+    return argc < 2 ? 1 : 0;
+  }
+  const hopnav::cli::Args args(argc - 1, argv + 1, {"methods", "config", "json", "plots"});
+  const std::string root = hopnav::source_dir();
+  const hopnav::HopConfig config = hopnav::HopConfig::load(args.one("config", root + "/config/default.json"));
+  const std::vector<std::string> methods = split(args.one("methods", "hop,hop_no_of,of_only,ncc"));
+  for (const auto& m : methods) hopnav::method_options(m, config.localizer);  // validates names
+
+  const hopnav::Dataset d = hopnav::read_dataset(argv[1]);
+  const hopnav::Map map = hopnav::dataset_map(d);
+  std::fprintf(stderr, "hop-eval: %s, %zu frames, map %d x %d at %.3g px/m\n", d.meta.value("name", "").c_str(),
+               d.frames.size(), map.width(), map.height(), map.px_per_m());
+  std::vector<hopnav::MethodReport> reports;
+  for (const auto& m : methods) {
+    int last = -1;
+    reports.push_back(hopnav::run_method(m, d, map, config, [&](const std::string& name, int done, int total) {
+      const int percent = 100 * done / total;
+      if (percent / 10 != last / 10) std::fprintf(stderr, "hop-eval: %s %d %%\n", name.c_str(), percent), last = percent;
+    }));
+  }
+
+  std::printf("\n%-10s %9s %9s %9s %9s %9s %9s %9s %8s\n", "method", "rmse m", "mean m", "p95 m", "max m",
+              "failures", "ms med", "ms p99", "Hz");
+  nlohmann::json report = {{"dataset", d.meta.value("name", "")}, {"frames", d.frames.size()},
+                           {"config", config.to_json()}};
+  for (const auto& r : reports) {
+    std::printf("%-10s %9.2f %9.2f %9.2f %9.2f %8.1f%% %9.2f %9.2f %8.0f\n", r.name.c_str(), r.rmse_m, r.mean_m,
+                r.p95_m, r.max_m, 100 * r.failure_rate, r.ms_median, r.ms_p99, r.hz);
+    report["methods"][r.name] = r.to_json();
+  }
+  for (const auto& r : reports) {
+    for (const auto& [reason, count] : r.rejected) std::printf("%s: rejected %d (%s)\n", r.name.c_str(), count, reason.c_str());
+  }
+  if (args.has("json")) {
+    std::ofstream(args.one("json")) << report.dump(2) << "\n";
+    std::printf("report: %s\n", args.one("json").c_str());
+  }
+  if (args.has("plots")) {
+    for (const auto& file : hopnav::write_plots(map, reports, args.one("plots"))) std::printf("plot: %s\n", file.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return hopnav::cli::run_main("hop-eval", argc, argv, run); }

@@ -1,0 +1,134 @@
+#include "hopnav/eval/evaluator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+
+#include "hopnav/config/json_reader.hpp"
+#include "hopnav/core/error.hpp"
+#include "hopnav/geo/map_builder.hpp"
+
+namespace hopnav {
+namespace {
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(std::ceil(p / 100.0 * static_cast<double>(v.size())) - 1));
+  return v[k];
+}
+
+}  // namespace
+
+Map dataset_map(const Dataset& d) {
+  MapOptions options;
+  JsonReader reader(d.meta.at("scenario").at("map"), "scenario.map");
+  options.read(reader);
+  const nlohmann::json& g = d.meta.at("map").at("grid");
+  MapGrid grid;
+  grid.centre = {g.at("centre_lat").get<double>(), g.at("centre_lon").get<double>()};
+  grid.px_per_m = g.at("px_per_m");
+  grid.width = g.at("width");
+  grid.height = g.at("height");
+  grid.origin_east = g.at("origin_east_m");
+  grid.origin_north = g.at("origin_north_m");
+  return build_map_on_grid(options, grid);
+}
+
+CameraOptions dataset_camera(const Dataset& d) {
+  const nlohmann::json& c = d.meta.at("camera");
+  CameraOptions camera;
+  camera.width = c.at("width");
+  camera.height = c.at("height");
+  camera.fx = c.at("fx");
+  camera.fy = c.at("fy");
+  camera.cx = c.at("cx");
+  camera.cy = c.at("cy");
+  camera.rate_hz = c.at("rate_hz");
+  return camera;
+}
+
+LocalizerOptions method_options(const std::string& method, const LocalizerOptions& configured) {
+  LocalizerOptions o = configured;
+  if (method == "hop") return o;
+  if (method == "hop_no_of") {
+    o.motion = "none";
+    return o;
+  }
+  if (method == "of_only") {
+    o.register_frames = false;
+    return o;
+  }
+  if (method == "ncc") {
+    o.matcher = "ncc";
+    return o;
+  }
+  throw Error("eval: unknown method '" + method + "' (hop, hop_no_of, of_only, ncc)");
+}
+
+MethodReport run_method(const std::string& method, const Dataset& d, const Map& map, const HopConfig& config,
+                        const EvalProgress& progress) {
+  const LocalizerOptions options = method_options(method, config.localizer);
+  Localizer localizer(map, config, options, dataset_camera(d));
+  MethodReport report;
+  report.name = method;
+  const auto lookahead = static_cast<std::int64_t>(options.max_sensor_gap_s * 1e9);
+  size_t imu = 0, alt = 0;
+  std::vector<double> errors, times;
+  int failures = 0;
+  bool fixed_once = false;
+  for (size_t k = 0; k < d.frames.size(); ++k) {
+    const FrameRecord& f = d.frames[k];
+    while (imu < d.imu.size() && d.imu[imu].t_ns <= f.t_ns + lookahead) {
+      localizer.feed_attitude(d.imu[imu].t_ns, d.imu[imu].attitude, d.imu[imu].body_rates);
+      ++imu;
+    }
+    while (alt < d.altitude.size() && d.altitude[alt].t_ns <= f.t_ns + lookahead) {
+      localizer.feed_altitude(d.altitude[alt].t_ns, d.altitude[alt].altitude_m);
+      ++alt;
+    }
+    const cv::Mat frame = cv::imread(d.frame_path(f), cv::IMREAD_GRAYSCALE);
+    FrameOutcome out;
+    out.estimate = localizer.feed_image(f.t_ns, frame);
+    out.truth_px = {d.groundtruth[k].map_x_px, d.groundtruth[k].map_y_px};
+    if (out.estimate.accepted) times.push_back(out.estimate.times.total_ms);
+    if (out.estimate.has_position) {
+      out.error_m = cv::norm(out.estimate.map_px - out.truth_px) / map.px_per_m();
+      if (fixed_once) {
+        errors.push_back(out.error_m);
+        failures += out.estimate.state != TrackState::registered;
+      }
+      fixed_once = true;
+    }
+    report.frames.push_back(out);
+    if (progress) progress(method, static_cast<int>(k) + 1, static_cast<int>(d.frames.size()));
+  }
+  report.rejected = localizer.rejected();
+  report.scored = static_cast<int>(errors.size());
+  if (!errors.empty()) {
+    double sum = 0, sum2 = 0;
+    for (double e : errors) sum += e, sum2 += e * e;
+    report.mean_m = sum / static_cast<double>(errors.size());
+    report.rmse_m = std::sqrt(sum2 / static_cast<double>(errors.size()));
+    report.p95_m = percentile(errors, 95);
+    report.max_m = *std::max_element(errors.begin(), errors.end());
+    report.failure_rate = options.register_frames ? failures / static_cast<double>(errors.size()) : 1.0;
+  }
+  if (!times.empty()) {
+    report.ms_median = percentile(times, 50);
+    report.ms_p99 = percentile(times, 99);
+    double total = 0;
+    for (double t : times) total += t;
+    report.hz = 1000.0 * static_cast<double>(times.size()) / total;
+  }
+  return report;
+}
+
+nlohmann::json MethodReport::to_json() const {
+  return {{"rmse_m", rmse_m},        {"mean_m", mean_m},           {"p95_m", p95_m},
+          {"max_m", max_m},          {"failure_rate", failure_rate}, {"ms_per_frame_median", ms_median},
+          {"ms_per_frame_p99", ms_p99}, {"hz", hz},                 {"frames_scored", scored},
+          {"rejected", rejected}};
+}
+
+}  // namespace hopnav

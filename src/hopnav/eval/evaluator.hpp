@@ -1,0 +1,47 @@
+#pragma once
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "hopnav/config/hop_config.hpp"
+#include "hopnav/geo/map.hpp"
+#include "hopnav/localizer/localizer.hpp"
+#include "hopnav/sim/dataset.hpp"
+
+namespace hopnav {
+
+struct FrameOutcome {
+  Estimate estimate;
+  cv::Point2d truth_px;
+  double error_m = 0.0;  // horizontal, when the estimate has a position
+};
+
+struct MethodReport {
+  std::string name;
+  std::vector<FrameOutcome> frames;
+  std::map<std::string, int> rejected;
+  // Over the frames after the first fix (evaluation.md):
+  int scored = 0;
+  double rmse_m = 0, mean_m = 0, p95_m = 0, max_m = 0, failure_rate = 0;
+  double ms_median = 0, ms_p99 = 0, hz = 0;
+  nlohmann::json to_json() const;
+};
+
+// The map of a dataset, on exactly the grid its ground truth uses.
+Map dataset_map(const Dataset& d);
+CameraOptions dataset_camera(const Dataset& d);
+
+// The localiser options of each method of the report: "hop" (as configured),
+// "hop_no_of" (no optical flow: search around the last position), "of_only"
+// (dead reckoning from the first fix), "ncc" (matchTemplate in the coarse square).
+LocalizerOptions method_options(const std::string& method, const LocalizerOptions& configured);
+
+using EvalProgress = std::function<void(const std::string& method, int done, int total)>;
+
+// Runs one method over the dataset on one thread: sensors are fed in time
+// order, each frame once every reading up to max_sensor_gap_s after it is in.
+MethodReport run_method(const std::string& method, const Dataset& d, const Map& map, const HopConfig& config,
+                        const EvalProgress& progress);
+
+}  // namespace hopnav

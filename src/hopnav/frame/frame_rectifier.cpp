@@ -1,0 +1,88 @@
+#include "hopnav/frame/frame_rectifier.hpp"
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "hopnav/core/error.hpp"
+
+namespace hopnav {
+namespace {
+constexpr double kAliasingRatio = 1.5;  // raw px per output px before a pyramid level is used
+constexpr int kMaxLevels = 6;
+
+// Pinhole pixel -> distorted pixel (Brown-Conrady), as cv::projectPoints.
+cv::Point2f distort(double u, double v, const CameraOptions& c, const std::vector<double>& d) {
+  const double x = (u - c.cx) / c.fx, y = (v - c.cy) / c.fy;
+  const double r2 = x * x + y * y;
+  const double k1 = d[0], k2 = d[1], p1 = d[2], p2 = d[3], k3 = d.size() > 4 ? d[4] : 0.0;
+  const double radial = 1 + k1 * r2 + k2 * r2 * r2 + k3 * r2 * r2 * r2;
+  const double xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
+  const double yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
+  return {static_cast<float>(xd * c.fx + c.cx), static_cast<float>(yd * c.fy + c.cy)};
+}
+}  // namespace
+
+RectifiedFrame rectify_frame(const cv::Mat& raw, const CameraOptions& camera, const Eigen::Quaterniond& attitude,
+                             double altitude_m, double px_per_m, int side, const std::vector<double>& distortion) {
+  if (raw.type() != CV_8UC1 || raw.cols != camera.width || raw.rows != camera.height) {
+    throw Error("frame: expected " + std::to_string(camera.width) + "x" + std::to_string(camera.height) +
+                " 8-bit grey");
+  }
+  if (!distortion.empty() && distortion.size() != 4 && distortion.size() != 5) {
+    throw Error("frame: distortion needs k1 k2 p1 p2 [k3]");
+  }
+  const CameraPose pose{{0.0, 0.0}, altitude_m, attitude};
+  const Eigen::Matrix3d ground_from_frame_h = ground_from_frame(camera, pose);
+  // Output pixel (a, b) -> ground (east, north) metres around the nadir point.
+  const double c = (side - 1) / 2.0;
+  Eigen::Matrix3d ground_from_out;
+  ground_from_out << 1.0 / px_per_m, 0, -c / px_per_m, 0, -1.0 / px_per_m, c / px_per_m, 0, 0, 1;
+  Eigen::Matrix3d frame_from_out = ground_from_frame_h.inverse() * ground_from_out;
+
+  // Raw pixels per output pixel at the centre: choose the pyramid level.
+  const Eigen::Vector3d p0 = frame_from_out * Eigen::Vector3d(c, c, 1), p1 = frame_from_out * Eigen::Vector3d(c + 1, c, 1);
+  const double ratio = (p1.head<2>() / p1.z() - p0.head<2>() / p0.z()).norm();
+  int level = 0;
+  while (level < kMaxLevels && ratio / std::pow(2.0, level) >= kAliasingRatio) ++level;
+
+  RectifiedFrame out;
+  cv::Mat source = raw;
+  if (distortion.empty()) {
+    for (int i = 0; i < level; ++i) cv::pyrDown(source, source);
+    const double s = 1.0 / std::pow(2.0, level);
+    Eigen::Matrix3d to_level;
+    to_level << s, 0, 0.5 * s - 0.5, 0, s, 0.5 * s - 0.5, 0, 0, 1;
+    const Eigen::Matrix3d h = to_level * frame_from_out;
+    cv::Matx33d hm;
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) hm(r, k) = h(r, k);
+    cv::warpPerspective(source, out.image, hm, cv::Size(side, side), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                        cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::warpPerspective(cv::Mat(source.size(), CV_8U, cv::Scalar(255)), out.covered, hm, cv::Size(side, side),
+                        cv::INTER_NEAREST | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, cv::Scalar(0));
+    return out;
+  }
+  // With lens distortion: a per-pixel map through the distortion model.
+  cv::Mat blurred = raw;
+  if (level > 0) cv::GaussianBlur(raw, blurred, cv::Size(), 0.5 * std::pow(2.0, level));
+  cv::Mat map(side, side, CV_32FC2);
+  out.covered = cv::Mat::zeros(side, side, CV_8U);
+  for (int b = 0; b < side; ++b) {
+    for (int a = 0; a < side; ++a) {
+      const Eigen::Vector3d p = frame_from_out * Eigen::Vector3d(a, b, 1);
+      const cv::Point2f q = distort(p.x() / p.z(), p.y() / p.z(), camera, distortion);
+      map.at<cv::Point2f>(b, a) = q;
+      if (q.x >= 0 && q.y >= 0 && q.x <= raw.cols - 1 && q.y <= raw.rows - 1) out.covered.at<uchar>(b, a) = 255;
+    }
+  }
+  cv::remap(blurred, out.image, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+  return out;
+}
+
+double RectifiedFrame::coverage(int window) const {
+  const int w = std::min(window, covered.cols);
+  const cv::Rect centre((covered.cols - w) / 2, (covered.rows - w) / 2, w, w);
+  return cv::countNonZero(covered(centre)) / static_cast<double>(w * w);
+}
+
+}  // namespace hopnav

@@ -1,0 +1,227 @@
+#include "hopnav/localizer/localizer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "hopnav/core/error.hpp"
+#include "hopnav/frame/frame_rectifier.hpp"
+#include "hopnav/motion/translation.hpp"
+#include "hopnav/search/ncc_search.hpp"
+
+namespace hopnav {
+namespace {
+// Sensor readings kept for interpolation: a few seconds at IMU rates.
+constexpr size_t kSensorCapacity = 1000;
+// Without a usable flow estimate the prediction's 1-sigma grows by this.
+constexpr double kNoFlowSigmaM = 5.0;
+// Frames whose grey levels are nearly all at one end are saturated or black.
+constexpr double kSaturatedFraction = 0.95;
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+}  // namespace
+
+std::string to_string(TrackState s) {
+  switch (s) {
+    case TrackState::initialising: return "initialising";
+    case TrackState::registered: return "registered";
+    case TrackState::predicted: return "predicted";
+    case TrackState::lost: return "lost";
+  }
+  return "lost";
+}
+
+Localizer::Localizer(const Map& map, const HopConfig& config, const LocalizerOptions& options,
+                     const CameraOptions& camera)
+    : map_(map),
+      config_(config),
+      options_(options),
+      camera_(camera),
+      registrar_(map, config),
+      tracker_(options.tracker),
+      attitude_(kSensorCapacity),
+      altitude_(kSensorCapacity) {}
+
+bool Localizer::feed_attitude(std::int64_t t_ns, const Eigen::Quaterniond& q, const Eigen::Vector3d& rates) {
+  const double norm = q.norm();
+  if (!q.coeffs().allFinite() || !rates.allFinite() || std::abs(norm - 1.0) > 0.1) {
+    ++rejected_["attitude_invalid"];
+    return false;
+  }
+  if (!attitude_.push({t_ns, q.normalized(), rates})) {
+    ++rejected_["attitude_out_of_order"];
+    return false;
+  }
+  return true;
+}
+
+bool Localizer::feed_altitude(std::int64_t t_ns, double altitude_m) {
+  if (!std::isfinite(altitude_m) || altitude_m <= 0.0) {
+    ++rejected_["altitude_invalid"];
+    return false;
+  }
+  if (!altitude_.push(t_ns, altitude_m)) {
+    ++rejected_["altitude_out_of_order"];
+    return false;
+  }
+  return true;
+}
+
+Estimate Localizer::reject(Estimate e, const std::string& reason) {
+  ++rejected_[reason];
+  e.accepted = false;
+  e.reject_reason = reason;
+  e.state = state_;
+  e.has_position = state_ != TrackState::initialising;
+  if (e.has_position) set_position(e, position_px_);
+  e.sigma_m = sigma_m_;
+  return e;
+}
+
+void Localizer::set_position(Estimate& e, cv::Point2d px) {
+  e.map_px = px;
+  e.position = map_.pixel_to_latlon(px);
+}
+
+bool Localizer::register_near(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e) {
+  if (options_.matcher == "ncc") {
+    const int w = config_.hog.window;
+    const cv::Mat window = rectified(cv::Rect((rectified.cols - w) / 2, (rectified.rows - w) / 2, w, w));
+    const NccResult r = ncc_search(map_.grey(), window, registrar_.top_left_of(predicted), config_.search.coarse_side,
+                                   options_.ncc_min_score);
+    e.level = SearchLevel::coarse;
+    e.md = 1.0 - r.score;
+    e.psr = 0.0;
+    if (!r.accepted) return false;
+    position_px_ = registrar_.centre_of(r.top_left);
+    return true;
+  }
+  const Registration r = registrar_.locate_near(rectified, predicted);
+  e.level = r.level;
+  e.md = r.md;
+  e.psr = r.psr;
+  e.evaluated = r.evaluated;
+  if (!r.fixed) return false;
+  position_px_ = r.centre;
+  return true;
+}
+
+bool Localizer::register_global(const cv::Mat& rectified, Estimate& e) {
+  const auto start = Clock::now();
+  const Registration r = registrar_.locate_global(rectified);
+  e.times.global_ms = ms_since(start);
+  e.level = SearchLevel::global;
+  e.md = r.md;
+  e.psr = r.psr;
+  if (!r.fixed) return false;
+  position_px_ = r.centre;
+  return true;
+}
+
+Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
+  const auto start = Clock::now();
+  Estimate e;
+  e.t_ns = t_ns;
+  if (grey.empty() || grey.type() != CV_8UC1 || grey.cols != camera_.width || grey.rows != camera_.height) {
+    return reject(e, "frame_wrong_format");
+  }
+  if (t_ns <= last_frame_ns_) return reject(e, "frame_out_of_order");
+  cv::Scalar mean, sd;
+  cv::meanStdDev(grey, mean, sd);
+  const double dark = cv::countNonZero(grey <= 5) / static_cast<double>(grey.total());
+  const double bright = cv::countNonZero(grey >= 250) / static_cast<double>(grey.total());
+  if (sd[0] < options_.min_contrast || dark > kSaturatedFraction || bright > kSaturatedFraction) {
+    return reject(e, "frame_blank_or_saturated");
+  }
+  const auto gap = static_cast<std::int64_t>(options_.max_sensor_gap_s * 1e9);
+  const auto attitude = attitude_.at(t_ns, gap);
+  if (!attitude) return reject(e, "no_attitude_at_frame_time");
+  const auto altitude = altitude_.at(t_ns, gap);
+  if (!altitude) return reject(e, "no_altitude_at_frame_time");
+
+  auto t = Clock::now();
+  const int side = config_.hog.window + 2 * options_.frame_margin_px;
+  const RectifiedFrame rect =
+      rectify_frame(grey, camera_, attitude->attitude, *altitude, map_.px_per_m(), side, options_.distortion);
+  e.times.rectify_ms = ms_since(t);
+  if (rect.coverage(config_.hog.window) < options_.min_coverage) return reject(e, "frame_does_not_cover_the_window");
+
+  // Prediction: the last position plus the optical-flow translation.
+  t = Clock::now();
+  const std::vector<PointPair> pairs = options_.motion == "none" ? std::vector<PointPair>{} : tracker_.track(grey);
+  e.tracks = static_cast<int>(pairs.size());
+  cv::Point2d step_px(0, 0);
+  double step_sigma = 0.0;
+  if (options_.motion != "none" && have_previous_) {
+    TranslationInput in;
+    in.pairs = &pairs;
+    in.camera = camera_;
+    in.attitude_previous = previous_attitude_.attitude;
+    in.attitude_current = attitude->attitude;
+    in.body_rates = (previous_attitude_.body_rates + attitude->body_rates) / 2.0;
+    in.altitude_m = previous_altitude_;
+    in.dt_s = static_cast<double>(t_ns - last_frame_ns_) * 1e-9;
+    const auto d = options_.motion == "homography" ? translation_by_homography(in) : translation_by_motion_field(in);
+    if (d) {
+      step_px = {d->y() * map_.px_per_m(), -d->x() * map_.px_per_m()};  // (east, -north) in px
+      step_sigma = options_.flow_sigma_fraction * std::hypot(d->x(), d->y());
+    } else {
+      step_sigma = kNoFlowSigmaM;
+    }
+  }
+  e.times.flow_ms = ms_since(t);
+  last_frame_ns_ = t_ns;
+  previous_attitude_ = *attitude;
+  previous_altitude_ = *altitude;
+  have_previous_ = true;
+  e.accepted = true;
+
+  if (state_ == TrackState::initialising) {
+    // The first fix comes from global search for every method, so that all
+    // start from the same place (optical flow alone needs one too).
+    if (register_global(rect.image, e)) {
+      state_ = TrackState::registered;
+      sigma_m_ = options_.fix_sigma_px / map_.px_per_m();
+      failures_ = 0;
+    }
+  } else {
+    const cv::Point2d predicted = position_px_ + step_px;
+    position_px_ = predicted;
+    sigma_m_ = std::sqrt(sigma_m_ * sigma_m_ + step_sigma * step_sigma +
+                         options_.flow_sigma_floor_m * options_.flow_sigma_floor_m);
+    bool fixed = false;
+    if (options_.register_frames) {
+      t = Clock::now();
+      const bool lost = state_ == TrackState::lost;
+      if (!lost) fixed = register_near(rect.image, predicted, e);
+      e.times.search_ms = ms_since(t);
+      if (!fixed) {
+        position_px_ = predicted;
+        ++failures_;
+        if (lost || failures_ >= options_.reinit_after_failures || sigma_m_ > options_.reinit_sigma_m) {
+          fixed = register_global(rect.image, e);
+          if (!fixed) {
+            position_px_ = predicted;
+            state_ = TrackState::lost;
+          }
+        }
+      }
+    }
+    if (fixed) {
+      state_ = TrackState::registered;
+      sigma_m_ = options_.fix_sigma_px / map_.px_per_m();
+      failures_ = 0;
+    } else if (state_ != TrackState::lost) {
+      state_ = TrackState::predicted;
+    }
+  }
+  e.state = state_;
+  e.has_position = state_ != TrackState::initialising;
+  if (e.has_position) set_position(e, position_px_);
+  e.sigma_m = sigma_m_;
+  e.times.total_ms = ms_since(start);
+  return e;
+}
+
+}  // namespace hopnav

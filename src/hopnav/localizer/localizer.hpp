@@ -1,0 +1,85 @@
+#pragma once
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <map>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "hopnav/config/hop_config.hpp"
+#include "hopnav/frame/camera_model.hpp"
+#include "hopnav/geo/map.hpp"
+#include "hopnav/localizer/localizer_options.hpp"
+#include "hopnav/localizer/sensor_buffer.hpp"
+#include "hopnav/motion/feature_tracker.hpp"
+#include "hopnav/search/registrar.hpp"
+
+namespace hopnav {
+
+enum class TrackState { initialising, registered, predicted, lost };
+std::string to_string(TrackState state);
+
+struct StageTimes {
+  double rectify_ms = 0, flow_ms = 0, search_ms = 0, global_ms = 0, total_ms = 0;
+};
+
+// The localiser's answer to one frame.
+struct Estimate {
+  std::int64_t t_ns = 0;
+  bool accepted = false;       // false: the frame was rejected, see reason
+  std::string reject_reason;
+  TrackState state = TrackState::initialising;
+  bool has_position = false;   // false until the first fix
+  SearchLevel level = SearchLevel::none;
+  cv::Point2d map_px;          // the UAV's position (the point below the camera)
+  LatLon position;
+  double md = 1.0, psr = 0.0;
+  double sigma_m = 0.0;        // horizontal 1-sigma; covariance = sigma^2 I (east, north)
+  int evaluated = 0;
+  int tracks = 0;              // point pairs behind the prediction
+  StageTimes times;
+};
+
+// HOP as one object: raw frame + attitude + altitude in, geo-position out.
+// Feed sensors in time order through feed_attitude/feed_altitude and frames
+// through feed_image; attitude and altitude are interpolated to the frame's
+// time. Single-threaded and deterministic: the same inputs give the same
+// outputs. Bad input is rejected with a reason and counted; it never changes
+// the state.
+class Localizer {
+ public:
+  Localizer(const Map& map, const HopConfig& config, const LocalizerOptions& options, const CameraOptions& camera);
+
+  bool feed_attitude(std::int64_t t_ns, const Eigen::Quaterniond& attitude, const Eigen::Vector3d& body_rates);
+  bool feed_altitude(std::int64_t t_ns, double altitude_m);
+  Estimate feed_image(std::int64_t t_ns, const cv::Mat& grey);
+
+  const std::map<std::string, int>& rejected() const { return rejected_; }
+  TrackState state() const { return state_; }
+
+ private:
+  Estimate reject(Estimate e, const std::string& reason);
+  bool register_near(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
+  bool register_global(const cv::Mat& rectified, Estimate& e);
+  void set_position(Estimate& e, cv::Point2d px);
+
+  const Map& map_;
+  HopConfig config_;
+  LocalizerOptions options_;
+  CameraOptions camera_;
+  Registrar registrar_;
+  FeatureTracker tracker_;
+  AttitudeBuffer attitude_;
+  ScalarBuffer altitude_;
+  std::map<std::string, int> rejected_;
+
+  TrackState state_ = TrackState::initialising;
+  std::int64_t last_frame_ns_ = -1;
+  cv::Point2d position_px_;
+  double sigma_m_ = 0.0;
+  int failures_ = 0;
+  bool have_previous_ = false;
+  AttitudeReading previous_attitude_;
+  double previous_altitude_ = 0.0;
+};
+
+}  // namespace hopnav

@@ -1,0 +1,48 @@
+#include "hopnav/localizer/localizer_options.hpp"
+
+#include "hopnav/config/json_reader.hpp"
+#include "hopnav/core/error.hpp"
+
+namespace hopnav {
+
+void LocalizerOptions::read(JsonReader& in) {
+  motion = in.choice("motion", motion, {"homography", "motion_field", "none"});
+  register_frames = in.boolean("register_frames", register_frames);
+  matcher = in.choice("matcher", matcher, {"hop", "ncc"});
+  ncc_min_score = in.number("ncc_min_score", ncc_min_score, -1.0, 1.0);
+  frame_margin_px = in.integer("frame_margin_px", frame_margin_px, 0, 256);
+  min_coverage = in.number("min_coverage", min_coverage, 0.0, 1.0);
+  min_contrast = in.number("min_contrast", min_contrast, 0.0, 128.0);
+  max_sensor_gap_s = in.number("max_sensor_gap_s", max_sensor_gap_s, 0.001, 60.0);
+  reinit_after_failures = in.integer("reinit_after_failures", reinit_after_failures, 1, 100000);
+  reinit_sigma_m = in.number("reinit_sigma_m", reinit_sigma_m, 0.1, 1e6);
+  fix_sigma_px = in.number("fix_sigma_px", fix_sigma_px, 0.01, 1000.0);
+  flow_sigma_fraction = in.number("flow_sigma_fraction", flow_sigma_fraction, 0.0, 10.0);
+  flow_sigma_floor_m = in.number("flow_sigma_floor_m", flow_sigma_floor_m, 0.0, 1000.0);
+  JsonReader t = in.child("tracker");
+  tracker.max_corners = t.integer("max_corners", tracker.max_corners, 8, 10000);
+  tracker.detect_scale = t.number("detect_scale", tracker.detect_scale, 0.1, 1.0);
+  tracker.min_tracks = t.integer("min_tracks", tracker.min_tracks, 8, 10000);
+  t.finish();
+}
+
+nlohmann::json LocalizerOptions::to_json() const {
+  return {{"motion", motion},
+          {"register_frames", register_frames},
+          {"matcher", matcher},
+          {"ncc_min_score", ncc_min_score},
+          {"frame_margin_px", frame_margin_px},
+          {"min_coverage", min_coverage},
+          {"min_contrast", min_contrast},
+          {"max_sensor_gap_s", max_sensor_gap_s},
+          {"reinit_after_failures", reinit_after_failures},
+          {"reinit_sigma_m", reinit_sigma_m},
+          {"fix_sigma_px", fix_sigma_px},
+          {"flow_sigma_fraction", flow_sigma_fraction},
+          {"flow_sigma_floor_m", flow_sigma_floor_m},
+          {"tracker",
+           {{"max_corners", tracker.max_corners}, {"detect_scale", tracker.detect_scale},
+            {"min_tracks", tracker.min_tracks}}}};
+}
+
+}  // namespace hopnav

@@ -1,0 +1,37 @@
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "hopnav/motion/feature_tracker.hpp"
+
+namespace hopnav {
+class JsonReader;
+
+// How the localiser turns frames into positions (the registration itself is
+// configured by HopConfig's hog/search/global).
+struct LocalizerOptions {
+  // Inter-frame translation: "homography" or "motion_field" (the paper's
+  // two), or "none" (search around the last position: the paper's ablation).
+  std::string motion = "homography";
+  bool register_frames = true;      // false: optical flow only (dead reckoning)
+  // "hop": HOG particle search; "ncc": matchTemplate in the coarse square (baseline).
+  std::string matcher = "hop";
+  double ncc_min_score = 0.3;
+  int frame_margin_px = 8;          // rectified frame = window + 2 margin
+  double min_coverage = 0.98;       // of the matched window by the raw frame
+  double min_contrast = 2.0;        // grey-level std below which a frame is blank
+  double max_sensor_gap_s = 0.25;   // attitude/altitude must bracket the frame this closely
+  int reinit_after_failures = 3;    // consecutive outliers before a global search
+  double reinit_sigma_m = 40.0;     // ... or a prediction this uncertain
+  double fix_sigma_px = 1.0;        // 1-sigma of a registered fix, map px
+  double flow_sigma_fraction = 0.05;  // prediction 1-sigma grows by this share of each step
+  double flow_sigma_floor_m = 0.3;    // ... and at least this per frame
+  std::vector<double> distortion;   // k1 k2 p1 p2 [k3] of the camera, empty: none
+  TrackerOptions tracker;
+
+  void read(JsonReader& in);
+  nlohmann::json to_json() const;
+};
+
+}  // namespace hopnav
