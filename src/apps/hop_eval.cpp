@@ -10,8 +10,8 @@
 
 namespace {
 
-const char* kUsage = R"(usage: hop-eval DATASET [--methods hop,hop_no_of,of_only,ncc] [--config FILE]
-                [--json REPORT] [--plots DIR]
+const char* kUsage = R"(usage: hop-eval DATASET [--methods hop,hop_no_of,of_only,ncc] [--config FILE | --preset P]
+                [--window PX] [--json REPORT] [--plots DIR]
 
 Runs each method over the dataset folder (made by hop-sim) in one process, on
 one thread, and prints a table of horizontal errors against ground truth
@@ -33,9 +33,15 @@ int run(int argc, char** argv) {
     std::cout << kUsage;
     return argc < 2 ? 1 : 0;
   }
-  const hopnav::cli::Args args(argc - 1, argv + 1, {"methods", "config", "json", "plots"});
+  const hopnav::cli::Args args(argc - 1, argv + 1, {"methods", "config", "json", "plots", "window", "preset"});
   const std::string root = hopnav::source_dir();
-  const hopnav::HopConfig config = hopnav::HopConfig::load(args.one("config", root + "/config/default.json"));
+  hopnav::HopConfig config = args.has("preset") ? hopnav::HopConfig::from_preset(args.one("preset"))
+                                                : hopnav::HopConfig::load(args.one("config", root + "/config/default.json"));
+  if (args.has("window")) {
+    // The window must fit in the frame's footprint at the flight's altitude.
+    config.hog.window = static_cast<int>(args.number("window", config.hog.window));
+    config.hog.validate();
+  }
   const std::vector<std::string> methods = split(args.one("methods", "hop,hop_no_of,of_only,ncc"));
   for (const auto& m : methods) hopnav::method_options(m, config.localizer);  // validates names
 

@@ -9,3 +9,4 @@ target_compile_definitions(test_hop_locate PRIVATE HOP_LOCATE_BIN="$<TARGET_FILE
 add_dependencies(test_hop_locate hop-locate)
 hopnav_unit_test(test_sim test_sim.cpp)
 hopnav_unit_test(test_motion test_motion.cpp)
+hopnav_unit_test(test_localizer test_localizer.cpp)

@@ -11,7 +11,9 @@ HopConfig HopConfig::from_preset(const std::string& name) {
   HopConfig c;
   c.preset = name;
   if (name == "paper") {
-    // Every struct's defaults are the paper's values (method.md, "Parameters").
+    // Every struct's defaults are the paper's values (method.md, "Parameters");
+    // the paper has only tau_d as its outlier test.
+    c.localizer.md_rise_limit = 0.0;
     return c;
   }
   if (name == "hopnav") {

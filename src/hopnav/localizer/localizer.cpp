@@ -84,6 +84,19 @@ void Localizer::set_position(Estimate& e, cv::Point2d px) {
   e.position = map_.pixel_to_latlon(px);
 }
 
+bool Localizer::md_rose(double md) const {
+  constexpr size_t kMinHistory = 5;
+  if (options_.md_rise_limit <= 0.0 || recent_md_.size() < kMinHistory) return false;
+  std::vector<double> v(recent_md_.begin(), recent_md_.end());
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return md > v[v.size() / 2] + options_.md_rise_limit;
+}
+
+void Localizer::remember_md(double md) {
+  recent_md_.push_back(md);
+  while (static_cast<int>(recent_md_.size()) > options_.md_history) recent_md_.pop_front();
+}
+
 bool Localizer::register_near(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e) {
   if (options_.matcher == "ncc") {
     const int w = config_.hog.window;
@@ -103,6 +116,11 @@ bool Localizer::register_near(const cv::Mat& rectified, cv::Point2d predicted, E
   e.psr = r.psr;
   e.evaluated = r.evaluated;
   if (!r.fixed) return false;
+  if (md_rose(r.md)) {
+    ++rejected_["registration_md_rise"];
+    return false;
+  }
+  remember_md(r.md);
   position_px_ = r.centre;
   return true;
 }
@@ -115,6 +133,7 @@ bool Localizer::register_global(const cv::Mat& rectified, Estimate& e) {
   e.md = r.md;
   e.psr = r.psr;
   if (!r.fixed) return false;
+  remember_md(r.md);
   position_px_ = r.centre;
   return true;
 }

@@ -1,6 +1,7 @@
 #pragma once
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <opencv2/core.hpp>
 #include <string>
@@ -61,6 +62,8 @@ class Localizer {
   bool register_near(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
   bool register_global(const cv::Mat& rectified, Estimate& e);
   void set_position(Estimate& e, cv::Point2d px);
+  bool md_rose(double md) const;
+  void remember_md(double md);
 
   const Map& map_;
   HopConfig config_;
@@ -77,6 +80,7 @@ class Localizer {
   cv::Point2d position_px_;
   double sigma_m_ = 0.0;
   int failures_ = 0;
+  std::deque<double> recent_md_;  // MDs of the last fixes
   bool have_previous_ = false;
   AttitudeReading previous_attitude_;
   double previous_altitude_ = 0.0;

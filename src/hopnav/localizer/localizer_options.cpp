@@ -14,6 +14,8 @@ void LocalizerOptions::read(JsonReader& in) {
   min_coverage = in.number("min_coverage", min_coverage, 0.0, 1.0);
   min_contrast = in.number("min_contrast", min_contrast, 0.0, 128.0);
   max_sensor_gap_s = in.number("max_sensor_gap_s", max_sensor_gap_s, 0.001, 60.0);
+  md_rise_limit = in.number("md_rise_limit", md_rise_limit, 0.0, 1.0);
+  md_history = in.integer("md_history", md_history, 1, 10000);
   reinit_after_failures = in.integer("reinit_after_failures", reinit_after_failures, 1, 100000);
   reinit_sigma_m = in.number("reinit_sigma_m", reinit_sigma_m, 0.1, 1e6);
   fix_sigma_px = in.number("fix_sigma_px", fix_sigma_px, 0.01, 1000.0);
@@ -35,6 +37,8 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"min_coverage", min_coverage},
           {"min_contrast", min_contrast},
           {"max_sensor_gap_s", max_sensor_gap_s},
+          {"md_rise_limit", md_rise_limit},
+          {"md_history", md_history},
           {"reinit_after_failures", reinit_after_failures},
           {"reinit_sigma_m", reinit_sigma_m},
           {"fix_sigma_px", fix_sigma_px},

@@ -22,6 +22,13 @@ struct LocalizerOptions {
   double min_coverage = 0.98;       // of the matched window by the raw frame
   double min_contrast = 2.0;        // grey-level std below which a frame is blank
   double max_sensor_gap_s = 0.25;   // attitude/altitude must bracket the frame this closely
+  // A local fix is also rejected when its MD exceeds the median MD of the
+  // last fixes by more than this (0: off). MD's level drifts with the scene
+  // and the map's age (0.06-0.32 along the demo flight), but it jumps when the
+  // search square no longer holds the true place (0.30 -> 0.67-0.80 after a
+  // kidnapping on the demo data), which a fixed tau_d = 0.75 misses.
+  double md_rise_limit = 0.25;
+  int md_history = 15;
   int reinit_after_failures = 3;    // consecutive outliers before a global search
   double reinit_sigma_m = 40.0;     // ... or a prediction this uncertain
   double fix_sigma_px = 1.0;        // 1-sigma of a registered fix, map px

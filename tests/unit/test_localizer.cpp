@@ -1,0 +1,180 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "hopnav/config/json_reader.hpp"
+#include "hopnav/eval/evaluator.hpp"
+#include "hopnav/geo/map_builder.hpp"
+#include "hopnav/localizer/localizer.hpp"
+#include "hopnav/sim/frame_renderer.hpp"
+#include "hopnav/sim/simulator.hpp"
+#include "hopnav/sim/trajectory.hpp"
+#include "support/test_data.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::int64_t kSecond = 1000000000;
+
+struct Demo {
+  hopnav::Map map;    // first date
+  hopnav::Map world;  // second date, same grid
+};
+
+const Demo& demo() {
+  static const Demo d = [] {
+    hopnav::MapOptions o;
+    o.rasters = {hopnav::test::demo_map_raster()};
+    o.nodata = 0.0;
+    hopnav::Map map = hopnav::build_map(o);
+    o.rasters = {hopnav::test::demo_world_raster()};
+    hopnav::Map world = hopnav::build_map_on_grid(o, map.grid());
+    return Demo{std::move(map), std::move(world)};
+  }();
+  return d;
+}
+
+// The demo scenario rendered once for the tests that need a dataset.
+const hopnav::Dataset& demo_dataset() {
+  static const hopnav::Dataset d = [] {
+    const fs::path dir = fs::temp_directory_path() / ("hopnav_loc_demo_" + std::to_string(::getpid()));
+    hopnav::simulate(hopnav::Scenario::load(hopnav::test::repo_path("config/scenarios/demo.json")), dir.string(),
+                     nullptr);
+    return hopnav::read_dataset(dir.string());
+  }();
+  return d;
+}
+
+// A straight flight east at 2000 m over the second date; from frame
+// `jump_at` on, the UAV is `jump_m` further north than its sensors can tell.
+struct Flight {
+  std::vector<cv::Mat> frames;
+  std::vector<cv::Point2d> truth_px;
+};
+
+Flight straight_flight(int frames, int jump_at, double jump_m) {
+  hopnav::CameraOptions cam;
+  hopnav::FrameRenderer renderer(demo().world);
+  Flight f;
+  const cv::Point2d start = demo().map.pixel_to_local({250.0, 300.0});
+  for (int k = 0; k < frames; ++k) {
+    cv::Point2d en = start + cv::Point2d(80.0 * k, k >= jump_at ? jump_m : 0.0);
+    const hopnav::CameraPose pose{en, 2000.0, hopnav::attitude_quaternion(0, 0, M_PI / 2)};
+    f.frames.push_back(renderer.render(cam, pose));
+    f.truth_px.push_back(demo().map.local_to_pixel(en));
+  }
+  return f;
+}
+
+// Feeds a level attitude heading east and the altitude around frame k (2 s apart).
+void feed_sensors(hopnav::Localizer& loc, int k) {
+  const auto q = hopnav::attitude_quaternion(0, 0, M_PI / 2);
+  for (int i = -5; i <= 5; ++i) {
+    const std::int64_t t = k * 2 * kSecond + i * kSecond / 10 + 3000000;
+    loc.feed_attitude(t, q, Eigen::Vector3d::Zero());
+    loc.feed_altitude(t + 1000000, 2000.0);
+  }
+}
+
+int frames_to_recover(const std::string& method, double jump_m) {
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  hopnav::Localizer loc(demo().map, config, hopnav::method_options(method, config.localizer), hopnav::CameraOptions{});
+  const int jump_at = 6;
+  const Flight f = straight_flight(16, jump_at, jump_m);
+  for (int k = 0; k < 16; ++k) {
+    feed_sensors(loc, k);
+    const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
+    EXPECT_TRUE(e.accepted) << e.reject_reason;
+    const double error_m = cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
+    if (k < jump_at) {
+      EXPECT_EQ(e.state, hopnav::TrackState::registered) << k;
+      EXPECT_LT(error_m, 50.0) << k;
+    } else if (e.state == hopnav::TrackState::registered && error_m < 50.0) {
+      return k - jump_at;
+    }
+  }
+  return 1000;
+}
+
+}  // namespace
+
+TEST(Localizer, DemoScenarioHopBeatsOpticalFlowAlone) {
+  const hopnav::Dataset& d = demo_dataset();
+  const hopnav::Map map = hopnav::dataset_map(d);
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  const auto hop = hopnav::run_method("hop", d, map, config, nullptr);
+  const auto flow = hopnav::run_method("of_only", d, map, config, nullptr);
+  std::printf("demo: hop RMSE %.1f m (%d frames, %.1f %% failures), of_only RMSE %.1f m\n", hop.rmse_m, hop.scored,
+              100 * hop.failure_rate, flow.rmse_m);
+  ASSERT_GT(hop.scored, 100);
+  // Measured 59 m (about 20 m of it is the shift between the two dates'
+  // georeferences, data/demo/README.md) and 393 m for optical flow alone.
+  EXPECT_LT(hop.rmse_m, 80.0);
+  EXPECT_GT(flow.rmse_m, 3.0 * hop.rmse_m);
+}
+
+TEST(Localizer, SameInputSameOutput) {
+  const hopnav::Dataset& d = demo_dataset();
+  const hopnav::Map map = hopnav::dataset_map(d);
+  hopnav::Dataset part = d;
+  part.frames.resize(30);
+  part.groundtruth.resize(30);
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  const auto a = hopnav::run_method("hop", part, map, config, nullptr);
+  const auto b = hopnav::run_method("hop", part, map, config, nullptr);
+  for (size_t k = 0; k < a.frames.size(); ++k) {
+    EXPECT_EQ(a.frames[k].estimate.map_px, b.frames[k].estimate.map_px);
+    EXPECT_EQ(a.frames[k].estimate.md, b.frames[k].estimate.md);
+  }
+}
+
+TEST(Localizer, KidnappedUavIsFoundAgainWithinFiveFrames) {
+  // 500 m: beyond the +-20 px (200 m) search square, so only re-initialisation helps.
+  EXPECT_LE(frames_to_recover("hop_no_of", 500.0), 5);
+  EXPECT_LE(frames_to_recover("hop", 500.0), 5);
+  EXPECT_LE(frames_to_recover("hop", 100.0), 5);
+}
+
+TEST(Localizer, BadInputIsRejectedWithACountedReason) {
+  auto frame_time = [](int k) { return k * 2 * kSecond + 50000000; };
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  hopnav::Localizer loc(demo().map, config, config.localizer, hopnav::CameraOptions{});
+  const Flight f = straight_flight(3, 100, 0.0);
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  EXPECT_FALSE(loc.feed_attitude(1, Eigen::Quaterniond(NAN, 0, 0, 0), zero));
+  EXPECT_FALSE(loc.feed_attitude(2, Eigen::Quaterniond(1, 0, 0, 0), Eigen::Vector3d(0, NAN, 0)));
+  EXPECT_FALSE(loc.feed_altitude(3, 0.0));
+  EXPECT_FALSE(loc.feed_altitude(4, -10.0));
+  EXPECT_FALSE(loc.feed_altitude(5, NAN));
+  // No attitude or altitude around the frame: rejected, not guessed.
+  EXPECT_EQ(loc.feed_image(frame_time(0), f.frames[0]).reject_reason, "no_attitude_at_frame_time");
+  feed_sensors(loc, 0);
+  feed_sensors(loc, 1);
+  feed_sensors(loc, 2);
+  EXPECT_EQ(loc.feed_image(frame_time(0) + 1, cv::Mat(480, 640, CV_8UC1, cv::Scalar(0))).reject_reason,
+            "frame_blank_or_saturated");
+  EXPECT_EQ(loc.feed_image(frame_time(0) + 2, cv::Mat(480, 640, CV_8UC1, cv::Scalar(255))).reject_reason,
+            "frame_blank_or_saturated");
+  EXPECT_EQ(loc.feed_image(frame_time(0) + 3, cv::Mat(100, 640, CV_8UC1, cv::Scalar(9))).reject_reason,
+            "frame_wrong_format");
+  EXPECT_EQ(loc.feed_image(frame_time(0) + 4, cv::Mat(480, 640, CV_8UC3, cv::Scalar(9))).reject_reason,
+            "frame_wrong_format");
+  const hopnav::Estimate good = loc.feed_image(frame_time(0) + 5, f.frames[0]);
+  EXPECT_TRUE(good.accepted) << good.reject_reason;
+  EXPECT_EQ(good.state, hopnav::TrackState::registered);
+  EXPECT_EQ(loc.feed_image(frame_time(0), f.frames[1]).reject_reason, "frame_out_of_order");
+  // Still usable: the next frame is registered.
+  const hopnav::Estimate next = loc.feed_image(frame_time(1), f.frames[1]);
+  EXPECT_EQ(next.state, hopnav::TrackState::registered);
+  EXPECT_LT(cv::norm(next.map_px - f.truth_px[1]) / demo().map.px_per_m(), 50.0);
+  const auto& counts = loc.rejected();
+  EXPECT_EQ(counts.at("attitude_invalid"), 2);
+  EXPECT_EQ(counts.at("altitude_invalid"), 3);
+  EXPECT_EQ(counts.at("frame_blank_or_saturated"), 2);
+  EXPECT_EQ(counts.at("frame_wrong_format"), 2);
+  EXPECT_EQ(counts.at("frame_out_of_order"), 1);
+  EXPECT_EQ(counts.at("no_attitude_at_frame_time"), 1);
+}
