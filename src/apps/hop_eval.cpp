@@ -67,6 +67,12 @@ int run(int argc, char** argv) {
                 r.p95_m, r.max_m, 100 * r.failure_rate, r.ms_median, r.ms_p99, r.hz);
     report["methods"][r.name] = r.to_json();
   }
+  std::printf("\nper stage (median ms; global: mean per frame): ");
+  for (const auto& r : reports) {
+    std::printf("%s rectify %.2f flow %.2f search %.2f global %.2f; ", r.name.c_str(), r.rectify_ms, r.flow_ms,
+                r.search_ms, r.global_ms_mean);
+  }
+  std::printf("\n");
   for (const auto& r : reports) {
     for (const auto& [reason, count] : r.rejected) std::printf("%s: rejected %d (%s)\n", r.name.c_str(), count, reason.c_str());
   }

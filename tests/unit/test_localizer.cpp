@@ -110,10 +110,10 @@ TEST(Localizer, DemoScenarioHopBeatsOpticalFlowAlone) {
   std::printf("demo: hop RMSE %.1f m (%d frames, %.1f %% failures), of_only RMSE %.1f m\n", hop.rmse_m, hop.scored,
               100 * hop.failure_rate, flow.rmse_m);
   ASSERT_GT(hop.scored, 100);
-  // Measured 59 m (about 20 m of it is the shift between the two dates'
-  // georeferences, data/demo/README.md) and 393 m for optical flow alone.
-  EXPECT_LT(hop.rmse_m, 80.0);
-  EXPECT_GT(flow.rmse_m, 3.0 * hop.rmse_m);
+  // Measured 30 m (about 20 m of it is the shift between the two dates'
+  // georeferences, data/demo/README.md: 2 map px) and 307 m for optical flow alone.
+  EXPECT_LT(hop.rmse_m, 45.0);
+  EXPECT_GT(flow.rmse_m, 5.0 * hop.rmse_m);
 }
 
 TEST(Localizer, SameInputSameOutput) {

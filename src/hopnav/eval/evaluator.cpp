@@ -74,7 +74,8 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
   report.name = method;
   const auto lookahead = static_cast<std::int64_t>(options.max_sensor_gap_s * 1e9);
   size_t imu = 0, alt = 0;
-  std::vector<double> errors, times;
+  std::vector<double> errors, times, rectify, flow, search;
+  double global_total = 0.0;
   int failures = 0;
   bool fixed_once = false;
   for (size_t k = 0; k < d.frames.size(); ++k) {
@@ -91,7 +92,14 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
     FrameOutcome out;
     out.estimate = localizer.feed_image(f.t_ns, frame);
     out.truth_px = {d.groundtruth[k].map_x_px, d.groundtruth[k].map_y_px};
-    if (out.estimate.accepted) times.push_back(out.estimate.times.total_ms);
+    if (out.estimate.accepted) {
+      const StageTimes& st = out.estimate.times;
+      times.push_back(st.total_ms);
+      rectify.push_back(st.rectify_ms);
+      flow.push_back(st.flow_ms);
+      search.push_back(st.search_ms);
+      global_total += st.global_ms;
+    }
     if (out.estimate.has_position) {
       out.error_m = cv::norm(out.estimate.map_px - out.truth_px) / map.px_per_m();
       if (fixed_once) {
@@ -120,6 +128,10 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
     double total = 0;
     for (double t : times) total += t;
     report.hz = 1000.0 * static_cast<double>(times.size()) / total;
+    report.rectify_ms = percentile(rectify, 50);
+    report.flow_ms = percentile(flow, 50);
+    report.search_ms = percentile(search, 50);
+    report.global_ms_mean = global_total / static_cast<double>(times.size());
   }
   return report;
 }
@@ -128,6 +140,8 @@ nlohmann::json MethodReport::to_json() const {
   return {{"rmse_m", rmse_m},        {"mean_m", mean_m},           {"p95_m", p95_m},
           {"max_m", max_m},          {"failure_rate", failure_rate}, {"ms_per_frame_median", ms_median},
           {"ms_per_frame_p99", ms_p99}, {"hz", hz},                 {"frames_scored", scored},
+          {"stage_ms", {{"rectify_median", rectify_ms}, {"flow_median", flow_ms}, {"search_median", search_ms},
+                        {"global_mean_per_frame", global_ms_mean}}},
           {"rejected", rejected}};
 }
 

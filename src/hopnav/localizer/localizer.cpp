@@ -133,6 +133,10 @@ bool Localizer::register_global(const cv::Mat& rectified, Estimate& e) {
   e.md = r.md;
   e.psr = r.psr;
   if (!r.fixed) return false;
+  if (r.psr < options_.global_min_psr) {
+    ++rejected_["global_fix_weak_psr"];
+    return false;
+  }
   remember_md(r.md);
   position_px_ = r.centre;
   return true;
@@ -164,7 +168,10 @@ Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
   const RectifiedFrame rect =
       rectify_frame(grey, camera_, attitude->attitude, *altitude, map_.px_per_m(), side, options_.distortion);
   e.times.rectify_ms = ms_since(t);
-  if (rect.coverage(config_.hog.window) < options_.min_coverage) return reject(e, "frame_does_not_cover_the_window");
+  // A frame too small for the window (low altitude, steep tilt) still
+  // carries the optical flow; it is only not registered.
+  const bool can_register = rect.coverage(config_.hog.window) >= options_.min_coverage;
+  if (!can_register) ++rejected_["registration_frame_does_not_cover_the_window"];
 
   // Prediction: the last position plus the optical-flow translation.
   t = Clock::now();
@@ -196,7 +203,14 @@ Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
   have_previous_ = true;
   e.accepted = true;
 
-  if (state_ == TrackState::initialising) {
+  if (!can_register) {
+    if (state_ != TrackState::initialising) {
+      position_px_ += step_px;
+      sigma_m_ = std::sqrt(sigma_m_ * sigma_m_ + step_sigma * step_sigma +
+                           options_.flow_sigma_floor_m * options_.flow_sigma_floor_m);
+      if (state_ == TrackState::registered) state_ = TrackState::predicted;
+    }
+  } else if (state_ == TrackState::initialising) {
     // The first fix comes from global search for every method, so that all
     // start from the same place (optical flow alone needs one too).
     if (register_global(rect.image, e)) {

@@ -16,6 +16,7 @@ void LocalizerOptions::read(JsonReader& in) {
   max_sensor_gap_s = in.number("max_sensor_gap_s", max_sensor_gap_s, 0.001, 60.0);
   md_rise_limit = in.number("md_rise_limit", md_rise_limit, 0.0, 1.0);
   md_history = in.integer("md_history", md_history, 1, 10000);
+  global_min_psr = in.number("global_min_psr", global_min_psr, 0.0, 1000.0);
   reinit_after_failures = in.integer("reinit_after_failures", reinit_after_failures, 1, 100000);
   reinit_sigma_m = in.number("reinit_sigma_m", reinit_sigma_m, 0.1, 1e6);
   fix_sigma_px = in.number("fix_sigma_px", fix_sigma_px, 0.01, 1000.0);
@@ -39,6 +40,7 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"max_sensor_gap_s", max_sensor_gap_s},
           {"md_rise_limit", md_rise_limit},
           {"md_history", md_history},
+          {"global_min_psr", global_min_psr},
           {"reinit_after_failures", reinit_after_failures},
           {"reinit_sigma_m", reinit_sigma_m},
           {"fix_sigma_px", fix_sigma_px},

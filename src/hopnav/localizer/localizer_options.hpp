@@ -19,7 +19,10 @@ struct LocalizerOptions {
   std::string matcher = "hop";
   double ncc_min_score = 0.3;
   int frame_margin_px = 8;          // rectified frame = window + 2 margin
-  double min_coverage = 0.98;       // of the matched window by the raw frame
+  // Share of the matched window the raw frame must cover for registration
+  // (below it the frame only carries the flow): at 80 m a 640 x 480 frame
+  // holds a 61 m window at every yaw only to about 93 %.
+  double min_coverage = 0.9;
   double min_contrast = 2.0;        // grey-level std below which a frame is blank
   double max_sensor_gap_s = 0.25;   // attitude/altitude must bracket the frame this closely
   // A local fix is also rejected when its MD exceeds the median MD of the
@@ -29,6 +32,9 @@ struct LocalizerOptions {
   // kidnapping on the demo data), which a fixed tau_d = 0.75 misses.
   double md_rise_limit = 0.25;
   int md_history = 15;
+  // A global fix needs MD <= tau_d and a correlation PSR at least this high:
+  // on two-date LEVIR crops right places scored 4-9, wrong ones 2.8-3.5.
+  double global_min_psr = 4.0;
   int reinit_after_failures = 3;    // consecutive outliers before a global search
   double reinit_sigma_m = 40.0;     // ... or a prediction this uncertain
   double fix_sigma_px = 1.0;        // 1-sigma of a registered fix, map px

@@ -13,12 +13,15 @@ namespace {
 constexpr int kCandidateStepPx = 4;
 // Safety margin added to each footprint, in map pixels.
 constexpr double kMarginPx = 2.0;
+// Frames tilted more than this are exempt from the fit (see the header).
+constexpr double kMaxFitTiltDeg = 30.0;
 // Windows tried when the whole path does not fit: fractions of its length.
 constexpr int kWindowFractions = 10;
 
 struct Frame {
   cv::Point2d nadir_px;  // relative to the path origin, map px (x east, y south)
   double radius_px;
+  bool exempt;
 };
 
 std::vector<double> frame_times(double start, double end, double rate_hz) {
@@ -36,6 +39,7 @@ bool fits(const std::vector<Frame>& frames, size_t begin, size_t end, cv::Point2
           const cv::Mat& distance) {
   for (size_t stride : {size_t(16), size_t(1)}) {  // a quick subsample first
     for (size_t i = begin; i < end; i += stride) {
+      if (frames[i].exempt) continue;
       const cv::Point2d p = frames[i].nadir_px + offset_px;
       const int x = static_cast<int>(std::lround(p.x)), y = static_cast<int>(std::lround(p.y));
       if (x < 0 || y < 0 || x >= distance.cols || y >= distance.rows) return false;
@@ -67,7 +71,8 @@ nlohmann::json Placement::to_json() const {
           {"offset_east_m", offset.x},
           {"offset_north_m", offset.y},
           {"start_s", start_s},
-          {"end_s", end_s}};
+          {"end_s", end_s},
+          {"frames_exempt", frames_exempt}};
 }
 
 Placement fit_placement(const Trajectory& path, const CameraOptions& camera, double rate_hz, const Map& map,
@@ -96,11 +101,17 @@ Placement fit_placement(const Trajectory& path, const CameraOptions& camera, dou
       std::vector<Frame> frames;
       for (double t : times) {
         const CameraPose pose = trial.camera_pose(path, t);
+        const Eigen::Vector3d axis = pose.attitude * Eigen::Vector3d::UnitZ();  // body down in NED
+        const bool exempt = std::acos(std::clamp(axis.z(), -1.0, 1.0)) > kMaxFitTiltDeg * M_PI / 180.0;
         const auto corners = footprint(camera, pose);
-        if (!corners) throw Error("placement: the camera sees above the horizon at t = " + std::to_string(t) + " s");
+        if (!corners && !exempt) {
+          throw Error("placement: the camera sees above the horizon at t = " + std::to_string(t) + " s");
+        }
         double r = 0.0;
-        for (const auto& c : *corners) r = std::max(r, cv::norm(c - pose.east_north));
-        frames.push_back({cv::Point2d(pose.east_north.x * ppm, -pose.east_north.y * ppm), r * ppm + kMarginPx});
+        if (corners) {
+          for (const auto& c : *corners) r = std::max(r, cv::norm(c - pose.east_north));
+        }
+        frames.push_back({cv::Point2d(pose.east_north.x * ppm, -pose.east_north.y * ppm), r * ppm + kMarginPx, exempt});
       }
       for (size_t begin = 0; begin + length <= frames.size(); begin += starts_step) {
         cv::Point2d lo(1e18, 1e18), hi(-1e18, -1e18);
@@ -115,6 +126,9 @@ Placement fit_placement(const Trajectory& path, const CameraOptions& camera, dou
           // nadir_px + offset_px is the map pixel, so offset_px is the pixel of the path origin.
           trial.offset = map.pixel_to_local(offset_px);
           trial.start_s = times[begin];
+          trial.frames_exempt = static_cast<int>(std::count_if(frames.begin() + static_cast<long>(begin),
+                                                               frames.begin() + static_cast<long>(begin + length),
+                                                               [](const Frame& f) { return f.exempt; }));
           trial.end_s = times[begin + length - 1];
           return trial;
         }
