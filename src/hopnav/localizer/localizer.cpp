@@ -120,6 +120,14 @@ bool Localizer::register_near(const cv::Mat& rectified, cv::Point2d predicted, E
     ++rejected_["registration_md_rise"];
     return false;
   }
+  if (options_.gate_sigmas > 0.0 && options_.motion != "none") {
+    const double fix_sigma = options_.fix_sigma_px / map_.px_per_m();
+    const double limit = options_.gate_sigmas * std::sqrt(sigma_m_ * sigma_m_ + fix_sigma * fix_sigma);
+    if (cv::norm(r.centre - predicted) / map_.px_per_m() > limit) {
+      ++rejected_["registration_inconsistent_with_prediction"];
+      return false;
+    }
+  }
   remember_md(r.md);
   position_px_ = r.centre;
   return true;

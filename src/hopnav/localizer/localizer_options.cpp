@@ -17,6 +17,7 @@ void LocalizerOptions::read(JsonReader& in) {
   md_rise_limit = in.number("md_rise_limit", md_rise_limit, 0.0, 1.0);
   md_history = in.integer("md_history", md_history, 1, 10000);
   global_min_psr = in.number("global_min_psr", global_min_psr, 0.0, 1000.0);
+  gate_sigmas = in.number("gate_sigmas", gate_sigmas, 0.0, 1000.0);
   reinit_after_failures = in.integer("reinit_after_failures", reinit_after_failures, 1, 100000);
   reinit_sigma_m = in.number("reinit_sigma_m", reinit_sigma_m, 0.1, 1e6);
   fix_sigma_px = in.number("fix_sigma_px", fix_sigma_px, 0.01, 1000.0);
@@ -41,6 +42,7 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"md_rise_limit", md_rise_limit},
           {"md_history", md_history},
           {"global_min_psr", global_min_psr},
+          {"gate_sigmas", gate_sigmas},
           {"reinit_after_failures", reinit_after_failures},
           {"reinit_sigma_m", reinit_sigma_m},
           {"fix_sigma_px", fix_sigma_px},

@@ -35,6 +35,10 @@ struct LocalizerOptions {
   // A global fix needs MD <= tau_d and a correlation PSR at least this high:
   // on two-date LEVIR crops right places scored 4-9, wrong ones 2.8-3.5.
   double global_min_psr = 4.0;
+  // A local fix farther from the flow's prediction than this many combined
+  // 1-sigmas is rejected (0: off; never with motion "none", whose prediction
+  // carries no motion).
+  double gate_sigmas = 0.0;
   int reinit_after_failures = 3;    // consecutive outliers before a global search
   double reinit_sigma_m = 40.0;     // ... or a prediction this uncertain
   double fix_sigma_px = 1.0;        // 1-sigma of a registered fix, map px
