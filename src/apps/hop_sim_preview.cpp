@@ -6,9 +6,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cli_args.hpp"
-#include "hopnav/config/json_reader.hpp"
 #include "hopnav/core/error.hpp"
-#include "hopnav/geo/map_builder.hpp"
+#include "hopnav/eval/evaluator.hpp"
 #include "hopnav/frame/camera_model.hpp"
 #include "hopnav/sim/dataset.hpp"
 #include "hopnav/sim/trajectory.hpp"
@@ -23,17 +22,6 @@ footprints (yellow, default 12) and a strip of N sample frames (default 6).
 
 constexpr int kMaxWidth = 1600;
 
-hopnav::MapGrid grid_of(const nlohmann::json& g) {
-  hopnav::MapGrid grid;
-  grid.centre = {g.at("centre_lat").get<double>(), g.at("centre_lon").get<double>()};
-  grid.px_per_m = g.at("px_per_m");
-  grid.width = g.at("width");
-  grid.height = g.at("height");
-  grid.origin_east = g.at("origin_east_m");
-  grid.origin_north = g.at("origin_north_m");
-  return grid;
-}
-
 int run(int argc, char** argv) {
   if (argc < 3 || std::string(argv[1]) == "--help") {
     std::cout << kUsage;
@@ -45,14 +33,8 @@ int run(int argc, char** argv) {
   const hopnav::Dataset d = hopnav::read_dataset(argv[1]);
   if (d.frames.empty()) throw hopnav::Error("the dataset has no frames");
 
-  hopnav::MapOptions map_options;
-  hopnav::JsonReader reader(d.meta.at("scenario").at("map"), "scenario.map");
-  map_options.read(reader);
-  const hopnav::Map map = hopnav::build_map_on_grid(map_options, grid_of(d.meta.at("map").at("grid")));
-  const nlohmann::json& c = d.meta.at("camera");
-  hopnav::CameraOptions camera;
-  camera.width = c.at("width"), camera.height = c.at("height");
-  camera.fx = c.at("fx"), camera.fy = c.at("fy"), camera.cx = c.at("cx"), camera.cy = c.at("cy");
+  const hopnav::Map map = hopnav::dataset_map(d);
+  const hopnav::CameraOptions camera = hopnav::dataset_camera(d);
 
   const double scale = std::min(1.0, static_cast<double>(kMaxWidth) / map.width());
   cv::Mat canvas;

@@ -11,6 +11,7 @@
 #include "hopnav/sim/frame_renderer.hpp"
 #include "hopnav/sim/simulator.hpp"
 #include "hopnav/sim/trajectory.hpp"
+#include "support/demo_maps.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -19,23 +20,12 @@ namespace {
 
 constexpr std::int64_t kSecond = 1000000000;
 
-struct Demo {
-  hopnav::Map map;    // first date
-  hopnav::Map world;  // second date, same grid
+struct DemoMaps {
+  const hopnav::Map& map;
+  const hopnav::Map& world;
 };
 
-const Demo& demo() {
-  static const Demo d = [] {
-    hopnav::MapOptions o;
-    o.rasters = {hopnav::test::demo_map_raster()};
-    o.nodata = 0.0;
-    hopnav::Map map = hopnav::build_map(o);
-    o.rasters = {hopnav::test::demo_world_raster()};
-    hopnav::Map world = hopnav::build_map_on_grid(o, map.grid());
-    return Demo{std::move(map), std::move(world)};
-  }();
-  return d;
-}
+DemoMaps demo() { return {hopnav::test::demo_map(), hopnav::test::demo_world()}; }
 
 // The demo scenario rendered once for the tests that need a dataset.
 const hopnav::Dataset& demo_dataset() {

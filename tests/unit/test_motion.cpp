@@ -7,21 +7,14 @@
 #include "hopnav/motion/translation.hpp"
 #include "hopnav/sim/frame_renderer.hpp"
 #include "hopnav/sim/trajectory.hpp"
+#include "support/demo_maps.hpp"
 #include "support/test_data.hpp"
 
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-const hopnav::Map& world() {
-  static const hopnav::Map map = [] {
-    hopnav::MapOptions o;
-    o.rasters = {hopnav::test::demo_map_raster()};
-    o.nodata = 0.0;
-    return hopnav::build_map(o);
-  }();
-  return map;
-}
+const hopnav::Map& world() { return hopnav::test::demo_map(); }
 
 struct PairCase {
   double roll0, pitch0, yaw0, roll1, pitch1, yaw1;

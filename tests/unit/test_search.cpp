@@ -8,28 +8,17 @@
 #include "hopnav/search/global_search.hpp"
 #include "hopnav/search/particle_search.hpp"
 #include "hopnav/search/registrar.hpp"
+#include "support/demo_maps.hpp"
 #include "support/test_data.hpp"
 
 namespace {
 
-// The embedded demo: map from the first date, "world" from the second.
-struct Demo {
-  hopnav::Map map;
-  hopnav::Map world;
+struct DemoMaps {
+  const hopnav::Map& map;
+  const hopnav::Map& world;
 };
 
-const Demo& demo() {
-  static const Demo d = [] {
-    hopnav::MapOptions o;
-    o.rasters = {hopnav::test::demo_map_raster()};
-    o.nodata = 0.0;
-    hopnav::Map map = hopnav::build_map(o);
-    o.rasters = {hopnav::test::demo_world_raster()};
-    hopnav::Map world = hopnav::build_map_on_grid(o, map.grid());
-    return Demo{std::move(map), std::move(world)};
-  }();
-  return d;
-}
+DemoMaps demo() { return {hopnav::test::demo_map(), hopnav::test::demo_world()}; }
 
 hopnav::HopConfig preset(const std::string& name) { return hopnav::HopConfig::from_preset(name); }
 

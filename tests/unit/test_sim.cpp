@@ -18,6 +18,7 @@
 #include "hopnav/sim/sensors.hpp"
 #include "hopnav/sim/simulator.hpp"
 #include "hopnav/sim/trajectory.hpp"
+#include "support/demo_maps.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -27,15 +28,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-const hopnav::Map& demo_world() {
-  static const hopnav::Map map = [] {
-    hopnav::MapOptions o;
-    o.rasters = {hopnav::test::demo_map_raster()};
-    o.nodata = 0.0;
-    return hopnav::build_map(o);
-  }();
-  return map;
-}
+const hopnav::Map& demo_world() { return hopnav::test::demo_map(); }
 
 std::string read_file(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -4,10 +4,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hopnav/core/error.hpp"
+#include "hopnav/frame/pyramid_sampling.hpp"
 
 namespace hopnav {
 namespace {
-constexpr double kAliasingRatio = 1.5;  // raw px per output px before a pyramid level is used
 constexpr int kMaxLevels = 6;
 
 // Pinhole pixel -> distorted pixel (Brown-Conrady), as cv::projectPoints.
@@ -42,17 +42,13 @@ RectifiedFrame rectify_frame(const cv::Mat& raw, const CameraOptions& camera, co
   // Raw pixels per output pixel at the centre: choose the pyramid level.
   const Eigen::Vector3d p0 = frame_from_out * Eigen::Vector3d(c, c, 1), p1 = frame_from_out * Eigen::Vector3d(c + 1, c, 1);
   const double ratio = (p1.head<2>() / p1.z() - p0.head<2>() / p0.z()).norm();
-  int level = 0;
-  while (level < kMaxLevels && ratio / std::pow(2.0, level) >= kAliasingRatio) ++level;
+  const int level = pyramid_level_for(ratio, kMaxLevels);
 
   RectifiedFrame out;
   cv::Mat source = raw;
   if (distortion.empty()) {
     for (int i = 0; i < level; ++i) cv::pyrDown(source, source);
-    const double s = 1.0 / std::pow(2.0, level);
-    Eigen::Matrix3d to_level;
-    to_level << s, 0, 0.5 * s - 0.5, 0, s, 0.5 * s - 0.5, 0, 0, 1;
-    const Eigen::Matrix3d h = to_level * frame_from_out;
+    const Eigen::Matrix3d h = to_pyramid_level(level) * frame_from_out;
     cv::Matx33d hm;
     for (int r = 0; r < 3; ++r)
       for (int k = 0; k < 3; ++k) hm(r, k) = h(r, k);

@@ -4,11 +4,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hopnav/core/error.hpp"
+#include "hopnav/frame/pyramid_sampling.hpp"
 
 namespace hopnav {
 namespace {
-// A level is taken once the world is this much finer than the frame.
-constexpr double kAliasingRatio = 1.5;
 constexpr int kMaxLevels = 8;
 }  // namespace
 
@@ -21,18 +20,13 @@ cv::Mat FrameRenderer::render(const CameraOptions& camera, const CameraPose& pos
   const auto c1 = ground_point(camera, pose, {camera.cx + 1.0, camera.cy});
   if (!c0 || !c1) throw Error("render: the camera does not see the ground");
   const double ratio = cv::norm(*c1 - *c0) * world_.px_per_m();
-  int level = 0;
-  while (level < kMaxLevels && ratio / std::pow(2.0, level) >= kAliasingRatio) ++level;
+  const int level = pyramid_level_for(ratio, kMaxLevels);
   while (static_cast<int>(pyramid_.size()) <= level) {
     cv::Mat next;
     cv::pyrDown(pyramid_.back(), next);
     pyramid_.push_back(next);
   }
-  // Level-L pixel = (level-0 pixel + 0.5) / 2^L - 0.5.
-  const double s = 1.0 / std::pow(2.0, level);
-  Eigen::Matrix3d to_level;
-  to_level << s, 0, 0.5 * s - 0.5, 0, s, 0.5 * s - 0.5, 0, 0, 1;
-  const Eigen::Matrix3d h = to_level * frame_to_world;
+  const Eigen::Matrix3d h = to_pyramid_level(level) * frame_to_world;
   cv::Matx33d hm;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) hm(r, c) = h(r, c);
