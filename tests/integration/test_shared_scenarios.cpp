@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 
 #include "hopnav/config/json_reader.hpp"
 #include "hopnav/sim/dataset.hpp"
@@ -62,6 +63,9 @@ TEST(SharedScenarios, TurkuFlightIsPlacedOnTheMapAndRendered) {
   EXPECT_GT(summary.mean_altitude_m, 50.0);
   EXPECT_LT(summary.mean_altitude_m, 95.0);
   EXPECT_EQ(d.meta["map"]["px_per_m"], 3.15);
+  // The Turku tiles are colour: so are the frames.
+  EXPECT_EQ(d.meta["camera"]["encoding"], "bgr8");
+  EXPECT_EQ(cv::imread(d.frame_path(d.frames.front()), cv::IMREAD_UNCHANGED).type(), CV_8UC3);
   for (const auto& g : d.groundtruth) {
     EXPECT_NEAR(g.lat, 60.4025, 0.002);  // over the Turku block
     EXPECT_NEAR(g.lon, 22.466, 0.004);

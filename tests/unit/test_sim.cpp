@@ -14,6 +14,7 @@
 #include "hopnav/frame/camera_model.hpp"
 #include "hopnav/sim/dataset.hpp"
 #include "hopnav/sim/frame_renderer.hpp"
+#include "hopnav/sim/photometric.hpp"
 #include "hopnav/sim/scenario.hpp"
 #include "hopnav/sim/sensors.hpp"
 #include "hopnav/sim/simulator.hpp"
@@ -155,6 +156,28 @@ TEST(SimSensors, BiasAndNoiseAreApplied) {
   double mean = 0;
   for (const auto& a : alt) mean += a.altitude_m / static_cast<double>(alt.size());
   EXPECT_NEAR(mean, 81.5, 0.15);
+}
+
+TEST(SimPhotometric, ColourShiftTintsColourFramesPerSegment) {
+  hopnav::NoiseOptions noise;
+  noise.colour_shift = 0.2;
+  noise.segment_s = 10.0;
+  std::mt19937_64 rng(5);
+  const hopnav::PhotometricModel model(noise, 0.0, 100.0, rng);
+  const cv::Mat grey_bgr(40, 40, CV_8UC3, cv::Scalar(120, 120, 120));
+  const cv::Scalar at0 = cv::mean(model.apply(grey_bgr, 0.0, rng));
+  const cv::Scalar at50 = cv::mean(model.apply(grey_bgr, 50.0, rng));
+  EXPECT_GT(std::abs(at0[0] - at0[2]), 1.0);  // channels no longer equal
+  EXPECT_NE(at0, at50);                       // and drifting along the flight
+  const cv::Scalar gains = model.colour_gains_at(55.0);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_GE(gains[c], 0.8);
+    EXPECT_LE(gains[c], 1.2);
+  }
+  hopnav::NoiseOptions none;
+  const hopnav::PhotometricModel plain(none, 0.0, 100.0, rng);
+  const cv::Mat out = plain.apply(grey_bgr, 10.0, rng);
+  EXPECT_EQ(cv::norm(out, grey_bgr, cv::NORM_INF), 0.0);
 }
 
 TEST(SimTrajectory, InterpolatesSmoothlyAndSlerpsAttitude) {

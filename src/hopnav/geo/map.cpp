@@ -46,6 +46,11 @@ Map::Map(MapGrid grid, cv::Mat grey, cv::Mat valid, std::vector<std::string> sou
   projection_->to_local = gdal::make_transform(lonlat, local);
 }
 
+void Map::set_colour(cv::Mat bgr) {
+  if (bgr.type() != CV_8UC3 || bgr.size() != grey_.size()) throw Error("geo: colour image does not match the map");
+  colour_ = std::move(bgr);
+}
+
 Map::~Map() = default;
 Map::Map(Map&&) noexcept = default;
 Map& Map::operator=(Map&&) noexcept = default;

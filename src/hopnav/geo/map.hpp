@@ -40,6 +40,9 @@ class Map {
   const MapGrid& grid() const { return grid_; }
   const cv::Mat& grey() const { return grey_; }    // CV_8UC1
   const cv::Mat& valid() const { return valid_; }  // CV_8UC1, 255 where some input covers
+  // BGR 8-bit when built with MapOptions::colour from colour inputs, else empty.
+  const cv::Mat& colour() const { return colour_; }
+  void set_colour(cv::Mat bgr);
   const std::vector<std::string>& sources() const { return sources_; }
   int width() const { return grid_.width; }
   int height() const { return grid_.height; }
@@ -58,6 +61,7 @@ class Map {
   MapGrid grid_;
   cv::Mat grey_;
   cv::Mat valid_;
+  cv::Mat colour_;
   std::vector<std::string> sources_;
   std::unique_ptr<Projection> projection_;
 };

@@ -97,6 +97,7 @@ std::string resampling_for(const MapOptions& options, double input_m_per_px, dou
 struct Warped {
   cv::Mat grey;   // CV_32F, input units
   cv::Mat valid;  // CV_8U 0/255
+  cv::Mat bgr;    // CV_32FC3, input units, when the input has colour bands
 };
 
 Warped warp_onto_grid(const Located& r, const MapGrid& grid, const OGRSpatialReference& local,
@@ -150,7 +151,9 @@ Warped warp_onto_grid(const Located& r, const MapGrid& grid, const OGRSpatialRef
   Warped w;
   if (r.info.colour_bands >= 3) {
     // ITU-R BT.601 luma, as cv::cvtColor uses for RGB -> grey.
-    w.grey = 0.299f * read_band(1) + 0.587f * read_band(2) + 0.114f * read_band(3);
+    const cv::Mat r = read_band(1), g = read_band(2), b = read_band(3);
+    w.grey = 0.299f * r + 0.587f * g + 0.114f * b;
+    if (options.colour) cv::merge(std::vector<cv::Mat>{b, g, r}, w.bgr);
   } else {
     w.grey = read_band(1);
   }
@@ -191,12 +194,19 @@ Map compose(const std::vector<Located>& inputs, const MapGrid& grid, const MapOp
   const OGRSpatialReference local = local_crs(grid);
   cv::Mat grey(grid.height, grid.width, CV_32F, cv::Scalar(0));
   cv::Mat valid(grid.height, grid.width, CV_8U, cv::Scalar(0));
+  cv::Mat bgr;
+  bool colour = options.colour;
   bool all_8bit = true;
   std::vector<std::string> sources;
   for (const auto& r : inputs) {
     Warped w = warp_onto_grid(r, grid, local, options);
     cv::Mat take = w.valid & ~valid;  // first listed input wins in overlaps
     w.grey.copyTo(grey, take);
+    colour = colour && !w.bgr.empty();
+    if (colour) {
+      if (bgr.empty()) bgr = cv::Mat(grid.height, grid.width, CV_32FC3, cv::Scalar::all(0));
+      w.bgr.copyTo(bgr, take);
+    }
     valid |= w.valid;
     all_8bit = all_8bit && r.info.is_8bit;
     sources.push_back(r.info.path);
@@ -205,7 +215,13 @@ Map compose(const std::vector<Located>& inputs, const MapGrid& grid, const MapOp
     throw Error("geo: no input raster covers the map grid");
   }
   grey.setTo(0, ~valid);
-  return Map(grid, to_8bit(grey, valid, all_8bit), valid, sources);
+  Map map(grid, to_8bit(grey, valid, all_8bit), valid, sources);
+  if (colour && all_8bit) {  // deeper colour inputs would need their own stretch: keep grey
+    cv::Mat out;
+    bgr.convertTo(out, CV_8UC3);
+    map.set_colour(out);
+  }
+  return map;
 }
 
 std::vector<Located> locate_all(const MapOptions& options) {

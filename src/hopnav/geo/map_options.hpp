@@ -19,6 +19,9 @@ struct MapOptions {
   // "auto": area average when an input is finer than the grid (no aliasing),
   // bilinear otherwise.
   std::string resampling = "auto";
+  // Also keep a BGR image (when every input has colour bands): for rendering
+  // simulated colour frames. Not a configuration key: the simulator sets it.
+  bool colour = false;
 
   void read(JsonReader& in);
   nlohmann::json to_json() const;

@@ -11,7 +11,9 @@ namespace {
 constexpr int kMaxLevels = 8;
 }  // namespace
 
-FrameRenderer::FrameRenderer(const Map& world) : world_(world) { pyramid_.push_back(world.grey()); }
+FrameRenderer::FrameRenderer(const Map& world) : world_(world) {
+  pyramid_.push_back(world.colour().empty() ? world.grey() : world.colour());
+}
 
 cv::Mat FrameRenderer::render(const CameraOptions& camera, const CameraPose& pose) {
   const Eigen::Matrix3d frame_to_world = grid_from_ground(world_.grid()) * ground_from_frame(camera, pose);

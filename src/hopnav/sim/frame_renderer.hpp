@@ -11,7 +11,7 @@ namespace hopnav {
 // on flat ground. Where the world is finer than the frame, the view is taken
 // from a Gaussian-pyramid level of about the frame's ground resolution, so
 // that each frame pixel averages the world pixels it covers instead of
-// aliasing them.
+// aliasing them. Frames are BGR when the world has colour, else grey.
 class FrameRenderer {
  public:
   explicit FrameRenderer(const Map& world);

@@ -13,9 +13,11 @@ PhotometricModel::PhotometricModel(const NoiseOptions& noise, double start_s, do
   const int boundaries = static_cast<int>(std::ceil((end_s - start_s) / noise.segment_s)) + 2;
   std::uniform_real_distribution<double> gain(noise.gain[0], noise.gain[1]);
   std::uniform_real_distribution<double> gamma(noise.gamma[0], noise.gamma[1]);
+  std::uniform_real_distribution<double> shift(1.0 - noise.colour_shift, 1.0 + noise.colour_shift);
   for (int i = 0; i < boundaries; ++i) {
     gains_.push_back(noise.gain[0] == noise.gain[1] ? noise.gain[0] : gain(rng));
     gammas_.push_back(noise.gamma[0] == noise.gamma[1] ? noise.gamma[0] : gamma(rng));
+    for (auto& c : channel_gains_) c.push_back(noise.colour_shift > 0.0 ? shift(rng) : 1.0);
   }
 }
 
@@ -28,39 +30,46 @@ double PhotometricModel::interpolate(const std::vector<double>& values, double t
 
 double PhotometricModel::gain_at(double t) const { return interpolate(gains_, t); }
 double PhotometricModel::gamma_at(double t) const { return interpolate(gammas_, t); }
+cv::Scalar PhotometricModel::colour_gains_at(double t) const {
+  return {interpolate(channel_gains_[0], t), interpolate(channel_gains_[1], t), interpolate(channel_gains_[2], t)};
+}
 
 cv::Mat PhotometricModel::apply(const cv::Mat& frame, double t, std::mt19937_64& rng) const {
   cv::Mat f;
-  frame.convertTo(f, CV_32F, 1.0 / 255.0);
+  frame.convertTo(f, CV_MAKETYPE(CV_32F, frame.channels()), 1.0 / 255.0);
   const double gamma = gamma_at(t), gain = gain_at(t);
   if (gamma != 1.0) cv::pow(f, gamma, f);
   f *= gain;
+  if (f.channels() == 3) cv::multiply(f, colour_gains_at(t), f);
   if (noise_.vignetting > 0.0) {
     // Brightness falls with the squared distance from the centre, by
     // `vignetting` at the corners.
     const double cx = (f.cols - 1) / 2.0, cy = (f.rows - 1) / 2.0, r2max = cx * cx + cy * cy;
+    cv::Mat falloff(f.size(), CV_32F);
     for (int y = 0; y < f.rows; ++y) {
-      float* row = f.ptr<float>(y);
+      float* row = falloff.ptr<float>(y);
       for (int x = 0; x < f.cols; ++x) {
         const double r2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / r2max;
-        row[x] *= static_cast<float>(1.0 - noise_.vignetting * r2);
+        row[x] = static_cast<float>(1.0 - noise_.vignetting * r2);
       }
     }
+    if (f.channels() == 3) cv::cvtColor(falloff, falloff, cv::COLOR_GRAY2BGR);
+    f = f.mul(falloff);
   }
   if (noise_.blur_px > 0.0) cv::GaussianBlur(f, f, cv::Size(), noise_.blur_px);
   if (noise_.image_sigma > 0.0) {
     std::normal_distribution<float> n(0.0f, static_cast<float>(noise_.image_sigma / 255.0));
     for (int y = 0; y < f.rows; ++y) {
       float* row = f.ptr<float>(y);
-      for (int x = 0; x < f.cols; ++x) row[x] += n(rng);
+      for (int x = 0; x < f.cols * f.channels(); ++x) row[x] += n(rng);
     }
   }
   cv::Mat out;
-  f.convertTo(out, CV_8U, 255.0);
+  f.convertTo(out, CV_MAKETYPE(CV_8U, f.channels()), 255.0);
   if (noise_.jpeg_quality > 0) {
     std::vector<uchar> bytes;
     cv::imencode(".jpg", out, bytes, {cv::IMWRITE_JPEG_QUALITY, noise_.jpeg_quality});
-    out = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+    out = cv::imdecode(bytes, out.channels() == 3 ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE);
   }
   return out;
 }

@@ -78,6 +78,7 @@ Scenario Scenario::from_json(const nlohmann::json& j, const std::string& base) {
   no.gain = n.number_pair("gain", no.gain, 0.05, 20.0);
   no.gamma = n.number_pair("gamma", no.gamma, 0.05, 20.0);
   no.vignetting = n.number("vignetting", no.vignetting, 0.0, 1.0);
+  no.colour_shift = n.number("colour_shift", no.colour_shift, 0.0, 0.9);
   no.segment_s = n.number("segment_s", no.segment_s, 0.1, 1e6);
   no.attitude_sigma_deg = n.number("attitude_sigma_deg", no.attitude_sigma_deg, 0.0, 90.0);
   no.yaw_bias_deg = n.number("yaw_bias_deg", no.yaw_bias_deg, -180.0, 180.0);
@@ -118,7 +119,7 @@ nlohmann::json Scenario::to_json() const {
           {"noise",
            {{"image_sigma", noise.image_sigma}, {"blur_px", noise.blur_px},
             {"jpeg_quality", noise.jpeg_quality}, {"gain", noise.gain}, {"gamma", noise.gamma},
-            {"vignetting", noise.vignetting}, {"segment_s", noise.segment_s},
+            {"vignetting", noise.vignetting}, {"colour_shift", noise.colour_shift}, {"segment_s", noise.segment_s},
             {"attitude_sigma_deg", noise.attitude_sigma_deg}, {"yaw_bias_deg", noise.yaw_bias_deg},
             {"gyro_sigma_dps", noise.gyro_sigma_dps}, {"altitude_sigma_m", noise.altitude_sigma_m},
             {"altitude_bias_m", noise.altitude_bias_m}}}};

@@ -31,6 +31,7 @@ struct NoiseOptions {
   std::array<double, 2> gain{1.0, 1.0};
   std::array<double, 2> gamma{1.0, 1.0};
   double vignetting = 0.0;      // brightness lost at the image corners (0..1)
+  double colour_shift = 0.0;    // per-channel gains drawn in [1 - c, 1 + c] per segment (colour frames)
   double segment_s = 20.0;      // photometric values are drawn per segment and drift between
   double attitude_sigma_deg = 0.0;
   double yaw_bias_deg = 0.0;

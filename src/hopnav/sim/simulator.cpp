@@ -56,7 +56,9 @@ nlohmann::json SimulationSummary::to_json() const {
 SimulationSummary simulate(const Scenario& s, const std::string& out_dir, const Progress& progress) {
   const Map map = build_map(s.map);
   const double world_ppm = s.world.px_per_m > 0.0 ? s.world.px_per_m : finest_input_px_per_m(s.world, map.grid());
-  const Map world = build_map_on_grid(s.world, rescaled_grid(map.grid(), world_ppm));
+  MapOptions world_options = s.world;
+  world_options.colour = true;  // frames in colour where the world has it
+  const Map world = build_map_on_grid(world_options, rescaled_grid(map.grid(), world_ppm));
   const cv::Mat valid = common_valid(map, world);
 
   std::unique_ptr<Trajectory> path;
@@ -136,7 +138,7 @@ SimulationSummary simulate(const Scenario& s, const std::string& out_dir, const 
             {"camera",
              {{"model", "pinhole"}, {"width", s.camera.width}, {"height", s.camera.height}, {"fx", s.camera.fx},
               {"fy", s.camera.fy}, {"cx", s.camera.cx}, {"cy", s.camera.cy}, {"rate_hz", s.camera.rate_hz},
-              {"encoding", "mono8"},
+              {"encoding", world.colour().empty() ? "mono8" : "bgr8"},
               {"mounting", "looking down; image top towards the nose (camera x = body right, y = body back, z = body down)"}}},
             {"rates", {{"imu_hz", s.imu_rate_hz}, {"altitude_hz", s.altitude_rate_hz}}},
             {"map",
