@@ -35,12 +35,19 @@ cv::Scalar PhotometricModel::colour_gains_at(double t) const {
 }
 
 cv::Mat PhotometricModel::apply(const cv::Mat& frame, double t, std::mt19937_64& rng) const {
-  cv::Mat f;
-  frame.convertTo(f, CV_MAKETYPE(CV_32F, frame.channels()), 1.0 / 255.0);
+  // Gain, gamma and colour gains act on each grey level alike: one lookup
+  // table per channel, 8-bit in, float out.
   const double gamma = gamma_at(t), gain = gain_at(t);
-  if (gamma != 1.0) cv::pow(f, gamma, f);
-  f *= gain;
-  if (f.channels() == 3) cv::multiply(f, colour_gains_at(t), f);
+  const cv::Scalar channel = frame.channels() == 3 ? colour_gains_at(t) : cv::Scalar::all(1.0);
+  cv::Mat lut(1, 256, CV_MAKETYPE(CV_32F, frame.channels()));
+  for (int v = 0; v < 256; ++v) {
+    const double level = gain * std::pow(v / 255.0, gamma);
+    for (int c = 0; c < frame.channels(); ++c) {
+      lut.ptr<float>(0)[v * frame.channels() + c] = static_cast<float>(level * channel[c]);
+    }
+  }
+  cv::Mat f;
+  cv::LUT(frame, lut, f);
   if (noise_.vignetting > 0.0) {
     // Brightness falls with the squared distance from the centre, by
     // `vignetting` at the corners.
@@ -58,11 +65,12 @@ cv::Mat PhotometricModel::apply(const cv::Mat& frame, double t, std::mt19937_64&
   }
   if (noise_.blur_px > 0.0) cv::GaussianBlur(f, f, cv::Size(), noise_.blur_px);
   if (noise_.image_sigma > 0.0) {
-    std::normal_distribution<float> n(0.0f, static_cast<float>(noise_.image_sigma / 255.0));
-    for (int y = 0; y < f.rows; ++y) {
-      float* row = f.ptr<float>(y);
-      for (int x = 0; x < f.cols * f.channels(); ++x) row[x] += n(rng);
-    }
+    // cv::RNG fills the image fast; its seed comes from the scenario's
+    // generator, so the noise stays reproducible.
+    cv::RNG pixel_rng(rng());
+    cv::Mat n(f.size(), f.type());
+    pixel_rng.fill(n, cv::RNG::NORMAL, 0.0, noise_.image_sigma / 255.0);
+    f += n;
   }
   cv::Mat out;
   f.convertTo(out, CV_MAKETYPE(CV_8U, f.channels()), 255.0);
