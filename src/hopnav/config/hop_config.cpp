@@ -14,6 +14,8 @@ HopConfig HopConfig::from_preset(const std::string& name) {
     // Every struct's defaults are the paper's values (method.md, "Parameters");
     // the paper has only tau_d as its outlier test.
     c.localizer.md_rise_limit = 0.0;
+    c.localizer.confirm_reinit = false;
+    c.localizer.reinit_radius_m = 0.0;  // the paper: global search over the whole map
     return c;
   }
   if (name == "hopnav") {

@@ -133,9 +133,9 @@ bool Localizer::register_near(const cv::Mat& rectified, cv::Point2d predicted, E
   return true;
 }
 
-bool Localizer::register_global(const cv::Mat& rectified, Estimate& e) {
+bool Localizer::register_global(const cv::Mat& rectified, Estimate& e, double radius_m) {
   const auto start = Clock::now();
-  const Registration r = registrar_.locate_global(rectified);
+  const Registration r = registrar_.locate_global(rectified, position_px_, radius_m * map_.px_per_m());
   e.times.global_ms = ms_since(start);
   e.level = SearchLevel::global;
   e.md = r.md;
@@ -196,7 +196,11 @@ Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
     in.body_rates = (previous_attitude_.body_rates + attitude->body_rates) / 2.0;
     in.altitude_m = previous_altitude_;
     in.dt_s = static_cast<double>(t_ns - last_frame_ns_) * 1e-9;
-    const auto d = options_.motion == "homography" ? translation_by_homography(in) : translation_by_motion_field(in);
+    auto d = options_.motion == "homography" ? translation_by_homography(in) : translation_by_motion_field(in);
+    if (d && std::hypot(d->x(), d->y()) > options_.max_speed_mps * in.dt_s) {
+      ++rejected_["flow_implausible_speed"];
+      d.reset();
+    }
     if (d) {
       step_px = {d->y() * map_.px_per_m(), -d->x() * map_.px_per_m()};  // (east, -north) in px
       step_sigma = options_.flow_sigma_fraction * std::hypot(d->x(), d->y());
@@ -237,13 +241,35 @@ Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
       const bool lost = state_ == TrackState::lost;
       if (!lost) fixed = register_near(rect.image, predicted, e);
       e.times.search_ms = ms_since(t);
+      cv::Point2d track = predicted;
+      if (tentative_ && !fixed) {
+        // The re-initialisation was not confirmed: back to the track before it.
+        track = fallback_px_ + step_px;
+        sigma_m_ = std::sqrt(fallback_sigma_m_ * fallback_sigma_m_ + step_sigma * step_sigma +
+                             options_.flow_sigma_floor_m * options_.flow_sigma_floor_m);
+        failures_ = fallback_failures_;
+        ++rejected_["reinit_not_confirmed"];
+      }
+      tentative_ = false;
       if (!fixed) {
-        position_px_ = predicted;
+        position_px_ = track;
         ++failures_;
         if (lost || failures_ >= options_.reinit_after_failures || sigma_m_ > options_.reinit_sigma_m) {
-          fixed = register_global(rect.image, e);
+          const double sigma_before = sigma_m_;
+          const int failures_before = failures_;
+          // Within the radius or three sigmas of the track, whichever is wider.
+          constexpr double kRadiusSigmas = 3.0;
+          const double radius =
+              options_.reinit_radius_m > 0.0 ? std::max(options_.reinit_radius_m, kRadiusSigmas * sigma_m_) : 0.0;
+          fixed = register_global(rect.image, e, radius);
+          if (fixed && options_.confirm_reinit && !lost) {
+            tentative_ = true;
+            fallback_px_ = track;
+            fallback_sigma_m_ = sigma_before;
+            fallback_failures_ = failures_before;
+          }
           if (!fixed) {
-            position_px_ = predicted;
+            position_px_ = track;
             state_ = TrackState::lost;
           }
         }

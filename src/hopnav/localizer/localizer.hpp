@@ -60,7 +60,7 @@ class Localizer {
  private:
   Estimate reject(Estimate e, const std::string& reason);
   bool register_near(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
-  bool register_global(const cv::Mat& rectified, Estimate& e);
+  bool register_global(const cv::Mat& rectified, Estimate& e, double radius_m = 0.0);
   void set_position(Estimate& e, cv::Point2d px);
   bool md_rose(double md) const;
   void remember_md(double md);
@@ -81,6 +81,11 @@ class Localizer {
   double sigma_m_ = 0.0;
   int failures_ = 0;
   std::deque<double> recent_md_;  // MDs of the last fixes
+  // An unconfirmed re-initialisation and the track it replaced.
+  bool tentative_ = false;
+  cv::Point2d fallback_px_;
+  double fallback_sigma_m_ = 0.0;
+  int fallback_failures_ = 0;
   bool have_previous_ = false;
   AttitudeReading previous_attitude_;
   double previous_altitude_ = 0.0;

@@ -18,11 +18,14 @@ void LocalizerOptions::read(JsonReader& in) {
   md_history = in.integer("md_history", md_history, 1, 10000);
   global_min_psr = in.number("global_min_psr", global_min_psr, 0.0, 1000.0);
   gate_sigmas = in.number("gate_sigmas", gate_sigmas, 0.0, 1000.0);
+  confirm_reinit = in.boolean("confirm_reinit", confirm_reinit);
+  reinit_radius_m = in.number("reinit_radius_m", reinit_radius_m, 0.0, 1e7);
   reinit_after_failures = in.integer("reinit_after_failures", reinit_after_failures, 1, 100000);
   reinit_sigma_m = in.number("reinit_sigma_m", reinit_sigma_m, 0.1, 1e6);
   fix_sigma_px = in.number("fix_sigma_px", fix_sigma_px, 0.01, 1000.0);
   flow_sigma_fraction = in.number("flow_sigma_fraction", flow_sigma_fraction, 0.0, 10.0);
   flow_sigma_floor_m = in.number("flow_sigma_floor_m", flow_sigma_floor_m, 0.0, 1000.0);
+  max_speed_mps = in.number("max_speed_mps", max_speed_mps, 0.1, 1e5);
   JsonReader t = in.child("tracker");
   tracker.max_corners = t.integer("max_corners", tracker.max_corners, 8, 10000);
   tracker.detect_scale = t.number("detect_scale", tracker.detect_scale, 0.1, 1.0);
@@ -43,11 +46,14 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"md_history", md_history},
           {"global_min_psr", global_min_psr},
           {"gate_sigmas", gate_sigmas},
+          {"confirm_reinit", confirm_reinit},
+          {"reinit_radius_m", reinit_radius_m},
           {"reinit_after_failures", reinit_after_failures},
           {"reinit_sigma_m", reinit_sigma_m},
           {"fix_sigma_px", fix_sigma_px},
           {"flow_sigma_fraction", flow_sigma_fraction},
           {"flow_sigma_floor_m", flow_sigma_floor_m},
+          {"max_speed_mps", max_speed_mps},
           {"tracker",
            {{"max_corners", tracker.max_corners}, {"detect_scale", tracker.detect_scale},
             {"min_tracks", tracker.min_tracks}}}};

@@ -39,11 +39,22 @@ struct LocalizerOptions {
   // 1-sigmas is rejected (0: off; never with motion "none", whose prediction
   // carries no motion).
   double gate_sigmas = 0.0;
+  // A re-initialisation (global fix while tracking) stands only if the next
+  // frame's local search confirms it; otherwise the track from before it
+  // continues. Wrong global peaks (cloud, pasture) then cost one frame.
+  bool confirm_reinit = true;
+  // Re-initialisation searches within this radius of the track, or three
+  // 1-sigmas if wider (0: the whole map). A global peak kilometres away from a
+  // track the flow still holds is far likelier wrong than a kidnapping.
+  double reinit_radius_m = 1000.0;
   int reinit_after_failures = 3;    // consecutive outliers before a global search
   double reinit_sigma_m = 40.0;     // ... or a prediction this uncertain
   double fix_sigma_px = 1.0;        // 1-sigma of a registered fix, map px
   double flow_sigma_fraction = 0.05;  // prediction 1-sigma grows by this share of each step
   double flow_sigma_floor_m = 0.3;    // ... and at least this per frame
+  // A flow translation faster than this is an outlier (e.g. the homography
+  // across a 180-degree turn between frames) and is not used.
+  double max_speed_mps = 150.0;
   std::vector<double> distortion;   // k1 k2 p1 p2 [k3] of the camera, empty: none
   TrackerOptions tracker;
 

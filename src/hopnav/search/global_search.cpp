@@ -227,7 +227,7 @@ cv::Point2d GlobalSearch::refine(const cv::Mat& frame_grey, cv::Point2d coarse_t
   return p + cv::Point2d(region.tl());
 }
 
-GlobalResult GlobalSearch::locate(const cv::Mat& frame_grey) {
+GlobalResult GlobalSearch::locate(const cv::Mat& frame_grey, cv::Rect allowed) {
   if (frame_grey.type() != CV_8UC1 || frame_grey.empty()) {
     throw Error("global search: the frame must be 8-bit grey");
   }
@@ -247,7 +247,16 @@ GlobalResult GlobalSearch::locate(const cv::Mat& frame_grey) {
   double frame_energy = 0.0;
   const cv::Mat correlation = correlate(level, channels(frame), &frame_energy);
   const cv::Mat& inverse = inverse_energy(level, window);
-  const cv::Mat searchable = inverse > 0.0f;
+  cv::Mat searchable = inverse > 0.0f;
+  if (allowed.area() > 0) {
+    const double s = 1.0 / (1 << level_);
+    const cv::Rect at_level(static_cast<int>(std::floor(allowed.x * s)), static_cast<int>(std::floor(allowed.y * s)),
+                            static_cast<int>(std::ceil(allowed.width * s)) + 1,
+                            static_cast<int>(std::ceil(allowed.height * s)) + 1);
+    cv::Mat keep = cv::Mat::zeros(searchable.size(), CV_8U);
+    keep(at_level & cv::Rect(0, 0, keep.cols, keep.rows)).setTo(255);
+    searchable &= keep;
+  }
   if (frame_energy <= 0.0 || cv::countNonZero(searchable) == 0) {
     result.confidence = cv::Mat(out, CV_32F, cv::Scalar(-1.0f));
     return result;

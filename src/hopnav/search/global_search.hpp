@@ -27,7 +27,9 @@ class GlobalSearch {
 
   // frame_grey: 8-bit grey, north-up at map scale, not larger than the map.
   // Not thread-safe: the map's energy under a window is cached per frame size.
-  GlobalResult locate(const cv::Mat& frame_grey);
+  // `allowed`: window top-lefts (full-resolution map px) the peak may take;
+  // empty = the whole map.
+  GlobalResult locate(const cv::Mat& frame_grey, cv::Rect allowed = cv::Rect());
 
   const GlobalSearchOptions& options() const { return options_; }
   int level() const { return level_; }

@@ -55,10 +55,17 @@ Registration Registrar::locate_near(const cv::Mat& frame, cv::Point2d predicted_
   return out;
 }
 
-Registration Registrar::locate_global(const cv::Mat& frame) {
+Registration Registrar::locate_global(const cv::Mat& frame, cv::Point2d near, double radius_px) {
   const cv::Mat window = frame_window(frame);
   if (!global_) global_ = std::make_unique<GlobalSearch>(map_.grey(), map_.valid(), config_.global);
-  const GlobalResult g = global_->locate(window);
+  cv::Rect allowed;
+  if (radius_px > 0.0) {
+    const cv::Point2d tl = top_left_of(near);
+    allowed = cv::Rect(static_cast<int>(tl.x - radius_px), static_cast<int>(tl.y - radius_px),
+                       static_cast<int>(2 * radius_px) + 1, static_cast<int>(2 * radius_px) + 1);
+    if ((allowed & cv::Rect(0, 0, map_.width(), map_.height())).area() == 0) return Registration{};
+  }
+  const GlobalResult g = global_->locate(window, allowed);
   Registration out;
   out.level = SearchLevel::global;
   if (!g.found) return out;

@@ -32,7 +32,8 @@ class Registrar {
   Registrar(const Map& map, const HopConfig& config, cv::Rect table_area = cv::Rect());
 
   Registration locate_near(const cv::Mat& frame_grey, cv::Point2d predicted_centre);
-  Registration locate_global(const cv::Mat& frame_grey);
+  // Whole map, or (radius_px > 0) only window centres within radius_px of `near`.
+  Registration locate_global(const cv::Mat& frame_grey, cv::Point2d near = {}, double radius_px = 0.0);
 
   const HogLookupTable& table() const { return table_; }
   // Top-left of the window whose centre is `centre`, and back.
