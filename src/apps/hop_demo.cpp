@@ -18,6 +18,7 @@
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_builder.hpp"
 #include "hopnav/search/registrar.hpp"
+#include "hopnav/core/statistics.hpp"
 
 namespace {
 
@@ -39,12 +40,6 @@ constexpr double kCorrectPx = 3.0;
 
 double elapsed_ms(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
 }
 
 struct Trial {
@@ -159,9 +154,9 @@ int run(int argc, char** argv) {
   std::printf("\nsummary over %zu frames (second date on the first date's map, %d px window = %.0f m):\n",
               trials.size(), window, window / map.px_per_m());
   std::printf("  global search: %.0f %% within %.0f px, median error %.1f m, median %.0f ms/frame\n",
-              100.0 * global_ok / n, kCorrectPx, median(ge), median(gms));
+              100.0 * global_ok / n, kCorrectPx, hopnav::median(ge), hopnav::median(gms));
   std::printf("  local search:  %.0f %% fixed, %.0f %% fixed within %.0f px, median error %.1f m, median %.2f ms/frame\n",
-              100.0 * local_fixed / n, 100.0 * local_ok / n, kCorrectPx, median(le), median(lms));
+              100.0 * local_fixed / n, 100.0 * local_ok / n, kCorrectPx, hopnav::median(le), hopnav::median(lms));
 
   std::printf("  mean global offset: %.1f m east, %.1f m north (an offset shared by all frames is a\n"
               "  georeference shift between the dates, not a registration error)\n",
@@ -172,14 +167,14 @@ int run(int argc, char** argv) {
   draw(map, trials, window, picture);
   nlohmann::json summary = {{"frames", trials.size()},
                             {"global_within_3px", global_ok / n},
-                            {"global_median_error_m", median(ge)},
+                            {"global_median_error_m", hopnav::median(ge)},
                             {"local_fixed_rate", local_fixed / n},
                             {"local_fixed_within_3px", local_ok / n},
-                            {"local_median_error_m", median(le)},
-                            {"global_ms_median", median(gms)},
+                            {"local_median_error_m", hopnav::median(le)},
+                            {"global_ms_median", hopnav::median(gms)},
                             {"mean_offset_east_m", mean_offset_m.x},
                             {"mean_offset_north_m", -mean_offset_m.y},
-                            {"local_ms_median", median(lms)},
+                            {"local_ms_median", hopnav::median(lms)},
                             {"config", config.to_json()}};
   std::ofstream(out_dir + "/summary.json") << summary.dump(2) << "\n";
   std::printf("  picture: %s, summary: %s/summary.json\n", picture.c_str(), out_dir.c_str());

@@ -8,6 +8,7 @@
 #include "hopnav/config/hop_config.hpp"
 #include "hopnav/eval/crop_trials.hpp"
 #include "hopnav/geo/map_builder.hpp"
+#include "hopnav/core/statistics.hpp"
 
 namespace {
 const char* kUsage = R"(usage: hop-bench-accuracy --map RASTER... [--world RASTER...] [options]
@@ -83,10 +84,7 @@ int run(int argc, char** argv) {
               100 * hopnav::fraction_within(right, 1e9, true),
               100 * hopnav::fraction_within(right, 3, true), hopnav::median_error_px(right),
               ms / static_cast<double>(right.size()));
-  auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
+  using hopnav::median;
   std::vector<double> best_errors;
   size_t best_within3 = 0;
   for (const auto& t : right) {

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "hopnav/core/error.hpp"
+#include "hopnav/core/statistics.hpp"
 
 namespace hopnav {
 namespace {
@@ -85,11 +86,9 @@ double fraction_within(const std::vector<CropTrial>& trials, double px, bool req
 }
 
 double median_error_px(const std::vector<CropTrial>& trials) {
-  if (trials.empty()) return NAN;
   std::vector<double> e;
   for (const auto& t : trials) e.push_back(t.error_px);
-  std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
-  return e[e.size() / 2];
+  return median(e);
 }
 
 }  // namespace hopnav

@@ -7,19 +7,9 @@
 #include "hopnav/config/json_reader.hpp"
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_builder.hpp"
+#include "hopnav/core/statistics.hpp"
 
 namespace hopnav {
-namespace {
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(std::ceil(p / 100.0 * static_cast<double>(v.size())) - 1));
-  return v[k];
-}
-
-}  // namespace
-
 Map dataset_map(const Dataset& d) {
   MapOptions options;
   JsonReader reader(d.meta.at("scenario").at("map"), "scenario.map");

@@ -8,6 +8,7 @@
 #include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/motion/translation.hpp"
 #include "hopnav/search/ncc_search.hpp"
+#include "hopnav/core/statistics.hpp"
 
 namespace hopnav {
 namespace {
@@ -72,24 +73,35 @@ Estimate Localizer::reject(Estimate e, const std::string& reason) {
   ++rejected_[reason];
   e.accepted = false;
   e.reject_reason = reason;
-  e.state = state_;
-  e.has_position = state_ != TrackState::initialising;
-  if (e.has_position) set_position(e, position_px_);
-  e.sigma_m = sigma_m_;
+  describe_state(e);
   return e;
 }
 
-void Localizer::set_position(Estimate& e, cv::Point2d px) {
-  e.map_px = px;
-  e.position = map_.pixel_to_latlon(px);
+void Localizer::describe_state(Estimate& e) const {
+  e.state = state_;
+  e.has_position = state_ != TrackState::initialising;
+  if (e.has_position) {
+    e.map_px = position_px_;
+    e.position = map_.pixel_to_latlon(position_px_);
+  }
+  e.sigma_m = sigma_m_;
+}
+
+double Localizer::grown_sigma(double sigma_m, double step_sigma_m) const {
+  return std::sqrt(sigma_m * sigma_m + step_sigma_m * step_sigma_m +
+                   options_.flow_sigma_floor_m * options_.flow_sigma_floor_m);
+}
+
+void Localizer::mark_fixed() {
+  state_ = TrackState::registered;
+  sigma_m_ = options_.fix_sigma_px / map_.px_per_m();
+  failures_ = 0;
 }
 
 bool Localizer::md_rose(double md) const {
   constexpr size_t kMinHistory = 5;
   if (options_.md_rise_limit <= 0.0 || recent_md_.size() < kMinHistory) return false;
-  std::vector<double> v(recent_md_.begin(), recent_md_.end());
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return md > v[v.size() / 2] + options_.md_rise_limit;
+  return md > median(std::vector<double>(recent_md_.begin(), recent_md_.end())) + options_.md_rise_limit;
 }
 
 void Localizer::remember_md(double md) {
@@ -218,23 +230,19 @@ Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
   if (!can_register) {
     if (state_ != TrackState::initialising) {
       position_px_ += step_px;
-      sigma_m_ = std::sqrt(sigma_m_ * sigma_m_ + step_sigma * step_sigma +
-                           options_.flow_sigma_floor_m * options_.flow_sigma_floor_m);
+      sigma_m_ = grown_sigma(sigma_m_, step_sigma);
       if (state_ == TrackState::registered) state_ = TrackState::predicted;
     }
   } else if (state_ == TrackState::initialising) {
     // The first fix comes from global search for every method, so that all
     // start from the same place (optical flow alone needs one too).
     if (register_global(rect.image, e)) {
-      state_ = TrackState::registered;
-      sigma_m_ = options_.fix_sigma_px / map_.px_per_m();
-      failures_ = 0;
+      mark_fixed();
     }
   } else {
     const cv::Point2d predicted = position_px_ + step_px;
     position_px_ = predicted;
-    sigma_m_ = std::sqrt(sigma_m_ * sigma_m_ + step_sigma * step_sigma +
-                         options_.flow_sigma_floor_m * options_.flow_sigma_floor_m);
+    sigma_m_ = grown_sigma(sigma_m_, step_sigma);
     bool fixed = false;
     if (options_.register_frames) {
       t = Clock::now();
@@ -245,8 +253,7 @@ Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
       if (tentative_ && !fixed) {
         // The re-initialisation was not confirmed: back to the track before it.
         track = fallback_px_ + step_px;
-        sigma_m_ = std::sqrt(fallback_sigma_m_ * fallback_sigma_m_ + step_sigma * step_sigma +
-                             options_.flow_sigma_floor_m * options_.flow_sigma_floor_m);
+        sigma_m_ = grown_sigma(fallback_sigma_m_, step_sigma);
         failures_ = fallback_failures_;
         ++rejected_["reinit_not_confirmed"];
       }
@@ -276,17 +283,12 @@ Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
       }
     }
     if (fixed) {
-      state_ = TrackState::registered;
-      sigma_m_ = options_.fix_sigma_px / map_.px_per_m();
-      failures_ = 0;
+      mark_fixed();
     } else if (state_ != TrackState::lost) {
       state_ = TrackState::predicted;
     }
   }
-  e.state = state_;
-  e.has_position = state_ != TrackState::initialising;
-  if (e.has_position) set_position(e, position_px_);
-  e.sigma_m = sigma_m_;
+  describe_state(e);
   e.times.total_ms = ms_since(start);
   return e;
 }

@@ -61,8 +61,12 @@ class Localizer {
   Estimate reject(Estimate e, const std::string& reason);
   bool register_near(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
   bool register_global(const cv::Mat& rectified, Estimate& e, double radius_m = 0.0);
-  void set_position(Estimate& e, cv::Point2d px);
+  // The current state, position and 1-sigma into an estimate.
+  void describe_state(Estimate& e) const;
   bool md_rose(double md) const;
+  // The prediction's 1-sigma after one more flow step of 1-sigma step_sigma_m.
+  double grown_sigma(double sigma_m, double step_sigma_m) const;
+  void mark_fixed();
   void remember_md(double md);
 
   const Map& map_;

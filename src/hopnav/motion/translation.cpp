@@ -4,6 +4,8 @@
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 
+#include "hopnav/core/statistics.hpp"
+
 namespace hopnav {
 namespace {
 constexpr size_t kMinPairs = 8;
@@ -17,11 +19,6 @@ Eigen::Vector3d normalised(const cv::Point2f& p, const CameraOptions& c) {
 
 Eigen::Matrix3d camera_to_ned(const Eigen::Quaterniond& attitude) {
   return attitude.toRotationMatrix() * body_from_camera();
-}
-
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
 }
 }  // namespace
 
