@@ -32,10 +32,13 @@ class FeatureTracker {
 
  private:
   void detect(const cv::Mat& grey);
+  std::vector<PointPair> track_from(const cv::Mat& grey, cv::Point2f guess);
+  cv::Point2f global_shift(const cv::Mat& grey) const;
 
   TrackerOptions options_;
   cv::Mat previous_;
   std::vector<cv::Point2f> points_;
+  cv::Point2f last_shift_{0.0f, 0.0f};  // median image motion of the last pair
 };
 
 }  // namespace hopnav

@@ -5,12 +5,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hopnav/core/error.hpp"
+#include "hopnav/search/correlation_signal.hpp"
 #include "hopnav/search/parabola.hpp"
 
 namespace hopnav {
 namespace {
-// Gradients weaker than this (grey levels per px) carry no direction.
-constexpr float kMinGradient = 1.0f;
 // Map windows with less energy than this are flat: they are not searched.
 constexpr double kMinEnergy = 1e-6;
 // Automatic pyramid: halve while the map exceeds this many pixels...
@@ -85,23 +84,7 @@ cv::Mat downsample_frame(const cv::Mat& frame, int levels) {
 }  // namespace
 
 std::vector<cv::Mat> GlobalSearch::channels(const cv::Mat& grey) const {
-  cv::Mat f;
-  grey.convertTo(f, CV_32F);
-  if (options_.blur_sigma > 0.0) cv::GaussianBlur(f, f, cv::Size(), options_.blur_sigma);
-  if (options_.signal == "grey") return {f};
-  cv::Mat gx, gy, mag;
-  cv::Sobel(f, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
-  cv::Sobel(f, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
-  cv::magnitude(gx, gy, mag);
-  if (options_.signal == "gradient") return {mag};
-  cv::Mat strong = mag >= kMinGradient;
-  cv::Mat safe = cv::max(mag, kMinGradient);
-  cv::Mat ux = gx / safe, uy = gy / safe;
-  ux.setTo(0, ~strong);
-  uy.setTo(0, ~strong);
-  if (options_.signal == "orientation") return {ux, uy};
-  // Doubled angle: cos 2t = ux^2 - uy^2, sin 2t = 2 ux uy.
-  return {ux.mul(ux) - uy.mul(uy), 2.0f * ux.mul(uy)};
+  return correlation_channels(grey, options_.signal, options_.blur_sigma);
 }
 
 void GlobalSearch::prepare(Level& level, const cv::Mat& grey, const cv::Mat& valid,

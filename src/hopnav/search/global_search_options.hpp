@@ -7,13 +7,8 @@ class JsonReader;
 
 // Global localisation by FFT correlation of the frame with the whole map.
 struct GlobalSearchOptions {
-  // What is correlated (normalised cross-correlation in every case):
-  //   "grey"        grey levels;
-  //   "gradient"    gradient magnitude;
-  //   "orientation" gradient direction as a unit vector (gx, gy)/|g|, so
-  //                 every edge counts alike whatever its contrast;
-  //   "orientation2" the same with doubled angles (cos 2t, sin 2t): also blind
-  //                 to contrast reversal between dates.
+  // What is correlated (normalised cross-correlation in every case; the
+  // signals are those of correlation_signal.hpp).
   // Measured (hop-bench-accuracy --global, LEVIR test_1+2, map A, 60 crops of
   // B, 192 px): within 3 px / within 10 px of the georeference
   //   blur 1: grey 28/72 %, gradient 32/70 %, orientation 48/72 %, orientation2 42/73 %
