@@ -17,6 +17,9 @@ add_library(hopnav_core
   hopnav/search/registrar.cpp
   hopnav/search/ncc_search.cpp
   hopnav/search/correlation_signal.cpp
+  hopnav/pipeline/input_queue.cpp
+  hopnav/pipeline/pipeline_options.cpp
+  hopnav/pipeline/localizer_pipeline.cpp
   hopnav/eval/crop_trials.cpp
   hopnav/eval/evaluator.cpp
   hopnav/eval/plots.cpp
@@ -35,10 +38,12 @@ add_library(hopnav_core
   hopnav/sim/dataset.cpp
   hopnav/sim/placement.cpp
   hopnav/sim/simulator.cpp
+  hopnav/sim/dataset_timeline.cpp
 )
 target_include_directories(hopnav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+find_package(Threads REQUIRED)
 target_link_libraries(hopnav_core
-  PUBLIC ${OpenCV_LIBS} nlohmann_json::nlohmann_json Eigen3::Eigen
+  PUBLIC ${OpenCV_LIBS} nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads
   PRIVATE GDAL::GDAL)
 target_compile_definitions(hopnav_core PUBLIC HOPNAV_SOURCE_DIR="${HOPNAV_SOURCE_DIR}")
 

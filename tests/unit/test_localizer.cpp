@@ -11,6 +11,7 @@
 #include "hopnav/sim/frame_renderer.hpp"
 #include "hopnav/sim/simulator.hpp"
 #include "hopnav/sim/trajectory.hpp"
+#include "support/demo_dataset.hpp"
 #include "support/demo_maps.hpp"
 #include "support/test_data.hpp"
 
@@ -27,16 +28,7 @@ struct DemoMaps {
 
 DemoMaps demo() { return {hopnav::test::demo_map(), hopnav::test::demo_world()}; }
 
-// The demo scenario rendered once for the tests that need a dataset.
-const hopnav::Dataset& demo_dataset() {
-  static const hopnav::Dataset d = [] {
-    const fs::path dir = fs::temp_directory_path() / ("hopnav_loc_demo_" + std::to_string(::getpid()));
-    hopnav::simulate(hopnav::Scenario::load(hopnav::test::repo_path("config/scenarios/demo.json")), dir.string(),
-                     nullptr);
-    return hopnav::read_dataset(dir.string());
-  }();
-  return d;
-}
+using hopnav::test::demo_dataset;
 
 // A straight flight east at 2000 m over the second date; from frame
 // `jump_at` on, the UAV is `jump_m` further north than its sensors can tell.
@@ -104,6 +96,20 @@ TEST(Localizer, DemoScenarioHopBeatsOpticalFlowAlone) {
   // georeferences, data/demo/README.md: 2 map px) and 307 m for optical flow alone.
   EXPECT_LT(hop.rmse_m, 45.0);
   EXPECT_GT(flow.rmse_m, 5.0 * hop.rmse_m);
+}
+
+TEST(Localizer, GradientNccMatcherTracksTheDemoFlight) {
+  const hopnav::Dataset& d = demo_dataset();
+  const hopnav::Map map = hopnav::dataset_map(d);
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  const auto gncc = hopnav::run_method("gncc", d, map, config, nullptr);
+  const auto flow = hopnav::run_method("of_only", d, map, config, nullptr);
+  std::printf("demo: gncc RMSE %.1f m (%.1f %% failures)\n", gncc.rmse_m, 100 * gncc.failure_rate);
+  ASSERT_GT(gncc.scored, 100);
+  // Measured 29 m with 3.4 % failures (hop: 30 m, 0 %): the same date shift.
+  EXPECT_LT(gncc.rmse_m, 45.0);
+  EXPECT_GT(flow.rmse_m, 5.0 * gncc.rmse_m);
+  EXPECT_LT(gncc.failure_rate, 0.10);
 }
 
 TEST(Localizer, SameInputSameOutput) {

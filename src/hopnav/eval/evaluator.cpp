@@ -8,6 +8,8 @@
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_builder.hpp"
 #include "hopnav/core/statistics.hpp"
+#include "hopnav/pipeline/localizer_pipeline.hpp"
+#include "hopnav/sim/dataset_timeline.hpp"
 
 namespace hopnav {
 Map dataset_map(const Dataset& d) {
@@ -53,7 +55,11 @@ LocalizerOptions method_options(const std::string& method, const LocalizerOption
     o.matcher = "ncc";
     return o;
   }
-  throw Error("eval: unknown method '" + method + "' (hop, hop_no_of, of_only, ncc)");
+  if (method == "gncc") {
+    o.matcher = "gradient_ncc";
+    return o;
+  }
+  throw Error("eval: unknown method '" + method + "' (hop, hop_no_of, of_only, ncc, gncc)");
 }
 
 MethodReport run_method(const std::string& method, const Dataset& d, const Map& map, const HopConfig& config,
@@ -62,25 +68,15 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
   Localizer localizer(map, config, options, dataset_camera(d));
   MethodReport report;
   report.name = method;
-  const auto lookahead = static_cast<std::int64_t>(options.max_sensor_gap_s * 1e9);
-  size_t imu = 0, alt = 0;
   std::vector<double> errors, times, rectify, flow, search;
   double global_total = 0.0;
   int failures = 0;
   bool fixed_once = false;
-  for (size_t k = 0; k < d.frames.size(); ++k) {
-    const FrameRecord& f = d.frames[k];
-    while (imu < d.imu.size() && d.imu[imu].t_ns <= f.t_ns + lookahead) {
-      localizer.feed_attitude(d.imu[imu].t_ns, d.imu[imu].attitude, d.imu[imu].body_rates);
-      ++imu;
-    }
-    while (alt < d.altitude.size() && d.altitude[alt].t_ns <= f.t_ns + lookahead) {
-      localizer.feed_altitude(d.altitude[alt].t_ns, d.altitude[alt].altitude_m);
-      ++alt;
-    }
-    const cv::Mat frame = cv::imread(d.frame_path(f), cv::IMREAD_GRAYSCALE);
+  size_t k = 0;  // frames localised so far, in time order
+  // The node's path: the same pipeline, in its deterministic mode.
+  LocalizerPipeline pipeline(localizer, PipelineOptions{}, [&](const PipelineOutput& o) {
     FrameOutcome out;
-    out.estimate = localizer.feed_image(f.t_ns, frame);
+    out.estimate = o.estimate;
     out.truth_px = {d.groundtruth[k].map_x_px, d.groundtruth[k].map_y_px};
     if (out.estimate.accepted) {
       const StageTimes& st = out.estimate.times;
@@ -99,8 +95,14 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
       fixed_once = true;
     }
     report.frames.push_back(out);
-    if (progress) progress(method, static_cast<int>(k) + 1, static_cast<int>(d.frames.size()));
-  }
+    ++k;
+    if (progress) progress(method, static_cast<int>(k), static_cast<int>(d.frames.size()));
+  });
+  replay_dataset(d, [&](PipelineInput input) {
+    pipeline.push(std::move(input));
+    pipeline.drain();
+  });
+  pipeline.flush();
   report.rejected = localizer.rejected();
   report.scored = static_cast<int>(errors.size());
   if (!errors.empty()) {

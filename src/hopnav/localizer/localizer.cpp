@@ -7,6 +7,7 @@
 #include "hopnav/core/error.hpp"
 #include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/motion/translation.hpp"
+#include "hopnav/search/correlation_signal.hpp"
 #include "hopnav/search/ncc_search.hpp"
 #include "hopnav/core/statistics.hpp"
 
@@ -42,7 +43,12 @@ Localizer::Localizer(const Map& map, const HopConfig& config, const LocalizerOpt
       registrar_(map, config),
       tracker_(options.tracker),
       attitude_(kSensorCapacity),
-      altitude_(kSensorCapacity) {}
+      altitude_(kSensorCapacity) {
+  if (options_.matcher == "gradient_ncc") {
+    map_signal_ = correlation_image(map_.grey(), options_.gradient_signal, options_.gradient_blur_px);
+    map_signal_.setTo(0, map_.valid() == 0);
+  }
+}
 
 bool Localizer::feed_attitude(std::int64_t t_ns, const Eigen::Quaterniond& q, const Eigen::Vector3d& rates) {
   const double norm = q.norm();
@@ -109,19 +115,27 @@ void Localizer::remember_md(double md) {
   while (static_cast<int>(recent_md_.size()) > options_.md_history) recent_md_.pop_front();
 }
 
+bool Localizer::register_by_ncc(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e) {
+  const int w = config_.hog.window;
+  const cv::Rect middle((rectified.cols - w) / 2, (rectified.rows - w) / 2, w, w);
+  const bool gradient = options_.matcher == "gradient_ncc";
+  // The signal of the whole rectified frame, then its middle: the blur and
+  // gradients at the window's edge see real neighbours, as in the map.
+  const cv::Mat window =
+      gradient ? correlation_image(rectified, options_.gradient_signal, options_.gradient_blur_px)(middle)
+               : rectified(middle);
+  const NccResult r = ncc_search(gradient ? map_signal_ : map_.grey(), window, registrar_.top_left_of(predicted),
+                                 config_.search.coarse_side, options_.ncc_min_score);
+  e.level = SearchLevel::coarse;
+  e.md = 1.0 - r.score;
+  e.psr = 0.0;
+  if (!r.accepted) return false;
+  position_px_ = registrar_.centre_of(r.top_left);
+  return true;
+}
+
 bool Localizer::register_near(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e) {
-  if (options_.matcher == "ncc") {
-    const int w = config_.hog.window;
-    const cv::Mat window = rectified(cv::Rect((rectified.cols - w) / 2, (rectified.rows - w) / 2, w, w));
-    const NccResult r = ncc_search(map_.grey(), window, registrar_.top_left_of(predicted), config_.search.coarse_side,
-                                   options_.ncc_min_score);
-    e.level = SearchLevel::coarse;
-    e.md = 1.0 - r.score;
-    e.psr = 0.0;
-    if (!r.accepted) return false;
-    position_px_ = registrar_.centre_of(r.top_left);
-    return true;
-  }
+  if (options_.matcher == "ncc" || options_.matcher == "gradient_ncc") return register_by_ncc(rectified, predicted, e);
   const Registration r = registrar_.locate_near(rectified, predicted);
   e.level = r.level;
   e.md = r.md;

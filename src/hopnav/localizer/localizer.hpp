@@ -60,6 +60,7 @@ class Localizer {
  private:
   Estimate reject(Estimate e, const std::string& reason);
   bool register_near(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
+  bool register_by_ncc(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
   bool register_global(const cv::Mat& rectified, Estimate& e, double radius_m = 0.0);
   // The current state, position and 1-sigma into an estimate.
   void describe_state(Estimate& e) const;
@@ -74,6 +75,7 @@ class Localizer {
   LocalizerOptions options_;
   CameraOptions camera_;
   Registrar registrar_;
+  cv::Mat map_signal_;  // the map as the gradient_ncc matcher compares it
   FeatureTracker tracker_;
   AttitudeBuffer attitude_;
   ScalarBuffer altitude_;

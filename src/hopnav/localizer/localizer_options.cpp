@@ -8,8 +8,10 @@ namespace hopnav {
 void LocalizerOptions::read(JsonReader& in) {
   motion = in.choice("motion", motion, {"homography", "motion_field", "none"});
   register_frames = in.boolean("register_frames", register_frames);
-  matcher = in.choice("matcher", matcher, {"hop", "ncc"});
+  matcher = in.choice("matcher", matcher, {"hop", "ncc", "gradient_ncc"});
   ncc_min_score = in.number("ncc_min_score", ncc_min_score, -1.0, 1.0);
+  gradient_signal = in.choice("gradient_signal", gradient_signal, {"grey", "gradient", "orientation", "orientation2"});
+  gradient_blur_px = in.number("gradient_blur_px", gradient_blur_px, 0.0, 20.0);
   frame_margin_px = in.integer("frame_margin_px", frame_margin_px, 0, 256);
   min_coverage = in.number("min_coverage", min_coverage, 0.0, 1.0);
   min_contrast = in.number("min_contrast", min_contrast, 0.0, 128.0);
@@ -38,6 +40,8 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"register_frames", register_frames},
           {"matcher", matcher},
           {"ncc_min_score", ncc_min_score},
+          {"gradient_signal", gradient_signal},
+          {"gradient_blur_px", gradient_blur_px},
           {"frame_margin_px", frame_margin_px},
           {"min_coverage", min_coverage},
           {"min_contrast", min_contrast},

@@ -15,9 +15,14 @@ struct LocalizerOptions {
   // two), or "none" (search around the last position: the paper's ablation).
   std::string motion = "homography";
   bool register_frames = true;      // false: optical flow only (dead reckoning)
-  // "hop": HOG particle search; "ncc": matchTemplate in the coarse square (baseline).
+  // "hop": HOG particle search; "ncc": matchTemplate of grey levels in the
+  // coarse square (the baseline); "gradient_ncc": the same on the gradient
+  // signal below (a descriptor candidate: edges, not brightness; README,
+  // "Descriptor study").
   std::string matcher = "hop";
   double ncc_min_score = 0.3;
+  std::string gradient_signal = "orientation";  // correlation_signal.hpp
+  double gradient_blur_px = 2.0;
   int frame_margin_px = 8;          // rectified frame = window + 2 margin
   // Share of the matched window the raw frame must cover for registration
   // (below it the frame only carries the flow): at 80 m a 640 x 480 frame

@@ -1,0 +1,109 @@
+#include "hopnav/pipeline/localizer_pipeline.hpp"
+
+#include <chrono>
+
+namespace hopnav {
+namespace {
+// How long the worker sleeps on an empty queue before looking at the stop flag.
+constexpr std::chrono::milliseconds kPollInterval(50);
+}  // namespace
+
+LocalizerPipeline::LocalizerPipeline(Localizer& localizer, const PipelineOptions& options, Sink sink)
+    : localizer_(localizer),
+      options_(options),
+      sink_(std::move(sink)),
+      queue_(static_cast<size_t>(options.max_queued_images), static_cast<size_t>(options.max_queued_sensor_samples)) {}
+
+LocalizerPipeline::~LocalizerPipeline() { stop(); }
+
+void LocalizerPipeline::push(PipelineInput input) {
+  if (std::holds_alternative<ImageInput>(input)) {
+    ++images_received_;
+  } else if (std::holds_alternative<AttitudeInput>(input)) {
+    ++attitude_received_;
+  } else {
+    ++altitude_received_;
+  }
+  queue_.push(std::move(input));
+}
+
+void LocalizerPipeline::process(PipelineInput input) {
+  if (auto* a = std::get_if<AttitudeInput>(&input)) {
+    localizer_.feed_attitude(a->t_ns, a->attitude, a->body_rates);
+    if (a->t_ns > newest_attitude_ns_) {
+      newest_attitude_ns_ = a->t_ns;
+      newest_attitude_ = *a;
+      has_attitude_ = true;
+    }
+  } else if (auto* h = std::get_if<AltitudeInput>(&input)) {
+    localizer_.feed_altitude(h->t_ns, h->altitude_m);
+    if (h->t_ns > newest_altitude_ns_) newest_altitude_ns_ = h->t_ns;
+  } else {
+    held_.push_back(std::move(std::get<ImageInput>(input)));
+  }
+  release_ready(false);
+}
+
+void LocalizerPipeline::release_ready(bool all) {
+  while (!held_.empty()) {
+    const ImageInput& oldest = held_.front();
+    const bool bracketed = newest_attitude_ns_ >= oldest.t_ns && newest_altitude_ns_ >= oldest.t_ns;
+    if (!all && !bracketed && static_cast<int>(held_.size()) <= options_.max_held_images) return;
+    ImageInput image = std::move(held_.front());
+    held_.pop_front();
+    localise(std::move(image));
+  }
+}
+
+void LocalizerPipeline::localise(ImageInput image) {
+  PipelineOutput out;
+  out.estimate = localizer_.feed_image(image.t_ns, image.grey);
+  out.attitude = newest_attitude_;
+  out.has_attitude = has_attitude_;
+  ++images_localised_;
+  out.latency_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - image.arrived).count();
+  out.counters = counters();
+  out.rejected = localizer_.rejected();
+  if (sink_) sink_(out);
+}
+
+void LocalizerPipeline::drain() {
+  while (auto input = queue_.try_pop()) process(std::move(*input));
+}
+
+void LocalizerPipeline::flush() {
+  drain();
+  release_ready(true);
+}
+
+void LocalizerPipeline::run() {
+  while (running_) {
+    if (auto input = queue_.pop(kPollInterval)) process(std::move(*input));
+  }
+  flush();
+}
+
+void LocalizerPipeline::start() {
+  if (running_.exchange(true)) return;
+  worker_ = std::thread([this] { run(); });
+}
+
+void LocalizerPipeline::stop() {
+  running_ = false;
+  if (worker_.joinable()) worker_.join();
+}
+
+PipelineCounters LocalizerPipeline::counters() const {
+  const InputQueueCounters q = queue_.counters();
+  PipelineCounters c;
+  c.images_received = images_received_;
+  c.attitude_received = attitude_received_;
+  c.altitude_received = altitude_received_;
+  c.images_dropped_queue = q.images_dropped;
+  c.sensors_dropped_queue = q.sensors_dropped;
+  c.images_localised = images_localised_;
+  return c;
+}
+
+}  // namespace hopnav
