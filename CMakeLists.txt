@@ -27,6 +27,7 @@ add_compile_options(-Wall -Wextra)
 set(HOPNAV_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(src)
+add_subdirectory(node)
 
 if(HOPNAV_BUILD_TESTS)
   enable_testing()

@@ -11,6 +11,7 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(integration)
+add_subdirectory(node)
 if(HOPNAV_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -54,6 +54,9 @@ HopConfig HopConfig::from_json(const nlohmann::json& j, const std::string& base_
   JsonReader localizer = in.child("localizer");
   c.localizer.read(localizer);
   localizer.finish();
+  // Sections of the same file that other components read and validate (the
+  // node's NodeConfig): accepted here, not interpreted.
+  for (const char* other : {"camera", "pipeline", "node", "http"}) in.child(other);
   in.finish();
   return c;
 }

@@ -1,6 +1,24 @@
 #include "hopnav/frame/camera_model.hpp"
 
+#include "hopnav/config/json_reader.hpp"
+
 namespace hopnav {
+
+void CameraOptions::read(JsonReader& in) {
+  constexpr int kMaxSide = 10000;
+  constexpr double kMaxFocal = 1e6, kMaxCentre = 1e5, kMaxRate = 1000.0;
+  width = in.integer("width", width, 16, kMaxSide);
+  height = in.integer("height", height, 16, kMaxSide);
+  fx = in.number("fx", fx, 1.0, kMaxFocal);
+  fy = in.number("fy", fy, 1.0, kMaxFocal);
+  cx = in.number("cx", cx, -kMaxCentre, kMaxCentre);
+  cy = in.number("cy", cy, -kMaxCentre, kMaxCentre);
+  rate_hz = in.number("rate_hz", rate_hz, 0.01, kMaxRate);
+}
+
+nlohmann::json CameraOptions::to_json() const {
+  return {{"width", width}, {"height", height}, {"fx", fx}, {"fy", fy}, {"cx", cx}, {"cy", cy}, {"rate_hz", rate_hz}};
+}
 
 Eigen::Matrix3d body_from_camera() {
   Eigen::Matrix3d r;

@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
@@ -7,6 +8,7 @@
 #include "hopnav/geo/map.hpp"
 
 namespace hopnav {
+class JsonReader;
 
 // Pinhole camera looking down from the UAV (image top = nose).
 struct CameraOptions {
@@ -15,6 +17,9 @@ struct CameraOptions {
   // The paper's Chameleon calibration (1280 x 960) scaled to 640 x 480.
   double fx = 464.528, fy = 464.039, cx = 311.025, cy = 217.922;
   double rate_hz = 5.0;
+
+  void read(JsonReader& in);
+  nlohmann::json to_json() const;
 };
 
 

@@ -55,6 +55,15 @@ void LocalizerPipeline::release_ready(bool all) {
   }
 }
 
+void LocalizerPipeline::release_stale() {
+  const auto limit = std::chrono::duration<double>(options_.max_hold_s);
+  while (!held_.empty() && std::chrono::steady_clock::now() - held_.front().arrived > limit) {
+    ImageInput image = std::move(held_.front());
+    held_.pop_front();
+    localise(std::move(image));
+  }
+}
+
 void LocalizerPipeline::localise(ImageInput image) {
   PipelineOutput out;
   out.estimate = localizer_.feed_image(image.t_ns, image.grey);
@@ -80,6 +89,7 @@ void LocalizerPipeline::flush() {
 void LocalizerPipeline::run() {
   while (running_) {
     if (auto input = queue_.pop(kPollInterval)) process(std::move(*input));
+    release_stale();
   }
   flush();
 }

@@ -37,8 +37,8 @@ struct PipelineOutput {
 //   tests and replay; the same inputs give the same outputs.
 // Sensors go to the localiser as they come; an image is held until attitude
 // and altitude at or after its time have arrived (so interpolation brackets
-// it), or until max_held_images newer images wait. The sink runs on the
-// localising thread.
+// it), or until max_held_images newer images wait (threaded mode: or
+// max_hold_s passed). The sink runs on the localising thread.
 class LocalizerPipeline {
  public:
   using Sink = std::function<void(const PipelineOutput&)>;
@@ -61,6 +61,7 @@ class LocalizerPipeline {
  private:
   void process(PipelineInput input);
   void release_ready(bool all);
+  void release_stale();
   void localise(ImageInput image);
   void run();
 

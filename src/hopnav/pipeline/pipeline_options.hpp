@@ -17,6 +17,10 @@ struct PipelineOptions {
   // When this many newer images are waiting too, the oldest is localised
   // anyway, and the localiser rejects it with the reason (sensors stopped).
   int max_held_images = 3;
+  // ... or when it has waited this long (threaded mode only: the
+  // deterministic mode never looks at the clock). The last frame of a flight
+  // has no newer image to push it out.
+  double max_hold_s = 1.0;
 
   void read(JsonReader& in);
   nlohmann::json to_json() const;

@@ -60,14 +60,7 @@ Scenario Scenario::from_json(const nlohmann::json& j, const std::string& base) {
   }
 
   JsonReader c = in.child("camera");
-  CameraOptions& cam = s.camera;
-  cam.width = c.integer("width", cam.width, 16, 10000);
-  cam.height = c.integer("height", cam.height, 16, 10000);
-  cam.fx = c.number("fx", cam.fx, 1.0, 1e6);
-  cam.fy = c.number("fy", cam.fy, 1.0, 1e6);
-  cam.cx = c.number("cx", cam.cx, -1e5, 1e5);
-  cam.cy = c.number("cy", cam.cy, -1e5, 1e5);
-  cam.rate_hz = c.number("rate_hz", cam.rate_hz, 0.01, 1000.0);
+  s.camera.read(c);
   c.finish();
 
   JsonReader n = in.child("noise");
@@ -113,9 +106,7 @@ nlohmann::json Scenario::to_json() const {
             {"placement", trajectory.placement}, {"altitude_m", trajectory.altitude_m},
             {"speed_mps", trajectory.speed_mps}, {"line_spacing_m", trajectory.line_spacing_m},
             {"margin_m", trajectory.margin_m}, {"yaw_follows_track", trajectory.yaw_follows_track}}},
-          {"camera",
-           {{"width", camera.width}, {"height", camera.height}, {"fx", camera.fx}, {"fy", camera.fy},
-            {"cx", camera.cx}, {"cy", camera.cy}, {"rate_hz", camera.rate_hz}}},
+          {"camera", camera.to_json()},
           {"noise",
            {{"image_sigma", noise.image_sigma}, {"blur_px", noise.blur_px},
             {"jpeg_quality", noise.jpeg_quality}, {"gain", noise.gain}, {"gamma", noise.gamma},

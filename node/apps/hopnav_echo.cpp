@@ -1,0 +1,87 @@
+// hopnav-echo: prints a node's outputs, one line per frame (like
+// `ros2 topic echo`, but one line): the geo-pose and the registration status.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "../../src/apps/cli_args.hpp"
+#include "dds/dds_reader.hpp"
+#include "dds/qos.hpp"
+#include "geographic_msgs/msg/GeoPoseWithCovarianceStampedPubSubTypes.h"
+#include "hopnav_msgs/msg/RegistrationStatusPubSubTypes.h"
+#include "messages/stamp.hpp"
+#include "node_config.hpp"
+#include "stop_signal.hpp"
+
+namespace {
+const char* kUsage = R"(usage: hopnav-echo [--ns NAMESPACE] [--domain N] [--config FILE] [--count N] [--timeout S]
+
+Prints rt/<ns>/hop/geopose (one "pose" line each) and rt/<ns>/hop/status
+(one "status" line each). Stops after N poses (--count), after S s without
+any sample (--timeout), or on Ctrl-C. Exit 0 when anything was received.
+)";
+
+using GeoPoseReader = hopnav::dds::Reader<geographic_msgs::msg::GeoPoseWithCovarianceStamped,
+                                          geographic_msgs::msg::GeoPoseWithCovarianceStampedPubSubType>;
+using StatusReader =
+    hopnav::dds::Reader<hopnav_msgs::msg::RegistrationStatus, hopnav_msgs::msg::RegistrationStatusPubSubType>;
+
+double seconds(const builtin_interfaces::msg::Time& t) {
+  return static_cast<double>(hopnav::messages::to_nanoseconds(t)) * 1e-9;
+}
+
+int run(int argc, char** argv) {
+  const hopnav::cli::Args args(argc, argv, {"ns", "domain", "config", "count", "timeout", "help"});
+  if (args.has("help")) {
+    std::cout << kUsage;
+    return 0;
+  }
+  hopnav::NodeConfig config =
+      hopnav::NodeConfig::load(args.one("config", hopnav::source_dir() + "/config/default.json"));
+  hopnav::NodeOptions& n = config.node;
+  n.domain_id = static_cast<int>(args.number("domain", n.domain_id));
+  n.vehicle_namespace = args.one("ns", n.vehicle_namespace);
+  const auto count = static_cast<std::uint64_t>(args.number("count", 0));
+  const double timeout_s = args.number("timeout", 0);
+
+  std::mutex print;
+  std::atomic<std::uint64_t> poses{0}, statuses{0};
+  std::atomic<std::int64_t> last_heard{std::chrono::steady_clock::now().time_since_epoch().count()};
+  auto heard = [&] { last_heard = std::chrono::steady_clock::now().time_since_epoch().count(); };
+  hopnav::dds::Participant participant(n.participant("hopnav_echo"));
+  const std::string& ns = n.vehicle_namespace;
+  GeoPoseReader pose_reader(participant, hopnav::dds_topic_name(ns, n.topics.geopose),
+                            hopnav::dds::reliable_reader_qos(),
+                            [&](const geographic_msgs::msg::GeoPoseWithCovarianceStamped& m) {
+                              std::lock_guard<std::mutex> lock(print);
+                              const auto& p = m.pose().pose().position();
+                              std::printf("pose   t=%.3f lat=%.7f lon=%.7f sigma=%.2f m\n", seconds(m.header().stamp()),
+                                          p.latitude(), p.longitude(), std::sqrt(m.pose().covariance()[0]));
+                              std::fflush(stdout);
+                              ++poses;
+                              heard();
+                            });
+  StatusReader status_reader(participant, hopnav::dds_topic_name(ns, n.topics.status),
+                             hopnav::dds::reliable_reader_qos(), [&](const hopnav_msgs::msg::RegistrationStatus& m) {
+                               std::lock_guard<std::mutex> lock(print);
+                               std::printf("status t=%.3f state=%s%s%s level=%s md=%.3f psr=%.2f latency=%.1f ms\n",
+                                           seconds(m.header().stamp()), m.state().c_str(),
+                                           m.reason().empty() ? "" : " reason=", m.reason().c_str(),
+                                           m.search_level().c_str(), m.md(), m.psr(), m.latency_total_ms());
+                               std::fflush(stdout);
+                               ++statuses;
+                               heard();
+                             });
+  hopnav::cli::install_stop_signals();
+  while (!hopnav::cli::stop_requested() && (count == 0 || poses < count)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const auto idle = std::chrono::steady_clock::now().time_since_epoch().count() - last_heard.load();
+    if (timeout_s > 0 && std::chrono::steady_clock::duration(idle) > std::chrono::duration<double>(timeout_s)) break;
+  }
+  return poses + statuses > 0 ? 0 : 2;
+}
+}  // namespace
+
+int main(int argc, char** argv) { return hopnav::cli::run_main("hopnav-echo", argc, argv, run); }

@@ -1,0 +1,75 @@
+// hopnav-node: the navigation node. Subscribes to a vehicle's camera, IMU and
+// altitude topics (ROS 2 types and names) and publishes its geo-pose, fix and
+// registration status; stops cleanly on SIGINT/SIGTERM.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "../../src/apps/cli_args.hpp"
+#include "hopnav/geo/map_builder.hpp"
+#include "navigation_node.hpp"
+#include "stop_signal.hpp"
+
+namespace {
+const char* kUsage = R"(usage: hopnav-node [--config FILE] [--domain N] [--ns NAMESPACE] [--quiet]
+
+Runs the localiser as a DDS node (Fast DDS, ROS 2 wire conventions):
+  in:  rt/<ns>/camera/image_raw (sensor_msgs/Image), rt/<ns>/imu/data
+       (sensor_msgs/Imu), rt/<ns>/altitude (mavros_msgs/Altitude),
+       rt/<ns>/gps/fix (sensor_msgs/NavSatFix, optional, comparison only)
+  out: rt/<ns>/hop/geopose (geographic_msgs/GeoPoseWithCovarianceStamped),
+       rt/<ns>/hop/fix (sensor_msgs/NavSatFix), rt/<ns>/hop/status
+       (hopnav_msgs/RegistrationStatus)
+The configuration (default: config/default.json, the embedded demo map,
+namespace uav0) is echoed at start. A line of figures every 5 s.
+)";
+
+constexpr std::chrono::milliseconds kPoll(100);
+constexpr std::chrono::seconds kReportEvery(5);
+
+void report(const hopnav::NavigationNode& node) {
+  const hopnav::PipelineCounters c = node.counters();
+  std::uint64_t dropped = 0;
+  for (const auto& [reason, n] : node.dropped_input()) dropped += n;
+  std::printf("hopnav-node: frames %llu received, %llu localised, %llu dropped by the queue, %llu bad input samples\n",
+              static_cast<unsigned long long>(c.images_received), static_cast<unsigned long long>(c.images_localised),
+              static_cast<unsigned long long>(c.images_dropped_queue), static_cast<unsigned long long>(dropped));
+  std::fflush(stdout);
+}
+
+int run(int argc, char** argv) {
+  const hopnav::cli::Args args(argc, argv, {"config", "domain", "ns", "quiet", "help"});
+  if (args.has("help")) {
+    std::cout << kUsage;
+    return 0;
+  }
+  hopnav::NodeConfig config =
+      hopnav::NodeConfig::load(args.one("config", hopnav::source_dir() + "/config/default.json"));
+  config.node.domain_id = static_cast<int>(args.number("domain", config.node.domain_id));
+  config.node.vehicle_namespace = args.one("ns", config.node.vehicle_namespace);
+  std::printf("hopnav-node: configuration %s\n", config.to_json().dump().c_str());
+  const hopnav::Map map = hopnav::build_map(config.hop.map);
+  std::printf("hopnav-node: map %d x %d px at %.3f px/m\n", map.width(), map.height(), map.px_per_m());
+  hopnav::cli::install_stop_signals();
+  hopnav::NavigationNode node(config, map);
+  node.start();
+  std::printf("hopnav-node: running on domain %d, namespace '%s'\n", config.node.domain_id,
+              config.node.vehicle_namespace.c_str());
+  std::fflush(stdout);
+  auto last_report = std::chrono::steady_clock::now();
+  while (!hopnav::cli::stop_requested()) {
+    std::this_thread::sleep_for(kPoll);
+    if (!args.has("quiet") && std::chrono::steady_clock::now() - last_report >= kReportEvery) {
+      report(node);
+      last_report = std::chrono::steady_clock::now();
+    }
+  }
+  node.stop();
+  report(node);
+  std::printf("hopnav-node: stopped\n");
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) { return hopnav::cli::run_main("hopnav-node", argc, argv, run); }

@@ -1,0 +1,135 @@
+// hopnav-replay: publishes a dataset folder (made by hop-sim, EuRoC layout)
+// on a vehicle's input topics with its recorded timing, as the vehicle would.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+#include <thread>
+
+#include "../../src/apps/cli_args.hpp"
+#include "dds/dds_writer.hpp"
+#include "dds/qos.hpp"
+#include "hopnav/sim/dataset_timeline.hpp"
+#include "mavros_msgs/msg/AltitudePubSubTypes.h"
+#include "messages/dataset_messages.hpp"
+#include "node_config.hpp"
+#include "sensor_msgs/msg/ImagePubSubTypes.h"
+#include "sensor_msgs/msg/ImuPubSubTypes.h"
+#include "sensor_msgs/msg/NavSatFixPubSubTypes.h"
+#include "stop_signal.hpp"
+
+namespace {
+const char* kUsage = R"(usage: hopnav-replay DATASET [--rate R|max] [--ns NAMESPACE] [--domain N] [--gps]
+                     [--config FILE] [--mono] [--frames N] [--wait S] [--linger S]
+
+Publishes the dataset's frames (sensor_msgs/Image), attitude (sensor_msgs/Imu,
+ROS ENU/FLU) and altitude (mavros_msgs/Altitude) in time order on
+rt/<ns>/camera/image_raw, rt/<ns>/imu/data and rt/<ns>/altitude; with --gps
+also the ground truth as sensor_msgs/NavSatFix on rt/<ns>/gps/fix.
+  --rate R    R times real time (default 1); max: as fast as possible
+  --mono      frames as mono8 even when stored in colour
+  --frames N  stop after N frames
+  --wait S    wait up to S s for a subscriber of the images (default 20)
+  --linger S  keep the writers S s after the last sample (default 1)
+Topic names, namespace and domain come from --config (default
+config/default.json), overridden by --ns and --domain.
+)";
+
+constexpr double kGpsSigmaM = 3.0;  // what a consumer GPS fix is good to
+
+using ImageWriter = hopnav::dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
+using ImuWriter = hopnav::dds::Writer<sensor_msgs::msg::Imu, sensor_msgs::msg::ImuPubSubType>;
+using AltitudeWriter = hopnav::dds::Writer<mavros_msgs::msg::Altitude, mavros_msgs::msg::AltitudePubSubType>;
+using FixWriter = hopnav::dds::Writer<sensor_msgs::msg::NavSatFix, sensor_msgs::msg::NavSatFixPubSubType>;
+
+int run(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help") {
+    std::cout << kUsage;
+    return argc < 2 ? 1 : 0;
+  }
+  const std::string folder = argv[1];
+  const hopnav::cli::Args args(argc - 1, argv + 1,
+                               {"rate", "ns", "domain", "gps", "config", "mono", "frames", "wait", "linger"});
+  hopnav::NodeConfig config =
+      hopnav::NodeConfig::load(args.one("config", hopnav::source_dir() + "/config/default.json"));
+  hopnav::NodeOptions& n = config.node;
+  n.domain_id = static_cast<int>(args.number("domain", n.domain_id));
+  n.vehicle_namespace = args.one("ns", n.vehicle_namespace);
+  const std::string rate_text = args.one("rate", "1");
+  const bool max_rate = rate_text == "max";
+  const double rate = max_rate ? 0.0 : std::stod(rate_text);
+  if (!max_rate && !(rate > 0.0)) throw hopnav::Error("replay: --rate must be positive or 'max'");
+  const auto max_frames = static_cast<size_t>(args.number("frames", 1e18));
+  const hopnav::messages::ImuFrame imu_frame = hopnav::messages::imu_frame_from_string(n.imu_frame);
+
+  hopnav::Dataset d = hopnav::read_dataset(folder);
+  if (d.frames.size() > max_frames) d.frames.resize(max_frames);
+  const auto timeline = hopnav::dataset_timeline(d);
+
+  hopnav::dds::Participant participant(n.participant("hopnav_replay"));
+  const std::string& ns = n.vehicle_namespace;
+  ImageWriter images(participant, hopnav::dds_topic_name(ns, n.topics.image), hopnav::dds::sensor_data_writer_qos());
+  ImuWriter imu(participant, hopnav::dds_topic_name(ns, n.topics.imu), hopnav::dds::sensor_data_writer_qos());
+  AltitudeWriter altitude(participant, hopnav::dds_topic_name(ns, n.topics.altitude),
+                          hopnav::dds::sensor_data_writer_qos());
+  std::unique_ptr<FixWriter> gps;
+  if (args.has("gps")) {
+    gps = std::make_unique<FixWriter>(participant, hopnav::dds_topic_name(ns, n.topics.gps),
+                                      hopnav::dds::sensor_data_writer_qos());
+  }
+  const auto wait = std::chrono::milliseconds(static_cast<int>(1000 * args.number("wait", 20)));
+  std::printf("hopnav-replay: %s, %zu frames, waiting for a subscriber of %s\n", folder.c_str(), d.frames.size(),
+              hopnav::dds_topic_name(ns, n.topics.image).c_str());
+  std::fflush(stdout);
+  // Every input topic must be matched, or its first samples are lost.
+  if (!images.matched().wait_for(1, wait) || !imu.matched().wait_for(1, wait) ||
+      !altitude.matched().wait_for(1, wait)) {
+    std::fprintf(stderr, "hopnav-replay: no subscriber within %.0f s\n", wait.count() / 1000.0);
+    return 2;
+  }
+
+  hopnav::cli::install_stop_signals();
+  const auto start = std::chrono::steady_clock::now();
+  const std::int64_t t0 = timeline.empty() ? 0 : timeline.front().t_ns;
+  size_t frames = 0, k_gps = 0;
+  const size_t report_every = std::max<size_t>(1, d.frames.size() / 10);
+  for (const hopnav::TimelineEvent& e : timeline) {
+    if (hopnav::cli::stop_requested()) break;
+    if (!max_rate) {
+      const auto due = start + std::chrono::nanoseconds(static_cast<std::int64_t>((e.t_ns - t0) / rate));
+      std::this_thread::sleep_until(due);
+    }
+    switch (e.kind) {
+      case hopnav::TimelineEvent::Kind::attitude:
+        imu.write(hopnav::messages::to_imu_message(d.imu[e.index], imu_frame));
+        break;
+      case hopnav::TimelineEvent::Kind::altitude:
+        altitude.write(hopnav::messages::to_altitude_message(d.altitude[e.index]));
+        break;
+      case hopnav::TimelineEvent::Kind::image: {
+        const hopnav::FrameRecord& f = d.frames[e.index];
+        const cv::Mat image =
+            cv::imread(d.frame_path(f), args.has("mono") ? cv::IMREAD_GRAYSCALE : cv::IMREAD_UNCHANGED);
+        if (image.empty()) throw hopnav::Error("replay: frame " + d.frame_path(f) + " does not load");
+        images.write(hopnav::messages::to_image_message(f.t_ns, image, "camera"));
+        // The ground truth of this frame, as a GPS would give it.
+        while (gps && k_gps < d.groundtruth.size() && d.groundtruth[k_gps].t_ns <= f.t_ns) {
+          gps->write(hopnav::messages::to_gps_message(d.groundtruth[k_gps++], kGpsSigmaM));
+        }
+        if (++frames % report_every == 0) {
+          std::printf("hopnav-replay: %zu / %zu frames\n", frames, d.frames.size());
+          std::fflush(stdout);
+        }
+        break;
+      }
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("hopnav-replay: published %zu frames in %.1f s\n", frames, seconds);
+  // Best-effort samples still in the transport when the writers go are lost.
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(1000 * args.number("linger", 1))));
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) { return hopnav::cli::run_main("hopnav-replay", argc, argv, run); }

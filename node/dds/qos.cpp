@@ -1,0 +1,26 @@
+#include "dds/qos.hpp"
+
+namespace hopnav::dds {
+
+using namespace eprosima::fastdds::dds;
+
+namespace {
+template <typename Qos>
+Qos with(Qos qos, ReliabilityQosPolicyKind reliability, int depth) {
+  qos.reliability().kind = reliability;
+  qos.durability().kind = VOLATILE_DURABILITY_QOS;
+  qos.history().kind = KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = depth;
+  // Memory grows with the samples actually seen (images are large and their
+  // size is known only at run time).
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return qos;
+}
+}  // namespace
+
+DataReaderQos sensor_data_reader_qos() { return with(DATAREADER_QOS_DEFAULT, BEST_EFFORT_RELIABILITY_QOS, kSensorDataDepth); }
+DataWriterQos sensor_data_writer_qos() { return with(DATAWRITER_QOS_DEFAULT, BEST_EFFORT_RELIABILITY_QOS, kSensorDataDepth); }
+DataReaderQos reliable_reader_qos(int depth) { return with(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, depth); }
+DataWriterQos reliable_writer_qos(int depth) { return with(DATAWRITER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, depth); }
+
+}  // namespace hopnav::dds

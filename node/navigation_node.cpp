@@ -1,0 +1,108 @@
+#include "navigation_node.hpp"
+
+#include "dds/qos.hpp"
+#include "messages/output_messages.hpp"
+#include "messages/stamp.hpp"
+
+namespace hopnav {
+
+NavigationNode::NavigationNode(const NodeConfig& config, const Map& map)
+    : config_(config),
+      imu_frame_(messages::imu_frame_from_string(config.node.imu_frame)),
+      localizer_(map, config.hop, config.hop.localizer, config.camera) {
+  pipeline_ = std::make_unique<LocalizerPipeline>(localizer_, config_.pipeline,
+                                                  [this](const PipelineOutput& out) { publish(out); });
+  const NodeOptions& n = config_.node;
+  const std::string& ns = n.vehicle_namespace;
+  participant_ = std::make_unique<dds::Participant>(n.participant("hopnav_" + (ns.empty() ? "node" : ns)));
+  geopose_writer_ = std::make_unique<GeoPoseWriter>(*participant_, dds_topic_name(ns, n.topics.geopose),
+                                                    dds::reliable_writer_qos());
+  fix_writer_ = std::make_unique<FixWriter>(*participant_, dds_topic_name(ns, n.topics.fix), dds::reliable_writer_qos());
+  status_writer_ = std::make_unique<StatusWriter>(*participant_, dds_topic_name(ns, n.topics.status),
+                                                  dds::reliable_writer_qos());
+  image_reader_ = std::make_unique<ImageReader>(
+      *participant_, dds_topic_name(ns, n.topics.image), dds::sensor_data_reader_qos(),
+      [this](const sensor_msgs::msg::Image& m) {
+        auto d = messages::decode_image(m);
+        d.value ? pipeline_->push(std::move(*d.value)) : drop(d.reason);
+      });
+  imu_reader_ = std::make_unique<ImuReader>(*participant_, dds_topic_name(ns, n.topics.imu),
+                                            dds::sensor_data_reader_qos(), [this](const sensor_msgs::msg::Imu& m) {
+                                              auto d = messages::decode_imu(m, imu_frame_);
+                                              d.value ? pipeline_->push(*d.value) : drop(d.reason);
+                                            });
+  altitude_reader_ = std::make_unique<AltitudeReader>(
+      *participant_, dds_topic_name(ns, n.topics.altitude), dds::sensor_data_reader_qos(),
+      [this](const mavros_msgs::msg::Altitude& m) {
+        auto d = messages::decode_altitude(m, config_.node.altitude_field);
+        d.value ? pipeline_->push(*d.value) : drop(d.reason);
+      });
+  if (n.subscribe_gps) {
+    gps_reader_ = std::make_unique<FixReader>(*participant_, dds_topic_name(ns, n.topics.gps),
+                                              dds::sensor_data_reader_qos(),
+                                              [this](const sensor_msgs::msg::NavSatFix&) { ++gps_fixes_; });
+  }
+  for (const std::string& other : n.fleet) {
+    fleet_readers_.push_back(std::make_unique<GeoPoseReader>(
+        *participant_, dds_topic_name(other, n.topics.geopose), dds::reliable_reader_qos(),
+        [this, other](const geographic_msgs::msg::GeoPoseWithCovarianceStamped& m) { heard_pose(other, m); }));
+  }
+}
+
+NavigationNode::~NavigationNode() {
+  // Readers first (no more input), then the pipeline (drains into the writers).
+  fleet_readers_.clear();
+  gps_reader_.reset();
+  altitude_reader_.reset();
+  imu_reader_.reset();
+  image_reader_.reset();
+  stop();
+}
+
+void NavigationNode::start() { pipeline_->start(); }
+void NavigationNode::stop() {
+  pipeline_->stop();
+  // What the last frames produced reaches the subscribers before the writers go.
+  constexpr std::chrono::seconds kFlushTimeout(2);
+  geopose_writer_->wait_for_acknowledgments(kFlushTimeout);
+  fix_writer_->wait_for_acknowledgments(kFlushTimeout);
+  status_writer_->wait_for_acknowledgments(kFlushTimeout);
+}
+
+void NavigationNode::drop(const std::string& reason) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++dropped_[reason];
+}
+
+std::map<std::string, std::uint64_t> NavigationNode::dropped_input() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return dropped_;
+}
+
+std::map<std::string, VehiclePose> NavigationNode::vehicles() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return vehicles_;
+}
+
+void NavigationNode::heard_pose(const std::string& ns, const geographic_msgs::msg::GeoPoseWithCovarianceStamped& m) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  VehiclePose& v = vehicles_[ns];
+  v.vehicle_namespace = ns;
+  v.t_ns = messages::to_nanoseconds(m.header().stamp());
+  v.lat = m.pose().pose().position().latitude();
+  v.lon = m.pose().pose().position().longitude();
+  v.sigma_m = std::sqrt(std::max(0.0, m.pose().covariance()[0]));
+  ++v.poses;
+}
+
+void NavigationNode::publish(const PipelineOutput& out) {
+  if (messages::has_new_position(out)) {
+    geopose_writer_->write(messages::to_geopose(out));
+    fix_writer_->write(messages::to_navsatfix(out));
+    geographic_msgs::msg::GeoPoseWithCovarianceStamped own = messages::to_geopose(out);
+    heard_pose(config_.node.vehicle_namespace, own);
+  }
+  status_writer_->write(messages::to_status(out, dropped_input()));
+}
+
+}  // namespace hopnav

@@ -1,0 +1,92 @@
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "dds/dds_participant.hpp"
+#include "dds/dds_reader.hpp"
+#include "dds/dds_writer.hpp"
+#include "geographic_msgs/msg/GeoPoseWithCovarianceStampedPubSubTypes.h"
+#include "hopnav/geo/map.hpp"
+#include "hopnav/localizer/localizer.hpp"
+#include "hopnav/pipeline/localizer_pipeline.hpp"
+#include "hopnav_msgs/msg/RegistrationStatusPubSubTypes.h"
+#include "mavros_msgs/msg/AltitudePubSubTypes.h"
+#include "messages/input_messages.hpp"
+#include "node_config.hpp"
+#include "sensor_msgs/msg/ImagePubSubTypes.h"
+#include "sensor_msgs/msg/ImuPubSubTypes.h"
+#include "sensor_msgs/msg/NavSatFixPubSubTypes.h"
+
+namespace hopnav {
+
+// The last geo-pose heard from one vehicle (own or another).
+struct VehiclePose {
+  std::string vehicle_namespace;
+  std::int64_t t_ns = 0;
+  double lat = 0.0, lon = 0.0, sigma_m = 0.0;
+  std::uint64_t poses = 0;
+};
+
+// The product: one DDS participant around the localiser pipeline.
+// Inputs (image, IMU, altitude, optional GPS) are decoded on Fast DDS's
+// receive threads (bad samples dropped and counted by reason) and queued; the
+// localiser runs on the pipeline's thread and every frame's result goes out
+// as a status, and, when it carries a position, as a geo-pose and a fix.
+class NavigationNode {
+ public:
+  NavigationNode(const NodeConfig& config, const Map& map);
+  ~NavigationNode();
+  NavigationNode(const NavigationNode&) = delete;
+  NavigationNode& operator=(const NavigationNode&) = delete;
+
+  void start();
+  void stop();  // finishes the queued input, then returns
+
+  std::map<std::string, std::uint64_t> dropped_input() const;
+  PipelineCounters counters() const { return pipeline_->counters(); }
+  std::map<std::string, VehiclePose> vehicles() const;
+  std::uint64_t gps_fixes() const { return gps_fixes_; }
+
+ private:
+  void drop(const std::string& reason);
+  void publish(const PipelineOutput& out);
+  void heard_pose(const std::string& ns, const geographic_msgs::msg::GeoPoseWithCovarianceStamped& m);
+
+  using ImageReader = dds::Reader<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
+  using ImuReader = dds::Reader<sensor_msgs::msg::Imu, sensor_msgs::msg::ImuPubSubType>;
+  using AltitudeReader = dds::Reader<mavros_msgs::msg::Altitude, mavros_msgs::msg::AltitudePubSubType>;
+  using FixReader = dds::Reader<sensor_msgs::msg::NavSatFix, sensor_msgs::msg::NavSatFixPubSubType>;
+  using GeoPoseReader = dds::Reader<geographic_msgs::msg::GeoPoseWithCovarianceStamped,
+                                    geographic_msgs::msg::GeoPoseWithCovarianceStampedPubSubType>;
+  using GeoPoseWriter = dds::Writer<geographic_msgs::msg::GeoPoseWithCovarianceStamped,
+                                    geographic_msgs::msg::GeoPoseWithCovarianceStampedPubSubType>;
+  using FixWriter = dds::Writer<sensor_msgs::msg::NavSatFix, sensor_msgs::msg::NavSatFixPubSubType>;
+  using StatusWriter = dds::Writer<hopnav_msgs::msg::RegistrationStatus, hopnav_msgs::msg::RegistrationStatusPubSubType>;
+
+  NodeConfig config_;
+  messages::ImuFrame imu_frame_;
+  Localizer localizer_;
+  std::unique_ptr<LocalizerPipeline> pipeline_;
+
+  mutable std::mutex mutex_;
+  std::map<std::string, std::uint64_t> dropped_;
+  std::map<std::string, VehiclePose> vehicles_;
+  std::atomic<std::uint64_t> gps_fixes_{0};
+
+  // Declared last: destroyed first, so no callback outlives what it uses.
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<GeoPoseWriter> geopose_writer_;
+  std::unique_ptr<FixWriter> fix_writer_;
+  std::unique_ptr<StatusWriter> status_writer_;
+  std::unique_ptr<ImageReader> image_reader_;
+  std::unique_ptr<ImuReader> imu_reader_;
+  std::unique_ptr<AltitudeReader> altitude_reader_;
+  std::unique_ptr<FixReader> gps_reader_;
+  std::vector<std::unique_ptr<GeoPoseReader>> fleet_readers_;
+};
+
+}  // namespace hopnav

@@ -1,0 +1,109 @@
+#include "node_config.hpp"
+
+#include <filesystem>
+#include <regex>
+
+#include "hopnav/config/json_reader.hpp"
+#include "hopnav/core/error.hpp"
+
+namespace hopnav {
+namespace {
+constexpr int kMaxDomainId = 232;  // DDS: port numbers overflow above it
+
+// ROS 2 names: letters, digits, underscores, separated by single slashes.
+void check_name(const std::string& key, const std::string& name, bool may_be_empty) {
+  static const std::regex valid("[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*");
+  if (name.empty() && may_be_empty) return;
+  if (!std::regex_match(name, valid)) {
+    throw Error("config: '" + key + "' = \"" + name + "\" is not a valid ROS 2 name");
+  }
+}
+}  // namespace
+
+void TopicOptions::read(JsonReader& in) {
+  for (auto [key, value] : {std::pair{"image", &image}, {"imu", &imu}, {"altitude", &altitude}, {"gps", &gps},
+                            {"geopose", &geopose}, {"fix", &fix}, {"status", &status}}) {
+    *value = in.text(key, *value);
+    check_name(in.key_path(key), *value, false);
+  }
+}
+
+nlohmann::json TopicOptions::to_json() const {
+  return {{"image", image}, {"imu", imu}, {"altitude", altitude}, {"gps", gps},
+          {"geopose", geopose}, {"fix", fix}, {"status", status}};
+}
+
+void NodeOptions::read(JsonReader& in, const std::string& base_dir) {
+  domain_id = in.integer("domain_id", domain_id, 0, kMaxDomainId);
+  vehicle_namespace = in.text("namespace", vehicle_namespace);
+  check_name(in.key_path("namespace"), vehicle_namespace, true);
+  JsonReader t = in.child("topics");
+  topics.read(t);
+  t.finish();
+  profiles_file = in.text("profiles_file", profiles_file);
+  if (!profiles_file.empty() && std::filesystem::path(profiles_file).is_relative()) {
+    profiles_file = (std::filesystem::path(base_dir) / profiles_file).lexically_normal().string();
+  }
+  participant_profile = in.text("participant_profile", participant_profile);
+  altitude_field = in.choice("altitude_field", altitude_field,
+                             {"monotonic", "amsl", "local", "relative", "terrain", "bottom_clearance"});
+  imu_frame = in.choice("imu_frame", imu_frame, {"enu_flu", "ned_frd"});
+  subscribe_gps = in.boolean("subscribe_gps", subscribe_gps);
+  fleet = in.texts("fleet", fleet);
+  for (const auto& ns : fleet) check_name(in.key_path("fleet"), ns, false);
+}
+
+nlohmann::json NodeOptions::to_json() const {
+  return {{"domain_id", domain_id},
+          {"namespace", vehicle_namespace},
+          {"topics", topics.to_json()},
+          {"profiles_file", profiles_file},
+          {"participant_profile", participant_profile},
+          {"altitude_field", altitude_field},
+          {"imu_frame", imu_frame},
+          {"subscribe_gps", subscribe_gps},
+          {"fleet", fleet}};
+}
+
+dds::ParticipantOptions NodeOptions::participant(const std::string& name) const {
+  return {domain_id, profiles_file, participant_profile, name};
+}
+
+std::string dds_topic_name(const std::string& vehicle_namespace, const std::string& relative) {
+  return vehicle_namespace.empty() ? "rt/" + relative : "rt/" + vehicle_namespace + "/" + relative;
+}
+
+NodeConfig NodeConfig::load(const std::string& file) {
+  nlohmann::json j = read_json_file(file);
+  if (!j.is_object()) throw Error("config: " + file + " is not a JSON object");
+  const std::string base = std::filesystem::path(file).parent_path().string();
+  const std::string base_dir = base.empty() ? "." : base;
+  NodeConfig c;
+  const nlohmann::json empty = nlohmann::json::object();
+  const nlohmann::json node = j.value("node", empty), camera = j.value("camera", empty),
+                       pipeline = j.value("pipeline", empty);
+  j.erase("node");
+  j.erase("camera");
+  j.erase("pipeline");
+  c.hop = HopConfig::from_json(j, base_dir);
+  JsonReader n(node, "node");
+  c.node.read(n, base_dir);
+  n.finish();
+  JsonReader cam(camera, "camera");
+  c.camera.read(cam);
+  cam.finish();
+  JsonReader p(pipeline, "pipeline");
+  c.pipeline.read(p);
+  p.finish();
+  return c;
+}
+
+nlohmann::json NodeConfig::to_json() const {
+  nlohmann::json j = hop.to_json();
+  j["camera"] = camera.to_json();
+  j["pipeline"] = pipeline.to_json();
+  j["node"] = node.to_json();
+  return j;
+}
+
+}  // namespace hopnav

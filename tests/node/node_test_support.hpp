@@ -1,0 +1,77 @@
+#pragma once
+// What the node tests share: paths of the built programs, a subscriber of a
+// node's outputs that counts and keeps what it heard, and a unique DDS domain
+// per test (tests run in parallel).
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "dds/dds_reader.hpp"
+#include "dds/qos.hpp"
+#include "geographic_msgs/msg/GeoPoseWithCovarianceStampedPubSubTypes.h"
+#include "hopnav_msgs/msg/RegistrationStatusPubSubTypes.h"
+#include "messages/stamp.hpp"
+#include "node_config.hpp"
+#include "sensor_msgs/msg/NavSatFixPubSubTypes.h"
+#include "support/test_data.hpp"
+
+namespace hopnav::test {
+
+inline std::string program(const std::string& name) { return std::string(HOPNAV_BIN_DIR) + "/" + name; }
+inline std::string default_config() { return repo_path("config/default.json"); }
+
+inline NodeConfig node_config(int domain, const std::string& ns = "uav0") {
+  NodeConfig c = NodeConfig::load(default_config());
+  c.node.domain_id = domain;
+  c.node.vehicle_namespace = ns;
+  return c;
+}
+
+// Everything a node publishes for one namespace, as received.
+class OutputRecorder {
+ public:
+  OutputRecorder(dds::Participant& participant, const NodeOptions& n)
+      : poses_(participant, dds_topic_name(n.vehicle_namespace, n.topics.geopose), dds::reliable_reader_qos(100),
+               [this](const geographic_msgs::msg::GeoPoseWithCovarianceStamped& m) { keep(geoposes, m); }),
+        fixes_(participant, dds_topic_name(n.vehicle_namespace, n.topics.fix), dds::reliable_reader_qos(100),
+               [this](const sensor_msgs::msg::NavSatFix& m) { keep(fixes, m); }),
+        status_(participant, dds_topic_name(n.vehicle_namespace, n.topics.status), dds::reliable_reader_qos(100),
+                [this](const hopnav_msgs::msg::RegistrationStatus& m) { keep(statuses, m); }) {}
+
+  bool wait_matched(std::chrono::milliseconds timeout) const {
+    return poses_.matched().wait_for(1, timeout) && fixes_.matched().wait_for(1, timeout) &&
+           status_.matched().wait_for(1, timeout);
+  }
+  // Waits until `count` statuses arrived.
+  bool wait_statuses(size_t count, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return arrived_.wait_for(lock, timeout, [&] { return statuses.size() >= count; });
+  }
+  std::unique_lock<std::mutex> lock() { return std::unique_lock<std::mutex>(mutex_); }
+
+  std::vector<geographic_msgs::msg::GeoPoseWithCovarianceStamped> geoposes;
+  std::vector<sensor_msgs::msg::NavSatFix> fixes;
+  std::vector<hopnav_msgs::msg::RegistrationStatus> statuses;
+
+ private:
+  template <typename T>
+  void keep(std::vector<T>& into, const T& m) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      into.push_back(m);
+    }
+    arrived_.notify_all();
+  }
+
+  std::mutex mutex_;
+  std::condition_variable arrived_;
+  dds::Reader<geographic_msgs::msg::GeoPoseWithCovarianceStamped,
+              geographic_msgs::msg::GeoPoseWithCovarianceStampedPubSubType>
+      poses_;
+  dds::Reader<sensor_msgs::msg::NavSatFix, sensor_msgs::msg::NavSatFixPubSubType> fixes_;
+  dds::Reader<hopnav_msgs::msg::RegistrationStatus, hopnav_msgs::msg::RegistrationStatusPubSubType> status_;
+};
+
+}  // namespace hopnav::test

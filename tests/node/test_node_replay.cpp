@@ -1,0 +1,79 @@
+// Two processes and the test: hopnav-replay publishes the demo dataset,
+// hopnav-node localises it, this test subscribes to the node's outputs and
+// compares them with hop-eval's path (run_method) on the same dataset.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hopnav/eval/evaluator.hpp"
+#include "node_test_support.hpp"
+#include "support/child_process.hpp"
+#include "support/demo_dataset.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using hopnav::test::ChildProcess;
+using hopnav::test::program;
+
+constexpr int kDomain = 61;  // unique among the node tests
+constexpr double kDegreesPerMetre = 1.0 / 111320.0;  // of latitude, near enough for millimetres
+constexpr double kSameWithinM = 0.02;
+
+TEST(NodeReplay, EveryFrameYieldsAnOutputAndTheSamePositionsAsTheEvaluator) {
+  const hopnav::Dataset& d = hopnav::test::demo_dataset();
+  const std::string domain = std::to_string(kDomain);
+  const hopnav::NodeConfig config = hopnav::test::node_config(kDomain);
+  hopnav::dds::Participant participant(config.node.participant("hopnav_test"));
+  hopnav::test::OutputRecorder heard(participant, config.node);
+
+  ChildProcess node({program("hopnav-node"), "--domain", domain, "--quiet"}, testing::TempDir() + "node_replay_node.log");
+  ASSERT_TRUE(heard.wait_matched(30s)) << "the node's writers never matched";
+  // Rate 20: a frame every 100 ms, well above the localiser's cost, so the
+  // bounded queue never has to drop one and every frame is comparable.
+  ChildProcess replay({program("hopnav-replay"), d.folder, "--rate", "20", "--domain", domain, "--linger", "0.2"},
+                      testing::TempDir() + "node_replay_replay.log");
+  ASSERT_EQ(replay.wait(120s), 0) << "replay failed";
+  ASSERT_TRUE(heard.wait_statuses(d.frames.size(), 30s)) << "statuses: " << heard.statuses.size();
+  node.signal(SIGTERM);
+  EXPECT_EQ(node.wait(20s), 0) << "the node did not stop cleanly on SIGTERM";
+
+  const hopnav::Map map = hopnav::dataset_map(d);
+  const auto report = hopnav::run_method("hop", d, map, hopnav::HopConfig::from_preset("hopnav"), nullptr);
+  auto lock = heard.lock();
+  ASSERT_EQ(heard.statuses.size(), d.frames.size());
+  size_t pose = 0, compared = 0;
+  double worst_m = 0.0;
+  for (size_t k = 0; k < d.frames.size(); ++k) {
+    const hopnav::Estimate& e = report.frames[k].estimate;
+    EXPECT_EQ(hopnav::messages::to_nanoseconds(heard.statuses[k].header().stamp()), d.frames[k].t_ns);
+    const std::string state = e.accepted ? hopnav::to_string(e.state) : "rejected";
+    EXPECT_EQ(heard.statuses[k].state(), state) << "frame " << k;
+    if (!(e.accepted && e.has_position)) continue;
+    ASSERT_LT(pose, heard.geoposes.size());
+    const auto& g = heard.geoposes[pose];
+    const auto& f = heard.fixes[pose];
+    ++pose;
+    EXPECT_EQ(hopnav::messages::to_nanoseconds(g.header().stamp()), e.t_ns);
+    // Same code path, same numbers, up to what the wire changes: altitude
+    // travels as float32 (mavros_msgs/Altitude) and the attitude in ROS axes
+    // and back. Measured: at most 1 cm (0.001 map px) on the demo flight.
+    const double north_m = (g.pose().pose().position().latitude() - e.position.lat) / kDegreesPerMetre;
+    const double east_m = (g.pose().pose().position().longitude() - e.position.lon) / kDegreesPerMetre *
+                          std::cos(e.position.lat * M_PI / 180.0);
+    worst_m = std::max(worst_m, std::hypot(north_m, east_m));
+    EXPECT_LT(std::hypot(north_m, east_m), kSameWithinM) << "frame " << k;
+    EXPECT_NEAR(std::sqrt(g.pose().covariance()[0]), e.sigma_m, 1e-3);
+    EXPECT_TRUE(std::isnan(g.pose().pose().position().altitude()));
+    EXPECT_EQ(f.latitude(), g.pose().pose().position().latitude());
+    EXPECT_EQ(f.position_covariance_type(), sensor_msgs::msg::NavSatFix_Constants::COVARIANCE_TYPE_DIAGONAL_KNOWN);
+    EXPECT_NEAR(f.position_covariance()[0], e.sigma_m * e.sigma_m, 1e-2);
+    ++compared;
+  }
+  EXPECT_EQ(pose, heard.geoposes.size());
+  EXPECT_GT(compared, 100u);
+  std::printf("node: %zu statuses, %zu geo-poses, at most %.4f m from hop-eval's positions\n", heard.statuses.size(),
+              pose, worst_m);
+}
+
+}  // namespace
