@@ -20,7 +20,7 @@
 
 namespace {
 const char* kUsage = R"(usage: hopnav-replay DATASET [--rate R|max] [--ns NAMESPACE] [--domain N] [--gps]
-                     [--config FILE] [--mono] [--frames N] [--wait S] [--linger S]
+                     [--config FILE] [--mono] [--frames N] [--wait S] [--linger S] [--settle S]
 
 Publishes the dataset's frames (sensor_msgs/Image), attitude (sensor_msgs/Imu,
 ROS ENU/FLU) and altitude (mavros_msgs/Altitude) in time order on
@@ -31,6 +31,7 @@ also the ground truth as sensor_msgs/NavSatFix on rt/<ns>/gps/fix.
   --frames N  stop after N frames
   --wait S    wait up to S s for a subscriber of the images (default 20)
   --linger S  keep the writers S s after the last sample (default 1)
+  --settle S  after matching, wait S s for the subscriber's side (default 0.5)
 Topic names, namespace and domain come from --config (default
 config/default.json), overridden by --ns and --domain.
 )";
@@ -49,7 +50,7 @@ int run(int argc, char** argv) {
   }
   const std::string folder = argv[1];
   const hopnav::cli::Args args(argc - 1, argv + 1,
-                               {"rate", "ns", "domain", "gps", "config", "mono", "frames", "wait", "linger"});
+                               {"rate", "ns", "domain", "gps", "config", "mono", "frames", "wait", "linger", "settle"});
   hopnav::NodeConfig config =
       hopnav::NodeConfig::load(args.one("config", hopnav::source_dir() + "/config/default.json"));
   hopnav::NodeOptions& n = config.node;
@@ -87,6 +88,10 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "hopnav-replay: no subscriber within %.0f s\n", wait.count() / 1000.0);
     return 2;
   }
+  // Our writers learn of the node's readers before its readers learn of our
+  // writers, and best-effort samples sent in between are dropped; DDS offers
+  // the writer no signal for the reader's side, so give discovery a moment.
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(1000 * args.number("settle", 0.5))));
 
   hopnav::cli::install_stop_signals();
   const auto start = std::chrono::steady_clock::now();

@@ -7,3 +7,4 @@ function(hopnav_node_test name)
 endfunction()
 
 hopnav_node_test(test_node_replay test_node_replay.cpp)
+hopnav_node_test(test_node_bad_input test_node_bad_input.cpp)

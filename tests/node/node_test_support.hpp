@@ -49,6 +49,18 @@ class OutputRecorder {
     std::unique_lock<std::mutex> lock(mutex_);
     return arrived_.wait_for(lock, timeout, [&] { return statuses.size() >= count; });
   }
+  // Waits until a status of the frame stamped t_ns arrived.
+  bool wait_for_stamp(std::int64_t t_ns, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return arrived_.wait_for(lock, timeout, [&] { return status_at(t_ns) != nullptr; });
+  }
+  // The status of the frame stamped t_ns (call with the lock held), or null.
+  const hopnav_msgs::msg::RegistrationStatus* status_at(std::int64_t t_ns) const {
+    for (const auto& s : statuses) {
+      if (messages::to_nanoseconds(s.header().stamp()) == t_ns) return &s;
+    }
+    return nullptr;
+  }
   std::unique_lock<std::mutex> lock() { return std::unique_lock<std::mutex>(mutex_); }
 
   std::vector<geographic_msgs::msg::GeoPoseWithCovarianceStamped> geoposes;

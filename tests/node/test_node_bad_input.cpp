@@ -1,0 +1,136 @@
+// Bad samples on every input topic are dropped and counted in the node's
+// status topic; the node keeps localising and stops cleanly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <opencv2/imgcodecs.hpp>
+
+#include "dds/dds_writer.hpp"
+#include "mavros_msgs/msg/AltitudePubSubTypes.h"
+#include "messages/dataset_messages.hpp"
+#include "node_test_support.hpp"
+#include "sensor_msgs/msg/ImagePubSubTypes.h"
+#include "sensor_msgs/msg/ImuPubSubTypes.h"
+#include "support/child_process.hpp"
+#include "support/demo_dataset.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using hopnav::test::ChildProcess;
+using hopnav::test::program;
+
+constexpr int kDomain = 62;
+
+using ImageWriter = hopnav::dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
+using ImuWriter = hopnav::dds::Writer<sensor_msgs::msg::Imu, sensor_msgs::msg::ImuPubSubType>;
+using AltitudeWriter = hopnav::dds::Writer<mavros_msgs::msg::Altitude, mavros_msgs::msg::AltitudePubSubType>;
+
+std::map<std::string, std::uint64_t> counts_of(const hopnav_msgs::msg::RegistrationStatus& s) {
+  std::map<std::string, std::uint64_t> counts;
+  for (size_t i = 0; i < s.rejected_reasons().size(); ++i) counts[s.rejected_reasons()[i]] = s.rejected_counts()[i];
+  return counts;
+}
+
+TEST(NodeBadInput, MalformedSamplesAreDroppedAndCountedAndTheNodeKeepsWorking) {
+  const hopnav::Dataset& d = hopnav::test::demo_dataset();
+  const hopnav::NodeConfig config = hopnav::test::node_config(kDomain);
+  const hopnav::NodeOptions& n = config.node;
+  hopnav::dds::Participant participant(n.participant("hopnav_test_bad_input"));
+  hopnav::test::OutputRecorder heard(participant, n);
+  ImageWriter images(participant, hopnav::dds_topic_name(n.vehicle_namespace, n.topics.image),
+                     hopnav::dds::sensor_data_writer_qos());
+  ImuWriter imu(participant, hopnav::dds_topic_name(n.vehicle_namespace, n.topics.imu),
+                hopnav::dds::sensor_data_writer_qos());
+  AltitudeWriter altitude(participant, hopnav::dds_topic_name(n.vehicle_namespace, n.topics.altitude),
+                          hopnav::dds::sensor_data_writer_qos());
+
+  ChildProcess node({program("hopnav-node"), "--domain", std::to_string(kDomain), "--quiet"},
+                    testing::TempDir() + "node_bad_input.log");
+  ASSERT_TRUE(heard.wait_matched(30s));
+  ASSERT_TRUE(images.matched().wait_for(1, 30s) && imu.matched().wait_for(1, 30s) &&
+              altitude.matched().wait_for(1, 30s));
+
+  const cv::Mat frame = cv::imread(d.frame_path(d.frames[5]), cv::IMREAD_GRAYSCALE);
+  const std::int64_t t = d.frames[5].t_ns;
+  const auto good_image = hopnav::messages::to_image_message(t, frame, "camera");
+  auto publish_sensors_near = [&](std::int64_t around) {
+    for (const auto& s : d.imu) {
+      if (std::abs(s.t_ns - around) < 1000000000) {
+        imu.write(hopnav::messages::to_imu_message(s, hopnav::messages::ImuFrame::enu_flu));
+      }
+    }
+    for (const auto& s : d.altitude) {
+      if (std::abs(s.t_ns - around) < 1000000000) altitude.write(hopnav::messages::to_altitude_message(s));
+    }
+  };
+
+  // Our writers see the node's readers before its readers see our writers,
+  // and best-effort samples sent in between are lost: probe with a frame of
+  // an earlier time until the node answers with a status.
+  const std::int64_t t_probe = d.frames[4].t_ns;
+  const cv::Mat probe_frame = cv::imread(d.frame_path(d.frames[4]), cv::IMREAD_GRAYSCALE);
+  bool answered = false;
+  for (int attempt = 0; attempt < 15 && !answered; ++attempt) {
+    publish_sensors_near(t_probe);
+    images.write(hopnav::messages::to_image_message(t_probe + attempt, probe_frame, "camera"));
+    answered = heard.wait_statuses(1, 2s);
+  }
+  ASSERT_TRUE(answered) << "the node never answered";
+  const std::uint64_t frames_before = [&] {
+    auto lock = heard.lock();
+    return heard.statuses.back().frames_received();
+  }();
+
+  // Images: data size != step x height, step shorter than a row, unknown encoding.
+  auto short_data = good_image;
+  short_data.data().resize(short_data.data().size() - 7);
+  images.write(short_data);
+  auto short_step = good_image;
+  short_step.step(short_step.width() - 1);
+  short_step.data().resize(static_cast<size_t>(short_step.step()) * short_step.height());
+  images.write(short_step);
+  auto unknown = good_image;
+  unknown.encoding("yuv422_yuy2_whatever");
+  images.write(unknown);
+  // IMU: NaN quaternion, non-unit quaternion. Altitude: NaN.
+  auto nan_imu = hopnav::messages::to_imu_message(d.imu[0], hopnav::messages::ImuFrame::enu_flu);
+  nan_imu.orientation().x(std::numeric_limits<double>::quiet_NaN());
+  imu.write(nan_imu);
+  auto long_imu = hopnav::messages::to_imu_message(d.imu[0], hopnav::messages::ImuFrame::enu_flu);
+  long_imu.orientation().w(3.0);
+  imu.write(long_imu);
+  auto nan_alt = hopnav::messages::to_altitude_message(d.altitude[0]);
+  nan_alt.relative(std::numeric_limits<float>::quiet_NaN());
+  altitude.write(nan_alt);
+
+  // Then good sensors around the frame and the frame: it is localised.
+  publish_sensors_near(t);
+  images.write(good_image);
+  ASSERT_TRUE(heard.wait_for_stamp(t, 30s));
+  // A frame older than the last: rejected by the localiser, counted.
+  images.write(hopnav::messages::to_image_message(t - 500000000, frame, "camera"));
+  ASSERT_TRUE(heard.wait_for_stamp(t - 500000000, 30s));
+
+  {
+    auto lock = heard.lock();
+    const auto& good = *heard.status_at(t);
+    const auto& old = *heard.status_at(t - 500000000);
+    EXPECT_NE(good.state(), "rejected") << good.reason();
+    EXPECT_EQ(old.state(), "rejected");
+    EXPECT_EQ(old.reason(), "frame_out_of_order");
+    const auto counts = counts_of(old);
+    for (const char* reason : {"image_data_size_mismatch", "image_step_too_small", "image_unknown_encoding",
+                               "imu_invalid_orientation", "altitude_not_finite", "frame_out_of_order"}) {
+      EXPECT_EQ(counts.count(reason) ? counts.at(reason) : 0, reason == std::string("imu_invalid_orientation") ? 2u : 1u)
+          << reason;
+    }
+    EXPECT_GE(old.frames_received(), frames_before + 2);  // the two well-formed ones, and nothing lost
+  }
+  EXPECT_FALSE(node.wait(0ms).has_value()) << "the node must still run";
+  node.signal(SIGTERM);
+  EXPECT_EQ(node.wait(20s), 0);
+}
+
+}  // namespace
