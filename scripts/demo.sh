@@ -1,8 +1,56 @@
 #!/usr/bin/env bash
-# The main job on the embedded demo: installs what is missing, builds, and runs
-# the offline registration demo (frames of one date registered on another).
+# The main job on the embedded demo: installs what is missing, builds, renders
+# the demo flight (second-date Sentinel-2 frames over the first-date map),
+# and flies it through the product: hopnav-replay publishes the frames,
+# attitude and altitude over DDS, hopnav-node localises them, hopnav-echo
+# prints the geo-poses with their error against ground truth.
+# Everything lands in build/demo/ (dataset, node.log, echo.log).
+# Options: --rate R (replay speed, default 20x real time), --domain N (default 0).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+RATE=20
+DOMAIN=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --rate) RATE="$2"; shift 2 ;;
+    --domain) DOMAIN="$2"; shift 2 ;;
+    *) echo "demo.sh: unknown option $1 (--rate R, --domain N)" >&2; exit 1 ;;
+  esac
+done
+
 bash scripts/setup.sh
 bash scripts/build.sh
-./build/bin/hop-demo --out build/demo "$@"
+OUT=build/demo
+mkdir -p "$OUT"
+echo "demo: rendering the demo flight into $OUT/dataset"
+./build/bin/hop-sim config/scenarios/demo.json "$OUT/dataset" > "$OUT/sim.log"
+
+NODE_PID=""
+ECHO_PID=""
+cleanup() {
+  [ -n "$ECHO_PID" ] && kill "$ECHO_PID" 2>/dev/null || true
+  [ -n "$NODE_PID" ] && kill "$NODE_PID" 2>/dev/null || true
+}
+trap cleanup EXIT
+
+./build/bin/hopnav-node --config config/default.json --domain "$DOMAIN" > "$OUT/node.log" 2>&1 &
+NODE_PID=$!
+./build/bin/hopnav-echo --domain "$DOMAIN" --truth "$OUT/dataset" > "$OUT/echo.log" 2>&1 &
+ECHO_PID=$!
+echo "demo: hopnav-node (pid $NODE_PID) and hopnav-echo started; replaying at ${RATE}x"
+./build/bin/hopnav-replay "$OUT/dataset" --rate "$RATE" --domain "$DOMAIN"
+kill -INT "$NODE_PID"
+wait "$NODE_PID"
+NODE_PID=""
+# The node waits for its last outputs to be acknowledged before it exits, so
+# the echo has heard everything by now.
+kill -INT "$ECHO_PID"
+wait "$ECHO_PID" || true
+ECHO_PID=""
+echo "demo: the node said:"
+grep -E "frames|stopped" "$OUT/node.log" | tail -2
+echo "demo: the first and last poses heard (all in $OUT/echo.log):"
+grep "^pose" "$OUT/echo.log" | head -3
+echo "   ..."
+grep "^pose" "$OUT/echo.log" | tail -3
+tail -1 "$OUT/echo.log"

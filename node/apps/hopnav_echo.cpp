@@ -1,6 +1,10 @@
 // hopnav-echo: prints a node's outputs, one line per frame (like
 // `ros2 topic echo`, but one line): the geo-pose and the registration status.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <map>
+#include <vector>
 #include <cstdio>
 #include <iostream>
 #include <mutex>
@@ -11,17 +15,31 @@
 #include "dds/qos.hpp"
 #include "geographic_msgs/msg/GeoPoseWithCovarianceStampedPubSubTypes.h"
 #include "hopnav_msgs/msg/RegistrationStatusPubSubTypes.h"
+#include "hopnav/core/statistics.hpp"
+#include "hopnav/sim/dataset.hpp"
 #include "messages/stamp.hpp"
 #include "node_config.hpp"
 #include "stop_signal.hpp"
 
 namespace {
 const char* kUsage = R"(usage: hopnav-echo [--ns NAMESPACE] [--domain N] [--config FILE] [--count N] [--timeout S]
+                   [--truth DATASET]
 
 Prints rt/<ns>/hop/geopose (one "pose" line each) and rt/<ns>/hop/status
 (one "status" line each). Stops after N poses (--count), after S s without
-any sample (--timeout), or on Ctrl-C. Exit 0 when anything was received.
+any sample (--timeout), or on Ctrl-C. With --truth, each pose also shows its
+error against the dataset's ground truth at the same stamp, and the end a
+summary. Exit 0 when anything was received.
 )";
+
+// Horizontal distance (m) between two nearby WGS-84 points.
+double metres_between(double lat1, double lon1, double lat2, double lon2) {
+  constexpr double kEarthRadius = 6371008.8;
+  const double to_rad = M_PI / 180.0;
+  const double north = (lat2 - lat1) * to_rad * kEarthRadius;
+  const double east = (lon2 - lon1) * to_rad * kEarthRadius * std::cos(0.5 * (lat1 + lat2) * to_rad);
+  return std::hypot(north, east);
+}
 
 using GeoPoseReader = hopnav::dds::Reader<geographic_msgs::msg::GeoPoseWithCovarianceStamped,
                                           geographic_msgs::msg::GeoPoseWithCovarianceStampedPubSubType>;
@@ -33,7 +51,7 @@ double seconds(const builtin_interfaces::msg::Time& t) {
 }
 
 int run(int argc, char** argv) {
-  const hopnav::cli::Args args(argc, argv, {"ns", "domain", "config", "count", "timeout", "help"});
+  const hopnav::cli::Args args(argc, argv, {"ns", "domain", "config", "count", "timeout", "truth", "help"});
   if (args.has("help")) {
     std::cout << kUsage;
     return 0;
@@ -46,6 +64,11 @@ int run(int argc, char** argv) {
   const auto count = static_cast<std::uint64_t>(args.number("count", 0));
   const double timeout_s = args.number("timeout", 0);
 
+  std::map<std::int64_t, std::pair<double, double>> truth;  // stamp -> lat, lon
+  if (args.has("truth")) {
+    for (const auto& g : hopnav::read_dataset(args.one("truth")).groundtruth) truth[g.t_ns] = {g.lat, g.lon};
+  }
+  std::vector<double> errors;
   std::mutex print;
   std::atomic<std::uint64_t> poses{0}, statuses{0};
   std::atomic<std::int64_t> last_heard{std::chrono::steady_clock::now().time_since_epoch().count()};
@@ -57,8 +80,15 @@ int run(int argc, char** argv) {
                             [&](const geographic_msgs::msg::GeoPoseWithCovarianceStamped& m) {
                               std::lock_guard<std::mutex> lock(print);
                               const auto& p = m.pose().pose().position();
-                              std::printf("pose   t=%.3f lat=%.7f lon=%.7f sigma=%.2f m\n", seconds(m.header().stamp()),
+                              std::printf("pose   t=%.3f lat=%.7f lon=%.7f sigma=%.2f m", seconds(m.header().stamp()),
                                           p.latitude(), p.longitude(), std::sqrt(m.pose().covariance()[0]));
+                              const auto it = truth.find(hopnav::messages::to_nanoseconds(m.header().stamp()));
+                              if (it != truth.end()) {
+                                errors.push_back(
+                                    metres_between(p.latitude(), p.longitude(), it->second.first, it->second.second));
+                                std::printf(" error=%.1f m", errors.back());
+                              }
+                              std::printf("\n");
                               std::fflush(stdout);
                               ++poses;
                               heard();
@@ -80,6 +110,17 @@ int run(int argc, char** argv) {
     const auto idle = std::chrono::steady_clock::now().time_since_epoch().count() - last_heard.load();
     if (timeout_s > 0 && std::chrono::steady_clock::duration(idle) > std::chrono::duration<double>(timeout_s)) break;
   }
+  std::lock_guard<std::mutex> lock(print);
+  std::printf("hopnav-echo: %llu poses, %llu statuses", static_cast<unsigned long long>(poses.load()),
+              static_cast<unsigned long long>(statuses.load()));
+  if (!errors.empty()) {
+    double sum2 = 0.0;
+    for (double e : errors) sum2 += e * e;
+    std::printf("; against ground truth: RMSE %.1f m, median %.1f m, max %.1f m over %zu poses",
+                std::sqrt(sum2 / static_cast<double>(errors.size())), hopnav::median(errors),
+                *std::max_element(errors.begin(), errors.end()), errors.size());
+  }
+  std::printf("\n");
   return poses + statuses > 0 ? 0 : 2;
 }
 }  // namespace

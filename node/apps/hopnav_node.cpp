@@ -67,6 +67,10 @@ int run(int argc, char** argv) {
   }
   node.stop();
   report(node);
+  for (const auto& [ns, v] : node.vehicles()) {
+    std::printf("hopnav-node: vehicle %s: %llu poses, last at t=%.3f s (%.7f, %.7f)\n", ns.c_str(),
+                static_cast<unsigned long long>(v.poses), static_cast<double>(v.t_ns) * 1e-9, v.lat, v.lon);
+  }
   std::printf("hopnav-node: stopped\n");
   return 0;
 }

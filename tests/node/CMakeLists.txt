@@ -8,3 +8,5 @@ endfunction()
 
 hopnav_node_test(test_node_replay test_node_replay.cpp)
 hopnav_node_test(test_node_bad_input test_node_bad_input.cpp)
+hopnav_node_test(test_node_fleet test_node_fleet.cpp)
+hopnav_node_test(test_node_large_images test_node_large_images.cpp)

@@ -1,0 +1,72 @@
+// 1280 x 960 images (1.2 MB mono8, 3.7 MB rgb8) reach the node over shared
+// memory and over UDP: the XML profile's segment and socket sizes are in use.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "dds/dds_writer.hpp"
+#include "hopnav/config/json_reader.hpp"
+#include "messages/dataset_messages.hpp"
+#include "node_test_support.hpp"
+#include "sensor_msgs/msg/ImagePubSubTypes.h"
+#include "support/child_process.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using hopnav::test::ChildProcess;
+using hopnav::test::program;
+using ImageWriter = hopnav::dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
+
+class LargeImages : public testing::TestWithParam<std::pair<const char*, int>> {};
+
+TEST_P(LargeImages, ReachTheNode) {
+  const auto [profile, domain] = GetParam();
+  const std::string config_file = testing::TempDir() + "large_images_" + profile + ".json";
+  {
+    nlohmann::json j = hopnav::read_json_file(hopnav::test::default_config());
+    j["map"]["rasters"] = {hopnav::test::demo_map_raster()};
+    j["node"]["profiles_file"] = hopnav::test::repo_path("config/fastdds_profiles.xml");
+    j["node"]["participant_profile"] = profile;
+    std::ofstream(config_file) << j.dump(2);
+  }
+  hopnav::NodeConfig config = hopnav::NodeConfig::load(config_file);
+  config.node.domain_id = domain;
+  hopnav::dds::Participant participant(config.node.participant("hopnav_test_large"));
+  hopnav::test::OutputRecorder heard(participant, config.node);
+  ImageWriter images(participant, hopnav::dds_topic_name("uav0", config.node.topics.image),
+                     hopnav::dds::sensor_data_writer_qos());
+  ChildProcess node({program("hopnav-node"), "--config", config_file, "--domain", std::to_string(domain), "--quiet"},
+                    testing::TempDir() + "large_images_" + profile + ".log");
+  ASSERT_TRUE(heard.wait_matched(30s));
+  ASSERT_TRUE(images.matched().wait_for(1, 30s));
+
+  // The node's camera is 640 x 480: it answers each large frame with a status
+  // rejecting its format, which proves the frame arrived whole.
+  cv::Mat grey(960, 1280, CV_8UC1), colour(960, 1280, CV_8UC3);
+  cv::randu(grey, 0, 255);
+  cv::randu(colour, 0, 255);
+  std::int64_t t = 1000000000;
+  for (const cv::Mat* image : {&grey, &colour}) {
+    bool answered = false;
+    // Repeated until heard: best-effort samples sent before the node's reader
+    // has matched our writer are lost (a discovery race, not a size limit).
+    for (int attempt = 0; attempt < 15 && !answered; ++attempt) {
+      t += 1000000;
+      images.write(hopnav::messages::to_image_message(t, *image, "camera"));
+      answered = heard.wait_for_stamp(t, 2s);
+    }
+    ASSERT_TRUE(answered) << profile << ": a " << image->cols << " x " << image->rows << " x "
+                          << image->channels() << " frame never arrived";
+    auto lock = heard.lock();
+    EXPECT_EQ(heard.status_at(t)->reason(), "frame_wrong_format");
+  }
+  node.signal(SIGTERM);
+  EXPECT_EQ(node.wait(20s), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Transports, LargeImages,
+                         testing::Values(std::pair{"hopnav_participant", 66}, std::pair{"hopnav_participant_udp", 67}),
+                         [](const auto& info) { return std::string(info.param.second == 66 ? "SharedMemory" : "Udp"); });
+
+}  // namespace
