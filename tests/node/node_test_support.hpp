@@ -15,6 +15,7 @@
 #include "messages/stamp.hpp"
 #include "node_config.hpp"
 #include "sensor_msgs/msg/NavSatFixPubSubTypes.h"
+#include "sensor_msgs/msg/NavSatStatus.h"
 #include "support/test_data.hpp"
 
 namespace hopnav::test {
