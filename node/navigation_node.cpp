@@ -1,10 +1,19 @@
 #include "navigation_node.hpp"
 
+#include <cmath>
+#include <limits>
+
 #include "dds/qos.hpp"
+#include "hopnav/geo/geodesy.hpp"
+#include "sensor_msgs/msg/NavSatStatus.h"
 #include "messages/output_messages.hpp"
 #include "messages/stamp.hpp"
 
 namespace hopnav {
+namespace {
+constexpr size_t kGpsHistory = 200;                 // fixes kept: minutes of a 1-5 Hz receiver
+constexpr std::int64_t kGpsMatchNs = 500000000;     // a GPS fix this close in time compares with a frame
+}  // namespace
 
 NavigationNode::NavigationNode(const NodeConfig& config, const Map& map)
     : config_(config),
@@ -40,7 +49,7 @@ NavigationNode::NavigationNode(const NodeConfig& config, const Map& map)
   if (n.subscribe_gps) {
     gps_reader_ = std::make_unique<FixReader>(*participant_, dds_topic_name(ns, n.topics.gps),
                                               dds::sensor_data_reader_qos(),
-                                              [this](const sensor_msgs::msg::NavSatFix&) { ++gps_fixes_; });
+                                              [this](const sensor_msgs::msg::NavSatFix& m) { heard_gps(m); });
   }
   for (const std::string& other : n.fleet) {
     fleet_readers_.push_back(std::make_unique<GeoPoseReader>(
@@ -95,6 +104,32 @@ void NavigationNode::heard_pose(const std::string& ns, const geographic_msgs::ms
   ++v.poses;
 }
 
+void NavigationNode::heard_gps(const sensor_msgs::msg::NavSatFix& m) {
+  ++gps_fixes_;
+  if (!std::isfinite(m.latitude()) || !std::isfinite(m.longitude()) ||
+      m.status().status() < sensor_msgs::msg::NavSatStatus_Constants::STATUS_FIX) {
+    drop("gps_no_fix");
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  gps_[messages::to_nanoseconds(m.header().stamp())] = {m.latitude(), m.longitude()};
+  while (gps_.size() > kGpsHistory) gps_.erase(gps_.begin());
+}
+
+double NavigationNode::gps_distance(std::int64_t t_ns, const LatLon& p) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto after = gps_.lower_bound(t_ns);
+  auto best = gps_.end();
+  std::int64_t best_gap = kGpsMatchNs + 1;
+  for (auto it : {after, after == gps_.begin() ? gps_.end() : std::prev(after)}) {
+    if (it == gps_.end()) continue;
+    const std::int64_t gap = std::abs(it->first - t_ns);
+    if (gap < best_gap) best = it, best_gap = gap;
+  }
+  if (best == gps_.end()) return std::numeric_limits<double>::quiet_NaN();
+  return distance_m(p, best->second);
+}
+
 void NavigationNode::publish(const PipelineOutput& out) {
   if (messages::has_new_position(out)) {
     geopose_writer_->write(messages::to_geopose(out));
@@ -102,7 +137,10 @@ void NavigationNode::publish(const PipelineOutput& out) {
     geographic_msgs::msg::GeoPoseWithCovarianceStamped own = messages::to_geopose(out);
     heard_pose(config_.node.vehicle_namespace, own);
   }
-  status_writer_->write(messages::to_status(out, dropped_input()));
+  auto status = messages::to_status(out, dropped_input());
+  status.gps_distance_m(out.estimate.has_position ? gps_distance(out.estimate.t_ns, out.estimate.position)
+                                                  : std::numeric_limits<double>::quiet_NaN());
+  status_writer_->write(status);
 }
 
 }  // namespace hopnav

@@ -55,6 +55,9 @@ class NavigationNode {
   void drop(const std::string& reason);
   void publish(const PipelineOutput& out);
   void heard_pose(const std::string& ns, const geographic_msgs::msg::GeoPoseWithCovarianceStamped& m);
+  void heard_gps(const sensor_msgs::msg::NavSatFix& m);
+  // Distance from the GPS fix nearest in time to t_ns (NaN: none close enough).
+  double gps_distance(std::int64_t t_ns, const LatLon& position) const;
 
   using ImageReader = dds::Reader<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
   using ImuReader = dds::Reader<sensor_msgs::msg::Imu, sensor_msgs::msg::ImuPubSubType>;
@@ -75,6 +78,7 @@ class NavigationNode {
   mutable std::mutex mutex_;
   std::map<std::string, std::uint64_t> dropped_;
   std::map<std::string, VehiclePose> vehicles_;
+  std::map<std::int64_t, LatLon> gps_;  // recent GPS fixes by stamp, for comparison only
   std::atomic<std::uint64_t> gps_fixes_{0};
 
   // Declared last: destroyed first, so no callback outlives what it uses.

@@ -16,6 +16,7 @@
 #include "geographic_msgs/msg/GeoPoseWithCovarianceStampedPubSubTypes.h"
 #include "hopnav_msgs/msg/RegistrationStatusPubSubTypes.h"
 #include "hopnav/core/statistics.hpp"
+#include "hopnav/geo/geodesy.hpp"
 #include "hopnav/sim/dataset.hpp"
 #include "messages/stamp.hpp"
 #include "node_config.hpp"
@@ -32,14 +33,6 @@ error against the dataset's ground truth at the same stamp, and the end a
 summary. Exit 0 when anything was received.
 )";
 
-// Horizontal distance (m) between two nearby WGS-84 points.
-double metres_between(double lat1, double lon1, double lat2, double lon2) {
-  constexpr double kEarthRadius = 6371008.8;
-  const double to_rad = M_PI / 180.0;
-  const double north = (lat2 - lat1) * to_rad * kEarthRadius;
-  const double east = (lon2 - lon1) * to_rad * kEarthRadius * std::cos(0.5 * (lat1 + lat2) * to_rad);
-  return std::hypot(north, east);
-}
 
 using GeoPoseReader = hopnav::dds::Reader<geographic_msgs::msg::GeoPoseWithCovarianceStamped,
                                           geographic_msgs::msg::GeoPoseWithCovarianceStampedPubSubType>;
@@ -84,8 +77,8 @@ int run(int argc, char** argv) {
                                           p.latitude(), p.longitude(), std::sqrt(m.pose().covariance()[0]));
                               const auto it = truth.find(hopnav::messages::to_nanoseconds(m.header().stamp()));
                               if (it != truth.end()) {
-                                errors.push_back(
-                                    metres_between(p.latitude(), p.longitude(), it->second.first, it->second.second));
+                                errors.push_back(hopnav::distance_m({p.latitude(), p.longitude()},
+                                                                    {it->second.first, it->second.second}));
                                 std::printf(" error=%.1f m", errors.back());
                               }
                               std::printf("\n");

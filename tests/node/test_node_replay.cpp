@@ -31,7 +31,8 @@ TEST(NodeReplay, EveryFrameYieldsAnOutputAndTheSamePositionsAsTheEvaluator) {
   ASSERT_TRUE(heard.wait_matched(30s)) << "the node's writers never matched";
   // Rate 20: a frame every 100 ms, well above the localiser's cost, so the
   // bounded queue never has to drop one and every frame is comparable.
-  ChildProcess replay({program("hopnav-replay"), d.folder, "--rate", "20", "--domain", domain, "--linger", "0.2"},
+  ChildProcess replay({program("hopnav-replay"), d.folder, "--rate", "20", "--domain", domain, "--linger", "0.2",
+                       "--gps"},
                       testing::TempDir() + "node_replay_replay.log");
   ASSERT_EQ(replay.wait(120s), 0) << "replay failed";
   ASSERT_TRUE(heard.wait_statuses(d.frames.size(), 30s)) << "statuses: " << heard.statuses.size();
@@ -44,6 +45,7 @@ TEST(NodeReplay, EveryFrameYieldsAnOutputAndTheSamePositionsAsTheEvaluator) {
   ASSERT_EQ(heard.statuses.size(), d.frames.size());
   size_t pose = 0, compared = 0;
   double worst_m = 0.0;
+  int without_gps = 0;
   for (size_t k = 0; k < d.frames.size(); ++k) {
     const hopnav::Estimate& e = report.frames[k].estimate;
     EXPECT_EQ(hopnav::messages::to_nanoseconds(heard.statuses[k].header().stamp()), d.frames[k].t_ns);
@@ -68,10 +70,18 @@ TEST(NodeReplay, EveryFrameYieldsAnOutputAndTheSamePositionsAsTheEvaluator) {
     EXPECT_EQ(f.latitude(), g.pose().pose().position().latitude());
     EXPECT_EQ(f.position_covariance_type(), sensor_msgs::msg::NavSatFix_Constants::COVARIANCE_TYPE_DIAGONAL_KNOWN);
     EXPECT_NEAR(f.position_covariance()[0], e.sigma_m * e.sigma_m, 1e-2);
+    // The replay's GPS is the ground truth: the status compares with it.
+    const double gps = heard.statuses[k].gps_distance_m();
+    if (std::isnan(gps)) {
+      ++without_gps;
+    } else {
+      EXPECT_NEAR(gps, report.frames[k].error_m, 0.5 + 0.01 * report.frames[k].error_m) << "frame " << k;
+    }
     ++compared;
   }
   EXPECT_EQ(pose, heard.geoposes.size());
   EXPECT_GT(compared, 100u);
+  EXPECT_LE(without_gps, 2) << "the GPS fix of a frame arrives with it";
   std::printf("node: %zu statuses, %zu geo-poses, at most %.4f m from hop-eval's positions\n", heard.statuses.size(),
               pose, worst_m);
 }
