@@ -78,15 +78,7 @@ void NavigationNode::stop() {
   status_writer_->wait_for_acknowledgments(kFlushTimeout);
 }
 
-void NavigationNode::drop(const std::string& reason) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  ++dropped_[reason];
-}
-
-std::map<std::string, std::uint64_t> NavigationNode::dropped_input() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return dropped_;
-}
+void NavigationNode::drop(const std::string& reason) { record_.record_input_drop(reason); }
 
 std::map<std::string, VehiclePose> NavigationNode::vehicles() const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -111,6 +103,7 @@ void NavigationNode::heard_gps(const sensor_msgs::msg::NavSatFix& m) {
     drop("gps_no_fix");
     return;
   }
+  record_.record_gps(messages::to_nanoseconds(m.header().stamp()), {m.latitude(), m.longitude()});
   std::lock_guard<std::mutex> lock(mutex_);
   gps_[messages::to_nanoseconds(m.header().stamp())] = {m.latitude(), m.longitude()};
   while (gps_.size() > kGpsHistory) gps_.erase(gps_.begin());
@@ -137,9 +130,11 @@ void NavigationNode::publish(const PipelineOutput& out) {
     geographic_msgs::msg::GeoPoseWithCovarianceStamped own = messages::to_geopose(out);
     heard_pose(config_.node.vehicle_namespace, own);
   }
+  const double gps = out.estimate.has_position ? gps_distance(out.estimate.t_ns, out.estimate.position)
+                                               : std::numeric_limits<double>::quiet_NaN();
+  record_.record(out, gps);
   auto status = messages::to_status(out, dropped_input());
-  status.gps_distance_m(out.estimate.has_position ? gps_distance(out.estimate.t_ns, out.estimate.position)
-                                                  : std::numeric_limits<double>::quiet_NaN());
+  status.gps_distance_m(gps);
   status_writer_->write(status);
 }
 

@@ -13,6 +13,7 @@
 #include "hopnav/geo/map.hpp"
 #include "hopnav/localizer/localizer.hpp"
 #include "hopnav/pipeline/localizer_pipeline.hpp"
+#include "hopnav/telemetry/flight_record.hpp"
 #include "hopnav_msgs/msg/RegistrationStatusPubSubTypes.h"
 #include "mavros_msgs/msg/AltitudePubSubTypes.h"
 #include "messages/input_messages.hpp"
@@ -46,7 +47,9 @@ class NavigationNode {
   void start();
   void stop();  // finishes the queued input, then returns
 
-  std::map<std::string, std::uint64_t> dropped_input() const;
+  std::map<std::string, std::uint64_t> dropped_input() const { return record_.input_dropped(); }
+  const FlightRecord& record() const { return record_; }
+  const NodeConfig& config() const { return config_; }
   PipelineCounters counters() const { return pipeline_->counters(); }
   std::map<std::string, VehiclePose> vehicles() const;
   std::uint64_t gps_fixes() const { return gps_fixes_; }
@@ -75,8 +78,8 @@ class NavigationNode {
   Localizer localizer_;
   std::unique_ptr<LocalizerPipeline> pipeline_;
 
+  FlightRecord record_;
   mutable std::mutex mutex_;
-  std::map<std::string, std::uint64_t> dropped_;
   std::map<std::string, VehiclePose> vehicles_;
   std::map<std::int64_t, LatLon> gps_;  // recent GPS fixes by stamp, for comparison only
   std::atomic<std::uint64_t> gps_fixes_{0};

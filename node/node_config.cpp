@@ -81,10 +81,8 @@ NodeConfig NodeConfig::load(const std::string& file) {
   NodeConfig c;
   const nlohmann::json empty = nlohmann::json::object();
   const nlohmann::json node = j.value("node", empty), camera = j.value("camera", empty),
-                       pipeline = j.value("pipeline", empty);
-  j.erase("node");
-  j.erase("camera");
-  j.erase("pipeline");
+                       pipeline = j.value("pipeline", empty), http = j.value("http", empty);
+  for (const char* section : {"node", "camera", "pipeline", "http"}) j.erase(section);
   c.hop = HopConfig::from_json(j, base_dir);
   JsonReader n(node, "node");
   c.node.read(n, base_dir);
@@ -95,6 +93,9 @@ NodeConfig NodeConfig::load(const std::string& file) {
   JsonReader p(pipeline, "pipeline");
   c.pipeline.read(p);
   p.finish();
+  JsonReader h(http, "http");
+  c.http.read(h);
+  h.finish();
   return c;
 }
 
@@ -103,6 +104,7 @@ nlohmann::json NodeConfig::to_json() const {
   j["camera"] = camera.to_json();
   j["pipeline"] = pipeline.to_json();
   j["node"] = node.to_json();
+  j["http"] = http.to_json();
   return j;
 }
 

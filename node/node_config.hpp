@@ -7,6 +7,7 @@
 #include "hopnav/config/hop_config.hpp"
 #include "hopnav/frame/camera_model.hpp"
 #include "hopnav/pipeline/pipeline_options.hpp"
+#include "http/http_options.hpp"
 
 namespace hopnav {
 class JsonReader;
@@ -47,12 +48,13 @@ struct NodeOptions {
 std::string dds_topic_name(const std::string& vehicle_namespace, const std::string& relative);
 
 // A node's whole configuration file: the registration (HopConfig keys),
-// "camera", "pipeline" and "node".
+// "camera", "pipeline", "node" and "http".
 struct NodeConfig {
   HopConfig hop;
   CameraOptions camera;
   PipelineOptions pipeline;
   NodeOptions node;
+  HttpOptions http;
 
   static NodeConfig load(const std::string& file);
   nlohmann::json to_json() const;

@@ -4,15 +4,17 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include "../../src/apps/cli_args.hpp"
 #include "hopnav/geo/map_builder.hpp"
+#include "http/status_server.hpp"
 #include "navigation_node.hpp"
 #include "stop_signal.hpp"
 
 namespace {
-const char* kUsage = R"(usage: hopnav-node [--config FILE] [--domain N] [--ns NAMESPACE] [--quiet]
+const char* kUsage = R"(usage: hopnav-node [--config FILE] [--domain N] [--ns NAMESPACE] [--http-port P] [--no-http] [--quiet]
 
 Runs the localiser as a DDS node (Fast DDS, ROS 2 wire conventions):
   in:  rt/<ns>/camera/image_raw (sensor_msgs/Image), rt/<ns>/imu/data
@@ -39,7 +41,7 @@ void report(const hopnav::NavigationNode& node) {
 }
 
 int run(int argc, char** argv) {
-  const hopnav::cli::Args args(argc, argv, {"config", "domain", "ns", "quiet", "help"});
+  const hopnav::cli::Args args(argc, argv, {"config", "domain", "ns", "http-port", "no-http", "quiet", "help"});
   if (args.has("help")) {
     std::cout << kUsage;
     return 0;
@@ -48,11 +50,19 @@ int run(int argc, char** argv) {
       hopnav::NodeConfig::load(args.one("config", hopnav::source_dir() + "/config/default.json"));
   config.node.domain_id = static_cast<int>(args.number("domain", config.node.domain_id));
   config.node.vehicle_namespace = args.one("ns", config.node.vehicle_namespace);
+  config.http.port = static_cast<int>(args.number("http-port", config.http.port));
+  if (args.has("no-http")) config.http.enabled = false;
   std::printf("hopnav-node: configuration %s\n", config.to_json().dump().c_str());
   const hopnav::Map map = hopnav::build_map(config.hop.map);
   std::printf("hopnav-node: map %d x %d px at %.3f px/m\n", map.width(), map.height(), map.px_per_m());
   hopnav::cli::install_stop_signals();
   hopnav::NavigationNode node(config, map);
+  std::unique_ptr<hopnav::StatusServer> http;
+  if (config.http.enabled) {
+    http = std::make_unique<hopnav::StatusServer>(node, map, config.http);
+    std::printf("hopnav-node: HTTP on http://%s:%d/ (status: /api/v1/status, health: /readyz)\n",
+                config.http.bind_address.c_str(), http->port());
+  }
   node.start();
   std::printf("hopnav-node: running on domain %d, namespace '%s'\n", config.node.domain_id,
               config.node.vehicle_namespace.c_str());
@@ -60,11 +70,13 @@ int run(int argc, char** argv) {
   auto last_report = std::chrono::steady_clock::now();
   while (!hopnav::cli::stop_requested()) {
     std::this_thread::sleep_for(kPoll);
+    if (http) http->heartbeat();
     if (!args.has("quiet") && std::chrono::steady_clock::now() - last_report >= kReportEvery) {
       report(node);
       last_report = std::chrono::steady_clock::now();
     }
   }
+  http.reset();  // no requests while the node winds down
   node.stop();
   report(node);
   for (const auto& [ns, v] : node.vehicles()) {

@@ -64,7 +64,7 @@ int run(int argc, char** argv) {
   const hopnav::messages::ImuFrame imu_frame = hopnav::messages::imu_frame_from_string(n.imu_frame);
 
   hopnav::Dataset d = hopnav::read_dataset(folder);
-  if (d.frames.size() > max_frames) d.frames.resize(max_frames);
+  hopnav::keep_first_frames(d, max_frames);
   const auto timeline = hopnav::dataset_timeline(d);
 
   hopnav::dds::Participant participant(n.participant("hopnav_replay"));

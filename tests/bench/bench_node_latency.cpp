@@ -140,7 +140,7 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
   ImuWriter imu(participant, hopnav::dds_topic_name("uav0", n.topics.imu), hopnav::dds::sensor_data_writer_qos());
   AltitudeWriter altitude(participant, hopnav::dds_topic_name("uav0", n.topics.altitude),
                           hopnav::dds::sensor_data_writer_qos());
-  hopnav::test::ChildProcess node({std::string(HOPNAV_BIN_DIR) + "/hopnav-node", "--config", config_file, "--quiet"},
+  hopnav::test::ChildProcess node({std::string(HOPNAV_BIN_DIR) + "/hopnav-node", "--no-http", "--config", config_file, "--quiet"},
                                   "/tmp/hopnav_bench_latency_node.log");
   RunResult r;
   if (!poses.matched().wait_for(1, 30s) || !images.matched().wait_for(1, 30s) || !imu.matched().wait_for(1, 30s) ||

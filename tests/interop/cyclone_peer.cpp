@@ -123,7 +123,7 @@ bool publication_matched(dds_entity_t writer) {
 
 int publish(dds_entity_t participant, const std::string& ns, const std::string& folder, size_t frames, double rate) {
   hopnav::Dataset d = hopnav::read_dataset(folder);
-  if (d.frames.size() > frames) d.frames.resize(frames);
+  hopnav::keep_first_frames(d, frames);
   Topic images(participant, sensor_msgs_msg_Image_desc, topic(ns, "camera/image_raw"));
   Topic imus(participant, sensor_msgs_msg_Imu_desc, topic(ns, "imu/data"));
   Topic altitudes(participant, mavros_msgs_msg_Altitude_desc, topic(ns, "altitude"));

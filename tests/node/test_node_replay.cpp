@@ -27,7 +27,7 @@ TEST(NodeReplay, EveryFrameYieldsAnOutputAndTheSamePositionsAsTheEvaluator) {
   hopnav::dds::Participant participant(config.node.participant("hopnav_test"));
   hopnav::test::OutputRecorder heard(participant, config.node);
 
-  ChildProcess node({program("hopnav-node"), "--domain", domain, "--quiet"}, testing::TempDir() + "node_replay_node.log");
+  ChildProcess node({program("hopnav-node"), "--no-http", "--domain", domain, "--quiet"}, testing::TempDir() + "node_replay_node.log");
   ASSERT_TRUE(heard.wait_matched(30s)) << "the node's writers never matched";
   // Rate 20: a frame every 100 ms, well above the localiser's cost, so the
   // bounded queue never has to drop one and every frame is comparable.

@@ -40,6 +40,11 @@ struct Dataset {
 void write_dataset_tables(const Dataset& d);
 void prepare_dataset_folder(const std::string& folder);
 
+// The first `frames` frames of a flight: their ground truth, and the sensor
+// samples up to `sensor_margin_ns` after the last of them (so it ends there,
+// and the last frame still has samples after it to interpolate with).
+void keep_first_frames(Dataset& d, size_t frames, std::int64_t sensor_margin_ns = 1000000000);
+
 // Reads a dataset folder back, checking every header, field count, number
 // and time order; errors name the file and line.
 Dataset read_dataset(const std::string& folder);

@@ -7,6 +7,16 @@
 
 namespace hopnav {
 
+void keep_first_frames(Dataset& d, size_t frames, std::int64_t sensor_margin_ns) {
+  if (d.frames.size() <= frames) return;
+  d.frames.resize(frames);
+  const std::int64_t end = (frames == 0 ? 0 : d.frames.back().t_ns) + sensor_margin_ns;
+  auto after_end = [end](const auto& s) { return s.t_ns > end; };
+  d.imu.erase(std::remove_if(d.imu.begin(), d.imu.end(), after_end), d.imu.end());
+  d.altitude.erase(std::remove_if(d.altitude.begin(), d.altitude.end(), after_end), d.altitude.end());
+  d.groundtruth.resize(std::min(d.groundtruth.size(), frames));
+}
+
 std::vector<TimelineEvent> dataset_timeline(const Dataset& d) {
   std::vector<TimelineEvent> events;
   events.reserve(d.imu.size() + d.altitude.size() + d.frames.size());

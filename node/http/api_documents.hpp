@@ -1,0 +1,42 @@
+#pragma once
+// The JSON documents of the HTTP API, built from the flight record (pure
+// functions: the server only routes and serialises).
+#include <cstdint>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "hopnav/geo/map.hpp"
+#include "hopnav/telemetry/flight_record.hpp"
+#include "http/http_options.hpp"
+#include "navigation_node.hpp"
+
+namespace hopnav::api {
+
+// /readyz: every check with its value; ready when all pass.
+nlohmann::json readiness(const FlightRecord::Snapshot& s, const HttpOptions& options, bool* ready);
+
+nlohmann::json status(const FlightRecord::Snapshot& s, const NodeConfig& config, const Map& map);
+
+nlohmann::json map_info(const NodeConfig& config, const Map& map);
+
+// RFC 7946 FeatureCollection ([lon, lat]): one Point per frame with a
+// position (properties: time, state, MD, PSR, sigma, level) and the track as
+// a LineString; the same for GPS fixes when there are any.
+nlohmann::json trajectory(const std::vector<TrackPoint>& track, const std::vector<GpsPoint>& gps);
+
+nlohmann::json vehicles(const std::map<std::string, VehiclePose>& v, const std::string& own_namespace);
+
+// Prometheus text exposition format (version 0.0.4).
+std::string metrics(const FlightRecord::Snapshot& s);
+
+// A query parameter as a bounded integer: empty when absent, an error message
+// when malformed or out of range.
+struct IntegerParam {
+  std::optional<std::int64_t> value;
+  std::string error;
+};
+IntegerParam parse_integer(const std::string& name, const std::string& text, std::int64_t min, std::int64_t max);
+
+}  // namespace hopnav::api

@@ -1,0 +1,124 @@
+#include "http/status_server.hpp"
+
+
+#include "hopnav/core/error.hpp"
+#include "http/api_documents.hpp"
+// Last: it pulls in <resolv.h>, whose _res macro breaks Eigen headers after it.
+#include <httplib.h>
+
+namespace hopnav {
+namespace {
+// /livez fails when the process loop has not beaten for this long.
+constexpr std::chrono::seconds kLivenessTimeout(3);
+constexpr const char* kJson = "application/json";
+
+void send_json(httplib::Response& res, int status, const nlohmann::json& body) {
+  res.status = status;
+  res.set_content(body.dump(), kJson);
+}
+
+void send_error(httplib::Response& res, int status, const std::string& message) {
+  send_json(res, status, {{"error", message}, {"status", status}});
+}
+}  // namespace
+
+StatusServer::StatusServer(const NavigationNode& node, const Map& map, const HttpOptions& options)
+    : node_(node), map_(map), options_(options), server_(std::make_unique<httplib::Server>()) {
+  heartbeat();
+  server_->new_task_queue = [threads = options_.threads] { return new httplib::ThreadPool(threads); };
+  server_->set_read_timeout(std::chrono::duration<double>(options_.read_timeout_s));
+  server_->set_write_timeout(std::chrono::duration<double>(options_.write_timeout_s));
+  server_->set_payload_max_length(static_cast<size_t>(options_.max_body_bytes));
+  server_->set_default_headers({{"X-Content-Type-Options", "nosniff"}, {"Cache-Control", "no-store"}});
+  routes();
+  port_ = options_.port == 0 ? server_->bind_to_any_port(options_.bind_address)
+                             : (server_->bind_to_port(options_.bind_address, options_.port) ? options_.port : -1);
+  if (port_ < 0) {
+    throw Error("http: cannot listen on " + options_.bind_address + ":" + std::to_string(options_.port));
+  }
+  thread_ = std::thread([this] { server_->listen_after_bind(); });
+}
+
+StatusServer::~StatusServer() {
+  server_->stop();
+  if (thread_.joinable()) thread_.join();
+}
+
+void StatusServer::routes() {
+  httplib::Server& s = *server_;
+  s.Get("/livez", [this](const httplib::Request&, httplib::Response& res) {
+    const auto age = std::chrono::steady_clock::now().time_since_epoch() -
+                     std::chrono::steady_clock::duration(last_beat_ns_.load());
+    const bool alive = age < kLivenessTimeout;
+    send_json(res, alive ? 200 : 503,
+              {{"alive", alive}, {"seconds_since_loop", std::chrono::duration<double>(age).count()}});
+  });
+  auto ready = [this](const httplib::Request&, httplib::Response& res) {
+    bool ok = false;
+    const nlohmann::json body = api::readiness(node_.record().snapshot(), options_, &ok);
+    send_json(res, ok ? 200 : 503, body);
+  };
+  s.Get("/readyz", ready);
+  s.Get("/healthz", ready);
+  s.Get("/api/v1/status", [this](const httplib::Request&, httplib::Response& res) {
+    send_json(res, 200, api::status(node_.record().snapshot(), node_.config(), map_));
+  });
+  s.Get("/api/v1/map", [this](const httplib::Request&, httplib::Response& res) {
+    send_json(res, 200, api::map_info(node_.config(), map_));
+  });
+  s.Get("/api/v1/vehicles", [this](const httplib::Request&, httplib::Response& res) {
+    send_json(res, 200, api::vehicles(node_.vehicles(), node_.config().node.vehicle_namespace));
+  });
+  s.Get("/api/v1/trajectory", [this](const httplib::Request& req, httplib::Response& res) {
+    std::int64_t since = -1;
+    std::int64_t limit = options_.max_trajectory_points;
+    for (const auto& [key, value] : req.params) {
+      if (key != "since" && key != "limit") return send_error(res, 400, "unknown query parameter '" + key + "'");
+    }
+    if (req.has_param("since")) {
+      const auto p = api::parse_integer("since", req.get_param_value("since"), -1, INT64_MAX);
+      if (!p.value) return send_error(res, 400, p.error);
+      since = *p.value;
+    }
+    if (req.has_param("limit")) {
+      const auto p = api::parse_integer("limit", req.get_param_value("limit"), 1, options_.max_trajectory_points);
+      if (!p.value) return send_error(res, 400, p.error);
+      limit = *p.value;
+    }
+    const auto& record = node_.record();
+    const nlohmann::json geojson =
+        api::trajectory(record.track(since, static_cast<size_t>(limit)), record.gps(since, static_cast<size_t>(limit)));
+    res.set_content(geojson.dump(), "application/geo+json");
+  });
+  s.Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_content(api::metrics(node_.record().snapshot()), "text/plain; version=0.0.4");
+  });
+  // Only GET/HEAD exist; anything else on a known path is 405, unknown paths 404.
+  auto not_allowed = [](const httplib::Request&, httplib::Response& res) {
+    res.set_header("Allow", "GET, HEAD");
+    send_error(res, 405, "method not allowed");
+  };
+  for (const char* path : {"/livez", "/readyz", "/healthz", "/api/v1/status", "/api/v1/map", "/api/v1/vehicles",
+                           "/api/v1/trajectory", "/metrics"}) {
+    s.Post(path, not_allowed);
+    s.Put(path, not_allowed);
+    s.Delete(path, not_allowed);
+    s.Patch(path, not_allowed);
+  }
+  s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (res.status == 404) return send_error(res, 404, "no route " + req.path);
+    if (res.body.empty()) send_error(res, res.status, "request failed");
+  });
+  s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr e) {
+    std::string what = "internal error";
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::exception& x) {
+      what = x.what();
+    } catch (...) {
+    }
+    send_error(res, 500, what);
+  });
+}
+
+}  // namespace hopnav

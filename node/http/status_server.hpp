@@ -1,0 +1,46 @@
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "hopnav/geo/map.hpp"
+#include "http/http_options.hpp"
+#include "navigation_node.hpp"
+
+namespace httplib {
+class Server;
+}
+
+namespace hopnav {
+
+// The node's embedded HTTP server (cpp-httplib): health checks, status,
+// trajectory, vehicles, map and Prometheus metrics; JSON errors, GET/HEAD
+// only, bounded bodies, read/write timeouts. Runs on its own threads; reads
+// the node's flight record, never blocks the localiser.
+class StatusServer {
+ public:
+  StatusServer(const NavigationNode& node, const Map& map, const HttpOptions& options);
+  ~StatusServer();
+  StatusServer(const StatusServer&) = delete;
+  StatusServer& operator=(const StatusServer&) = delete;
+
+  // The port bound (useful with port 0: the OS chose one).
+  int port() const { return port_; }
+  // The process loop calls this; /livez fails when it stops.
+  void heartbeat() { last_beat_ns_ = std::chrono::steady_clock::now().time_since_epoch().count(); }
+
+ private:
+  void routes();
+
+  const NavigationNode& node_;
+  const Map& map_;
+  HttpOptions options_;
+  std::unique_ptr<httplib::Server> server_;
+  std::thread thread_;
+  int port_ = 0;
+  std::atomic<std::int64_t> last_beat_ns_{0};
+};
+
+}  // namespace hopnav

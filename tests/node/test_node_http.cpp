@@ -1,0 +1,167 @@
+// The node's HTTP API with curl-like requests while a replay runs: status
+// codes, JSON and GeoJSON content, errors.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include "node_test_support.hpp"
+#include "support/child_process.hpp"
+#include "support/demo_dataset.hpp"
+// Last: it pulls in <resolv.h>, whose _res macro breaks Eigen headers after it.
+#include <httplib.h>
+
+namespace {
+
+using namespace std::chrono_literals;
+using hopnav::test::ChildProcess;
+using hopnav::test::program;
+using nlohmann::json;
+
+constexpr int kDomain = 69;
+constexpr int kFrames = 20;
+
+// The port the node chose (--http-port 0), from the line it logs.
+int port_from_log(const std::string& log, std::chrono::seconds timeout) {
+  const std::regex line("HTTP on http://127\\.0\\.0\\.1:([0-9]+)/");
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    std::ifstream in(log);
+    for (std::string l; std::getline(in, l);) {
+      std::smatch m;
+      if (std::regex_search(l, m, line)) return std::stoi(m[1]);
+    }
+    std::this_thread::sleep_for(50ms);  // polling a file another process writes
+  }
+  return -1;
+}
+
+json get_json(httplib::Client& c, const std::string& path, int expected_status) {
+  const auto r = c.Get(path.c_str());
+  EXPECT_TRUE(r) << path;
+  if (!r) return json();
+  EXPECT_EQ(r->status, expected_status) << path << ": " << r->body;
+  return json::parse(r->body);
+}
+
+TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
+  const hopnav::Dataset& d = hopnav::test::demo_dataset();
+  const std::string log = testing::TempDir() + "node_http.log";
+  ChildProcess node({program("hopnav-node"), "--domain", std::to_string(kDomain), "--http-port", "0", "--quiet"}, log);
+  const int port = port_from_log(log, 30s);
+  ASSERT_GT(port, 0) << "the node never said where it listens";
+  httplib::Client c("127.0.0.1", port);
+  c.set_read_timeout(10, 0);
+
+  // Before any frame: alive, not ready, and why.
+  EXPECT_TRUE(get_json(c, "/livez", 200).at("alive").get<bool>());
+  const json not_ready = get_json(c, "/readyz", 503);
+  EXPECT_FALSE(not_ready.at("ready").get<bool>());
+  EXPECT_EQ(not_ready.at("failing"), json({"fix_recent", "frames_recent"}));
+  EXPECT_EQ(get_json(c, "/healthz", 503).at("failing").size(), 2u);
+  EXPECT_EQ(get_json(c, "/api/v1/status", 200).at("state"), "initialising");
+  EXPECT_TRUE(get_json(c, "/api/v1/trajectory", 200).at("features").empty());
+
+  ChildProcess replay({program("hopnav-replay"), d.folder, "--domain", std::to_string(kDomain), "--rate", "20",
+                       "--frames", std::to_string(kFrames), "--gps", "--linger", "0.2"},
+                      testing::TempDir() + "node_http_replay.log");
+  ASSERT_EQ(replay.wait(60s), 0);
+  // The status counts what the node localised; poll until all frames are in.
+  json status;
+  const auto until = std::chrono::steady_clock::now() + 30s;
+  do {
+    std::this_thread::sleep_for(100ms);  // polling the API
+    status = get_json(c, "/api/v1/status", 200);
+  } while (status.at("counts").at("frames_localised") < kFrames && std::chrono::steady_clock::now() < until);
+  ASSERT_EQ(status.at("counts").at("frames_localised"), kFrames);
+
+  EXPECT_TRUE(get_json(c, "/readyz", 200).at("ready").get<bool>());
+  EXPECT_EQ(status.at("counts").at("frames_received"), kFrames);
+  EXPECT_EQ(status.at("counts").at("gps_fixes"), kFrames);
+  EXPECT_EQ(status.at("version"), HOPNAV_VERSION);
+  EXPECT_EQ(status.at("configuration").at("namespace"), "uav0");
+  const json fix = status.at("last_fix");
+  ASSERT_FALSE(fix.is_null());
+  const json bounds = status.at("map").at("bounds");
+  EXPECT_GT(fix.at("lat").get<double>(), bounds.at("south").get<double>());
+  EXPECT_LT(fix.at("lat").get<double>(), bounds.at("north").get<double>());
+  EXPECT_GT(fix.at("lon").get<double>(), bounds.at("west").get<double>());
+  EXPECT_LT(fix.at("lon").get<double>(), bounds.at("east").get<double>());
+  EXPECT_LT(fix.at("gps_distance_m").get<double>(), 100.0);  // the replay's GPS is the truth
+  EXPECT_GT(status.at("latency_ms").at("p50").get<double>(), 0.0);
+
+  // GeoJSON: [lon, lat], one estimate point per frame with a position, the
+  // tracks as LineStrings, GPS points.
+  const auto r = c.Get("/api/v1/trajectory");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/geo+json");
+  const json geo = json::parse(r->body);
+  EXPECT_EQ(geo.at("type"), "FeatureCollection");
+  std::map<std::string, int> kinds;
+  std::vector<std::int64_t> stamps;
+  for (const json& f : geo.at("features")) {
+    EXPECT_EQ(f.at("type"), "Feature");
+    const std::string kind = f.at("properties").at("kind");
+    ++kinds[kind];
+    if (f.at("geometry").at("type") == "Point") {
+      const json p = f.at("geometry").at("coordinates");
+      ASSERT_EQ(p.size(), 2u);
+      EXPECT_GT(p[0].get<double>(), bounds.at("west").get<double>());  // longitude first
+      EXPECT_LT(p[0].get<double>(), bounds.at("east").get<double>());
+      EXPECT_GT(p[1].get<double>(), bounds.at("south").get<double>());
+      if (kind == "estimate") {
+        stamps.push_back(f.at("properties").at("t_ns"));
+        EXPECT_TRUE(f.at("properties").contains("md"));
+        EXPECT_TRUE(f.at("properties").contains("state"));
+      }
+    }
+  }
+  EXPECT_EQ(kinds["estimate"], kFrames - 1);  // the first frame has no attitude before it
+  EXPECT_EQ(kinds["estimate_track"], 1);
+  EXPECT_EQ(kinds["gps"], kFrames);
+  EXPECT_EQ(kinds["gps_track"], 1);
+  ASSERT_GT(stamps.size(), 10u);
+  // Paging: after a point, at most `limit`.
+  const json page = get_json(c, "/api/v1/trajectory?since=" + std::to_string(stamps[9]) + "&limit=3", 200);
+  int estimates = 0;
+  for (const json& f : page.at("features")) {
+    if (f.at("properties").at("kind") == "estimate") {
+      ++estimates;
+      EXPECT_GT(f.at("properties").at("t_ns").get<std::int64_t>(), stamps[9]);
+    }
+  }
+  EXPECT_EQ(estimates, 3);
+  EXPECT_EQ(page.at("next_since"), stamps[12]);
+
+  // Bad requests: JSON errors with the right codes.
+  EXPECT_NE(get_json(c, "/api/v1/trajectory?since=abc", 400).at("error").get<std::string>().find("since"), std::string::npos);
+  EXPECT_NE(get_json(c, "/api/v1/trajectory?limit=0", 400).at("error").get<std::string>().find("limit"), std::string::npos);
+  get_json(c, "/api/v1/trajectory?limit=99999999999999999999", 400);
+  get_json(c, "/api/v1/trajectory?colour=red", 400);
+  EXPECT_NE(get_json(c, "/no/such/route", 404).at("error").get<std::string>().find("/no/such/route"), std::string::npos);
+  const auto post = c.Post("/api/v1/status", "{}", "application/json");
+  ASSERT_TRUE(post);
+  EXPECT_EQ(post->status, 405);
+  EXPECT_EQ(post->get_header_value("Allow"), "GET, HEAD");
+
+  // Vehicles, map, metrics.
+  const json vehicles = get_json(c, "/api/v1/vehicles", 200).at("vehicles");
+  ASSERT_EQ(vehicles.size(), 1u);
+  EXPECT_EQ(vehicles[0].at("namespace"), "uav0");
+  EXPECT_TRUE(vehicles[0].at("own").get<bool>());
+  EXPECT_NEAR(get_json(c, "/api/v1/map", 200).at("px_per_m").get<double>(), 0.1, 1e-9);
+  const auto metrics = c.Get("/metrics");
+  ASSERT_TRUE(metrics);
+  EXPECT_EQ(metrics->status, 200);
+  EXPECT_NE(metrics->body.find("hopnav_frames_received_total " + std::to_string(kFrames)), std::string::npos);
+  EXPECT_NE(metrics->body.find("hopnav_latency_seconds_count " + std::to_string(kFrames)), std::string::npos);
+  EXPECT_NE(metrics->body.find("hopnav_rejected_total{stage=\"localiser\",reason=\"no_attitude_at_frame_time\"} 1"),
+            std::string::npos)
+      << metrics->body;
+
+  node.signal(SIGTERM);
+  EXPECT_EQ(node.wait(20s), 0);
+}
+
+}  // namespace
