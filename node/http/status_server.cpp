@@ -15,6 +15,7 @@ constexpr const char* kJson = "application/json";
 void send_json(httplib::Response& res, int status, const nlohmann::json& body) {
   res.status = status;
   res.set_content(body.dump(), kJson);
+  res.set_header("Cache-Control", "no-store");  // live state
 }
 
 void send_error(httplib::Response& res, int status, const std::string& message) {
@@ -23,13 +24,13 @@ void send_error(httplib::Response& res, int status, const std::string& message) 
 }  // namespace
 
 StatusServer::StatusServer(const NavigationNode& node, const Map& map, const HttpOptions& options)
-    : node_(node), map_(map), options_(options), server_(std::make_unique<httplib::Server>()) {
+    : node_(node), map_(map), options_(options), tiles_(map), server_(std::make_unique<httplib::Server>()) {
   heartbeat();
   server_->new_task_queue = [threads = options_.threads] { return new httplib::ThreadPool(threads); };
   server_->set_read_timeout(std::chrono::duration<double>(options_.read_timeout_s));
   server_->set_write_timeout(std::chrono::duration<double>(options_.write_timeout_s));
   server_->set_payload_max_length(static_cast<size_t>(options_.max_body_bytes));
-  server_->set_default_headers({{"X-Content-Type-Options", "nosniff"}, {"Cache-Control", "no-store"}});
+  server_->set_default_headers({{"X-Content-Type-Options", "nosniff"}});
   routes();
   port_ = options_.port == 0 ? server_->bind_to_any_port(options_.bind_address)
                              : (server_->bind_to_port(options_.bind_address, options_.port) ? options_.port : -1);
@@ -42,6 +43,31 @@ StatusServer::StatusServer(const NavigationNode& node, const Map& map, const Htt
 StatusServer::~StatusServer() {
   server_->stop();
   if (thread_.joinable()) thread_.join();
+}
+
+void StatusServer::tile(const std::string& path, httplib::Response& res) {
+  // "{z}/{x}/{y}.png", each a small non-negative integer.
+  const size_t a = path.find('/'), b = a == std::string::npos ? a : path.find('/', a + 1);
+  constexpr const char* kSuffix = ".png";
+  if (b == std::string::npos || path.size() < b + 1 + 4 || path.compare(path.size() - 4, 4, kSuffix) != 0) {
+    return send_error(res, 400, "tile path must be /tiles/{z}/{x}/{y}.png");
+  }
+  const auto z = api::parse_integer("z", path.substr(0, a), 0, 30);
+  const auto x = api::parse_integer("x", path.substr(a + 1, b - a - 1), 0, INT32_MAX);
+  const auto y = api::parse_integer("y", path.substr(b + 1, path.size() - b - 1 - 4), 0, INT32_MAX);
+  for (const auto* p : {&z, &x, &y}) {
+    if (!p->value) return send_error(res, 400, p->error);
+  }
+  const int zi = static_cast<int>(*z.value), xi = static_cast<int>(*x.value), yi = static_cast<int>(*y.value);
+  if (zi < tiles_.min_zoom() || zi > tiles_.max_zoom()) {
+    return send_error(res, 404, "zoom " + std::to_string(zi) + " outside " + std::to_string(tiles_.min_zoom()) + ".." +
+                                    std::to_string(tiles_.max_zoom()));
+  }
+  if (!tiles_.valid(zi, xi, yi)) return send_error(res, 400, "tile x/y outside the zoom level's 2^z grid");
+  const auto png = tiles_.png(zi, xi, yi);
+  if (!png) return send_error(res, 404, "tile outside the map");
+  res.set_content(*png, "image/png");
+  res.set_header("Cache-Control", "public, max-age=3600");
 }
 
 void StatusServer::routes() {
@@ -64,8 +90,15 @@ void StatusServer::routes() {
     send_json(res, 200, api::status(node_.record().snapshot(), node_.config(), map_));
   });
   s.Get("/api/v1/map", [this](const httplib::Request&, httplib::Response& res) {
-    send_json(res, 200, api::map_info(node_.config(), map_));
+    nlohmann::json j = api::map_info(node_.config(), map_);
+    j["tiles"] = {{"url", "/tiles/{z}/{x}/{y}.png"},
+                  {"min_zoom", tiles_.min_zoom()},
+                  {"max_zoom", tiles_.max_zoom()},
+                  {"native_zoom", tiles_.native_zoom()},
+                  {"tile_size", TileRenderer::kTileSize}};
+    send_json(res, 200, j);
   });
+  s.Get(R"(/tiles/(.*))", [this](const httplib::Request& req, httplib::Response& res) { tile(req.matches[1], res); });
   s.Get("/api/v1/vehicles", [this](const httplib::Request&, httplib::Response& res) {
     send_json(res, 200, api::vehicles(node_.vehicles(), node_.config().node.vehicle_namespace));
   });
@@ -99,7 +132,7 @@ void StatusServer::routes() {
     send_error(res, 405, "method not allowed");
   };
   for (const char* path : {"/livez", "/readyz", "/healthz", "/api/v1/status", "/api/v1/map", "/api/v1/vehicles",
-                           "/api/v1/trajectory", "/metrics"}) {
+                           "/api/v1/trajectory", "/metrics", R"(/tiles/(.*))"}) {
     s.Post(path, not_allowed);
     s.Put(path, not_allowed);
     s.Delete(path, not_allowed);

@@ -6,17 +6,19 @@
 #include <thread>
 
 #include "hopnav/geo/map.hpp"
+#include "hopnav/geo/tile_renderer.hpp"
 #include "http/http_options.hpp"
 #include "navigation_node.hpp"
 
 namespace httplib {
 class Server;
-}
+struct Response;
+}  // namespace httplib
 
 namespace hopnav {
 
 // The node's embedded HTTP server (cpp-httplib): health checks, status,
-// trajectory, vehicles, map and Prometheus metrics; JSON errors, GET/HEAD
+// trajectory, vehicles, map, XYZ map tiles and Prometheus metrics; JSON errors, GET/HEAD
 // only, bounded bodies, read/write timeouts. Runs on its own threads; reads
 // the node's flight record, never blocks the localiser.
 class StatusServer {
@@ -33,10 +35,12 @@ class StatusServer {
 
  private:
   void routes();
+  void tile(const std::string& path, httplib::Response& res);
 
   const NavigationNode& node_;
   const Map& map_;
   HttpOptions options_;
+  TileRenderer tiles_;
   std::unique_ptr<httplib::Server> server_;
   std::thread thread_;
   int port_ = 0;

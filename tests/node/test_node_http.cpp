@@ -2,10 +2,15 @@
 // codes, JSON and GeoJSON content, errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <regex>
 #include <thread>
 
+#include "hopnav/geo/map_builder.hpp"
+#include "hopnav/geo/tile_renderer.hpp"
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
 #include "support/demo_dataset.hpp"
@@ -159,6 +164,51 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   EXPECT_NE(metrics->body.find("hopnav_rejected_total{stage=\"localiser\",reason=\"no_attitude_at_frame_time\"} 1"),
             std::string::npos)
       << metrics->body;
+
+  // Tiles: XYZ, 256 px PNG, the map's own pixels where it has data.
+  const json map_doc = get_json(c, "/api/v1/map", 200);
+  const json tiles = map_doc.at("tiles");
+  const int zoom = tiles.at("native_zoom");
+  EXPECT_LE(tiles.at("min_zoom").get<int>(), zoom);
+  EXPECT_GE(tiles.at("max_zoom").get<int>(), zoom);
+  const hopnav::Map map = hopnav::build_map(hopnav::NodeConfig::load(hopnav::test::default_config()).hop.map);
+  const cv::Point2d centre_px(map.width() * 0.4, map.height() * 0.6);
+  const hopnav::LatLon centre = map.pixel_to_latlon(centre_px);
+  const auto [tx, ty] = hopnav::TileRenderer::tile_of(centre, zoom);
+  const std::string tile_path = "/tiles/" + std::to_string(zoom) + "/" + std::to_string(tx) + "/" + std::to_string(ty) + ".png";
+  const auto tile = c.Get(tile_path.c_str());
+  ASSERT_TRUE(tile);
+  ASSERT_EQ(tile->status, 200) << tile->body;
+  EXPECT_EQ(tile->get_header_value("Content-Type"), "image/png");
+  const cv::Mat png = cv::imdecode(std::vector<uchar>(tile->body.begin(), tile->body.end()), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(png.cols, 256);
+  ASSERT_EQ(png.rows, 256);
+  ASSERT_EQ(png.channels(), 4);
+  // Where in the tile the point is: invert latlon_of by a fine search.
+  double best = 1e9;
+  cv::Point at;
+  for (int py = 0; py < 256; ++py) {
+    for (int px = 0; px < 256; ++px) {
+      const hopnav::LatLon p = hopnav::TileRenderer::latlon_of(zoom, tx, ty, px + 0.5, py + 0.5);
+      const double d = std::hypot(p.lat - centre.lat, p.lon - centre.lon);
+      if (d < best) best = d, at = {px, py};
+    }
+  }
+  const cv::Vec4b value = png.at<cv::Vec4b>(at);
+  EXPECT_EQ(value[3], 255);  // opaque: the map has data there
+  cv::Mat patch;
+  cv::getRectSubPix(map.grey(), {1, 1}, cv::Point2f(centre_px), patch);
+  EXPECT_NEAR(value[0], patch.at<uchar>(0, 0), 12) << "tile pixel vs map pixel at the same place";
+  const auto again = c.Get(tile_path.c_str());
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->body, tile->body);  // cached, identical
+  get_json(c, "/tiles/" + std::to_string(zoom) + "/0/0.png", 404);  // far outside the map
+  get_json(c, "/tiles/" + std::to_string(tiles.at("max_zoom").get<int>() + 1) + "/0/0.png", 404);
+  get_json(c, "/tiles/abc/1/2.png", 400);
+  get_json(c, "/tiles/5/1.png", 400);
+  get_json(c, "/tiles/5/1/2.jpg", 400);
+  get_json(c, "/tiles/" + std::to_string(zoom) + "/" + std::to_string(1 << zoom) + "/0.png", 400);
+  get_json(c, "/tiles/1/-1/0.png", 400);
 
   node.signal(SIGTERM);
   EXPECT_EQ(node.wait(20s), 0);

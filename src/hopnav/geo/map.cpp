@@ -1,5 +1,8 @@
 #include "hopnav/geo/map.hpp"
 
+#include <limits>
+#include <mutex>
+
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -23,7 +26,10 @@ bool MapGrid::operator==(const MapGrid& o) const {
 }
 
 // OGR transforms are not thread-safe; a Map is used from one thread at a time.
+// OGR coordinate transformations are not thread-safe; the map is shared by
+// the localiser and the HTTP threads, so every use takes the lock.
 struct Map::Projection {
+  std::mutex mutex;
   gdal::TransformPtr to_lonlat;
   gdal::TransformPtr to_local;
 };
@@ -68,6 +74,7 @@ cv::Point2d Map::local_to_pixel(cv::Point2d en) const {
 LatLon Map::pixel_to_latlon(cv::Point2d pixel) const {
   cv::Point2d en = pixel_to_local(pixel);
   double x = en.x, y = en.y;
+  std::lock_guard<std::mutex> lock(projection_->mutex);
   if (!projection_->to_lonlat->Transform(1, &x, &y)) {
     throw Error("geo: pixel cannot be projected to lat/lon");
   }
@@ -79,10 +86,30 @@ cv::Point2d Map::latlon_to_pixel(LatLon position) const {
     throw Error("geo: invalid latitude/longitude");
   }
   double x = position.lon, y = position.lat;
-  if (!projection_->to_local->Transform(1, &x, &y)) {
-    throw Error("geo: lat/lon cannot be projected onto the map grid");
+  {
+    std::lock_guard<std::mutex> lock(projection_->mutex);
+    if (!projection_->to_local->Transform(1, &x, &y)) {
+      throw Error("geo: lat/lon cannot be projected onto the map grid");
+    }
   }
   return local_to_pixel({x, y});
+}
+
+std::vector<cv::Point2d> Map::latlon_to_pixels(const std::vector<LatLon>& positions) const {
+  std::vector<double> x(positions.size()), y(positions.size());
+  for (size_t i = 0; i < positions.size(); ++i) {
+    x[i] = positions[i].lon;
+    y[i] = positions[i].lat;
+  }
+  std::vector<int> ok(positions.size(), 0);
+  {
+    std::lock_guard<std::mutex> lock(projection_->mutex);
+    projection_->to_local->Transform(static_cast<int>(positions.size()), x.data(), y.data(), nullptr, ok.data());
+  }
+  std::vector<cv::Point2d> pixels(positions.size());
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  for (size_t i = 0; i < positions.size(); ++i) pixels[i] = ok[i] ? local_to_pixel({x[i], y[i]}) : cv::Point2d(kNaN, kNaN);
+  return pixels;
 }
 
 }  // namespace hopnav

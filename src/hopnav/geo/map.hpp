@@ -52,9 +52,11 @@ class Map {
   cv::Point2d pixel_to_local(cv::Point2d pixel) const;
   cv::Point2d local_to_pixel(cv::Point2d east_north) const;
 
-  // Through PROJ, both directions.
+  // Through PROJ, both directions; safe from several threads (serialised).
   LatLon pixel_to_latlon(cv::Point2d pixel) const;
   cv::Point2d latlon_to_pixel(LatLon position) const;
+  // Many at once (one lock, one PROJ call); NaN where a point cannot be projected.
+  std::vector<cv::Point2d> latlon_to_pixels(const std::vector<LatLon>& positions) const;
 
  private:
   struct Projection;
