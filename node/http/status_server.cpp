@@ -138,9 +138,10 @@ void StatusServer::routes() {
     s.Delete(path, not_allowed);
     s.Patch(path, not_allowed);
   }
+  // Errors without a body of their own (no route, an oversized request) get one.
   s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
-    if (res.status == 404) return send_error(res, 404, "no route " + req.path);
-    if (res.body.empty()) send_error(res, res.status, "request failed");
+    if (!res.body.empty()) return;
+    send_error(res, res.status, res.status == 404 ? "no route " + req.path : "request failed");
   });
   s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr e) {
     std::string what = "internal error";

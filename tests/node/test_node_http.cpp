@@ -202,7 +202,7 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   const auto again = c.Get(tile_path.c_str());
   ASSERT_TRUE(again);
   EXPECT_EQ(again->body, tile->body);  // cached, identical
-  get_json(c, "/tiles/" + std::to_string(zoom) + "/0/0.png", 404);  // far outside the map
+  EXPECT_EQ(get_json(c, "/tiles/" + std::to_string(zoom) + "/0/0.png", 404).at("error"), "tile outside the map");
   get_json(c, "/tiles/" + std::to_string(tiles.at("max_zoom").get<int>() + 1) + "/0/0.png", 404);
   get_json(c, "/tiles/abc/1/2.png", 400);
   get_json(c, "/tiles/5/1.png", 400);
