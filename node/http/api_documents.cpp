@@ -43,6 +43,8 @@ std::string label(const std::string& v) {
 
 }  // namespace
 
+nlohmann::json frame_event(const TrackPoint& p) { return point_json(p); }
+
 nlohmann::json readiness(const FlightRecord::Snapshot& s, const HttpOptions& o, bool* ready) {
   const bool frames = s.seconds_since_frame && *s.seconds_since_frame <= o.max_frame_age_s;
   const bool fix = s.seconds_since_fix && *s.seconds_since_fix <= o.max_fix_age_s;

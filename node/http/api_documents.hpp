@@ -28,6 +28,9 @@ nlohmann::json trajectory(const std::vector<TrackPoint>& track, const std::vecto
 
 nlohmann::json vehicles(const std::map<std::string, VehiclePose>& v, const std::string& own_namespace);
 
+// One frame as an event's data (the same fields as a trajectory point).
+nlohmann::json frame_event(const TrackPoint& p);
+
 // Prometheus text exposition format (version 0.0.4).
 std::string metrics(const FlightRecord::Snapshot& s);
 

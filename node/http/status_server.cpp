@@ -41,6 +41,7 @@ StatusServer::StatusServer(const NavigationNode& node, const Map& map, const Htt
 }
 
 StatusServer::~StatusServer() {
+  stopping_ = true;  // event streams end within one wait
   server_->stop();
   if (thread_.joinable()) thread_.join();
 }
@@ -68,6 +69,56 @@ void StatusServer::tile(const std::string& path, httplib::Response& res) {
   if (!png) return send_error(res, 404, "tile outside the map");
   res.set_content(*png, "image/png");
   res.set_header("Cache-Control", "public, max-age=3600");
+}
+
+void StatusServer::events(httplib::Response& res) {
+  // An event stream holds a worker thread for as long as it is open: at most
+  // half of them, so status and health checks always get through.
+  if (event_streams_.fetch_add(1) >= std::max(1, options_.threads / 2)) {
+    --event_streams_;
+    res.set_header("Retry-After", "5");
+    return send_error(res, 503, "too many event streams open");
+  }
+  struct StreamState {
+    std::uint64_t frames_seen = 0;
+    std::int64_t last_t_ns = -1;
+    std::string last_state;
+    std::chrono::steady_clock::time_point last_write = std::chrono::steady_clock::now();
+  };
+  auto state = std::make_shared<StreamState>();
+  state->frames_seen = node_.record().frames_recorded();
+  const auto latest = node_.record().snapshot().last;
+  if (latest) state->last_t_ns = latest->t_ns, state->last_state = latest->state;
+  res.set_header("Cache-Control", "no-store");
+  res.set_chunked_content_provider(
+      "text/event-stream",
+      [this, state](size_t, httplib::DataSink& sink) {
+        constexpr std::chrono::milliseconds kWait(1000);
+        constexpr std::chrono::seconds kKeepAlive(15);
+        constexpr size_t kBatch = 1000;
+        if (stopping_) return false;
+        state->frames_seen = node_.record().wait_for_frames_after(state->frames_seen, kWait);
+        std::string out;
+        for (const TrackPoint& p : node_.record().track(state->last_t_ns, kBatch)) {
+          if (p.state != state->last_state) {
+            out += "event: state\ndata: " +
+                   nlohmann::json({{"t_ns", p.t_ns}, {"from", state->last_state}, {"to", p.state}}).dump() + "\n\n";
+            state->last_state = p.state;
+          }
+          if (p.has_position && p.state != "rejected") {
+            out += "event: fix\ndata: " + api::frame_event(p).dump() + "\n\n";
+          }
+          state->last_t_ns = p.t_ns;
+        }
+        const auto now = std::chrono::steady_clock::now();
+        if (out.empty() && now - state->last_write > kKeepAlive) out = ": keep-alive\n\n";
+        if (!out.empty()) {
+          if (!sink.write(out.data(), out.size())) return false;
+          state->last_write = now;
+        }
+        return sink.is_writable() && !stopping_;
+      },
+      [this](bool) { --event_streams_; });
 }
 
 void StatusServer::routes() {
@@ -99,6 +150,7 @@ void StatusServer::routes() {
     send_json(res, 200, j);
   });
   s.Get(R"(/tiles/(.*))", [this](const httplib::Request& req, httplib::Response& res) { tile(req.matches[1], res); });
+  s.Get("/api/v1/events", [this](const httplib::Request&, httplib::Response& res) { events(res); });
   s.Get("/api/v1/vehicles", [this](const httplib::Request&, httplib::Response& res) {
     send_json(res, 200, api::vehicles(node_.vehicles(), node_.config().node.vehicle_namespace));
   });
@@ -132,7 +184,7 @@ void StatusServer::routes() {
     send_error(res, 405, "method not allowed");
   };
   for (const char* path : {"/livez", "/readyz", "/healthz", "/api/v1/status", "/api/v1/map", "/api/v1/vehicles",
-                           "/api/v1/trajectory", "/metrics", R"(/tiles/(.*))"}) {
+                           "/api/v1/trajectory", "/api/v1/events", "/metrics", R"(/tiles/(.*))"}) {
     s.Post(path, not_allowed);
     s.Put(path, not_allowed);
     s.Delete(path, not_allowed);

@@ -36,6 +36,7 @@ class StatusServer {
  private:
   void routes();
   void tile(const std::string& path, httplib::Response& res);
+  void events(httplib::Response& res);
 
   const NavigationNode& node_;
   const Map& map_;
@@ -45,6 +46,8 @@ class StatusServer {
   std::thread thread_;
   int port_ = 0;
   std::atomic<std::int64_t> last_beat_ns_{0};
+  std::atomic<bool> stopping_{false};
+  std::atomic<int> event_streams_{0};  // each holds a worker thread: bounded
 };
 
 }  // namespace hopnav

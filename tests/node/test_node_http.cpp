@@ -6,6 +6,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <atomic>
 #include <regex>
 #include <thread>
 
@@ -68,6 +69,21 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   EXPECT_EQ(get_json(c, "/api/v1/status", 200).at("state"), "initialising");
   EXPECT_TRUE(get_json(c, "/api/v1/trajectory", 200).at("features").empty());
 
+  // A live event stream, open before the flight: every fix and state change.
+  std::string stream;
+  std::atomic<int> stream_fixes{0};
+  std::thread listener([&] {
+    httplib::Client sse("127.0.0.1", port);
+    sse.set_read_timeout(60, 0);
+    sse.Get("/api/v1/events", [&](const char* data, size_t length) {
+      stream.append(data, length);
+      size_t count = 0;
+      for (size_t at = stream.find("event: fix"); at != std::string::npos; at = stream.find("event: fix", at + 1)) ++count;
+      stream_fixes = static_cast<int>(count);
+      return stream_fixes < kFrames - 1;  // then hang up
+    });
+  });
+
   ChildProcess replay({program("hopnav-replay"), d.folder, "--domain", std::to_string(kDomain), "--rate", "20",
                        "--frames", std::to_string(kFrames), "--gps", "--linger", "0.2"},
                       testing::TempDir() + "node_http_replay.log");
@@ -82,6 +98,18 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   ASSERT_EQ(status.at("counts").at("frames_localised"), kFrames);
 
   EXPECT_TRUE(get_json(c, "/readyz", 200).at("ready").get<bool>());
+  listener.join();
+  EXPECT_EQ(stream_fixes, kFrames - 1);
+  EXPECT_NE(stream.find("event: state\ndata: {\"from\":\"\",\"t_ns\""), std::string::npos) << stream.substr(0, 300);
+  EXPECT_NE(stream.find("\"to\":\"registered\""), std::string::npos);
+  {
+    // Each fix event's data is one JSON object with the frame's fields.
+    const size_t at = stream.find("event: fix\ndata: ");
+    ASSERT_NE(at, std::string::npos);
+    const size_t begin = at + std::string("event: fix\ndata: ").size();
+    const json event = json::parse(stream.substr(begin, stream.find('\n', begin) - begin));
+    EXPECT_TRUE(event.contains("lat") && event.contains("md") && event.contains("state"));
+  }
   EXPECT_EQ(status.at("counts").at("frames_received"), kFrames);
   EXPECT_EQ(status.at("counts").at("gps_fixes"), kFrames);
   EXPECT_EQ(status.at("version"), HOPNAV_VERSION);

@@ -28,6 +28,17 @@ const std::vector<double>& FlightRecord::latency_buckets_s() {
 FlightRecord::FlightRecord(size_t max_points)
     : max_points_(max_points), started_(Clock::now()), buckets_(latency_buckets_s().size(), 0) {}
 
+std::uint64_t FlightRecord::frames_recorded() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return outputs_;
+}
+
+std::uint64_t FlightRecord::wait_for_frames_after(std::uint64_t seen, std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  recorded_.wait_for(lock, timeout, [&] { return outputs_ > seen; });
+  return outputs_;
+}
+
 void FlightRecord::record(const PipelineOutput& out, double gps_distance_m, Clock::time_point now) {
   const Estimate& e = out.estimate;
   TrackPoint p;
@@ -41,7 +52,7 @@ void FlightRecord::record(const PipelineOutput& out, double gps_distance_m, Cloc
   p.psr = e.psr;
   p.level = to_string(e.level);
   p.gps_distance_m = gps_distance_m;
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::mutex> lock(mutex_);
   // The track is kept in time order: a frame older than the last (rejected
   // as out of order) is counted but not drawn.
   if (track_.empty() || p.t_ns > track_.back().t_ns) {
@@ -65,6 +76,8 @@ void FlightRecord::record(const PipelineOutput& out, double gps_distance_m, Cloc
   counters_ = out.counters;
   rejected_.clear();
   for (const auto& [reason, n] : out.rejected) rejected_[reason] = static_cast<std::uint64_t>(n);
+  lock.unlock();
+  recorded_.notify_all();
 }
 
 void FlightRecord::record_gps(std::int64_t t_ns, const LatLon& position) {

@@ -1,5 +1,6 @@
 #pragma once
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -46,6 +47,11 @@ class FlightRecord {
 
   std::map<std::string, std::uint64_t> input_dropped() const;
 
+  // How many frames were recorded; waits up to `timeout` for it to pass `seen`
+  // (live streams wake on new frames instead of polling).
+  std::uint64_t frames_recorded() const;
+  std::uint64_t wait_for_frames_after(std::uint64_t seen, std::chrono::milliseconds timeout) const;
+
   // Points with t_ns > since_ns, oldest first, at most `limit`.
   std::vector<TrackPoint> track(std::int64_t since_ns, size_t limit) const;
   std::vector<GpsPoint> gps(std::int64_t since_ns, size_t limit) const;
@@ -71,6 +77,7 @@ class FlightRecord {
 
  private:
   mutable std::mutex mutex_;
+  mutable std::condition_variable recorded_;
   size_t max_points_;
   Clock::time_point started_;
   std::deque<TrackPoint> track_;
