@@ -20,6 +20,7 @@
 #include "hopnav/sim/dataset.hpp"
 #include "messages/stamp.hpp"
 #include "node_config.hpp"
+#include "node_config_args.hpp"
 #include "stop_signal.hpp"
 
 namespace {
@@ -49,11 +50,8 @@ int run(int argc, char** argv) {
     std::cout << kUsage;
     return 0;
   }
-  hopnav::NodeConfig config =
-      hopnav::NodeConfig::load(args.one("config", hopnav::source_dir() + "/config/default.json"));
+  hopnav::NodeConfig config = hopnav::cli::node_config_from(args);
   hopnav::NodeOptions& n = config.node;
-  n.domain_id = static_cast<int>(args.number("domain", n.domain_id));
-  n.vehicle_namespace = args.one("ns", n.vehicle_namespace);
   const auto count = static_cast<std::uint64_t>(args.number("count", 0));
   const double timeout_s = args.number("timeout", 0);
 

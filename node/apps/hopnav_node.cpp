@@ -11,6 +11,7 @@
 #include "hopnav/geo/map_builder.hpp"
 #include "http/status_server.hpp"
 #include "navigation_node.hpp"
+#include "node_config_args.hpp"
 #include "stop_signal.hpp"
 
 namespace {
@@ -46,10 +47,7 @@ int run(int argc, char** argv) {
     std::cout << kUsage;
     return 0;
   }
-  hopnav::NodeConfig config =
-      hopnav::NodeConfig::load(args.one("config", hopnav::source_dir() + "/config/default.json"));
-  config.node.domain_id = static_cast<int>(args.number("domain", config.node.domain_id));
-  config.node.vehicle_namespace = args.one("ns", config.node.vehicle_namespace);
+  hopnav::NodeConfig config = hopnav::cli::node_config_from(args);
   config.http.port = static_cast<int>(args.number("http-port", config.http.port));
   if (args.has("no-http")) config.http.enabled = false;
   std::printf("hopnav-node: configuration %s\n", config.to_json().dump().c_str());

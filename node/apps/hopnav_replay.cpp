@@ -13,6 +13,7 @@
 #include "mavros_msgs/msg/AltitudePubSubTypes.h"
 #include "messages/dataset_messages.hpp"
 #include "node_config.hpp"
+#include "node_config_args.hpp"
 #include "sensor_msgs/msg/ImagePubSubTypes.h"
 #include "sensor_msgs/msg/ImuPubSubTypes.h"
 #include "sensor_msgs/msg/NavSatFixPubSubTypes.h"
@@ -51,11 +52,8 @@ int run(int argc, char** argv) {
   const std::string folder = argv[1];
   const hopnav::cli::Args args(argc - 1, argv + 1,
                                {"rate", "ns", "domain", "gps", "config", "mono", "frames", "wait", "linger", "settle"});
-  hopnav::NodeConfig config =
-      hopnav::NodeConfig::load(args.one("config", hopnav::source_dir() + "/config/default.json"));
+  hopnav::NodeConfig config = hopnav::cli::node_config_from(args);
   hopnav::NodeOptions& n = config.node;
-  n.domain_id = static_cast<int>(args.number("domain", n.domain_id));
-  n.vehicle_namespace = args.one("ns", n.vehicle_namespace);
   const std::string rate_text = args.one("rate", "1");
   const bool max_rate = rate_text == "max";
   const double rate = max_rate ? 0.0 : std::stod(rate_text);
