@@ -20,7 +20,11 @@ using hopnav::test::program;
 
 constexpr int kFleetDomain = 64;
 constexpr int kServerDomain = 65;
-constexpr int kFramesPerVehicle = 20;  // 2 s of replay at rate 20
+constexpr int kFramesPerVehicle = 20;
+// Two nodes make their first fixes (whole-map searches) at once while other
+// tests run: at a frame per 200 ms the bounded queue (4 frames) never has to
+// drop one, and every status is expected.
+constexpr const char* kRate = "10";
 
 std::string log_of(const std::string& name) { return testing::TempDir() + "node_fleet_" + name + ".log"; }
 
@@ -48,16 +52,22 @@ TEST(NodeFleet, TwoVehiclesOnOneDomainDoNotInterfere) {
 
   const std::string frames = std::to_string(kFramesPerVehicle);
   // uav1 flies only half as many frames: a mix-up would show in the counts.
-  ChildProcess replay0({program("hopnav-replay"), d.folder, "--ns", "uav0", "--domain", domain, "--rate", "20",
+  ChildProcess replay0({program("hopnav-replay"), d.folder, "--ns", "uav0", "--domain", domain, "--rate", kRate,
                         "--frames", frames, "--linger", "0.2"},
                        log_of("replay0"));
-  ChildProcess replay1({program("hopnav-replay"), d.folder, "--ns", "uav1", "--domain", domain, "--rate", "20",
+  ChildProcess replay1({program("hopnav-replay"), d.folder, "--ns", "uav1", "--domain", domain, "--rate", kRate,
                         "--frames", std::to_string(kFramesPerVehicle / 2), "--linger", "0.2"},
                        log_of("replay1"));
   ASSERT_EQ(replay0.wait(60s), 0);
   ASSERT_EQ(replay1.wait(60s), 0);
-  ASSERT_TRUE(uav0.wait_statuses(kFramesPerVehicle, 30s));
-  ASSERT_TRUE(uav1.wait_statuses(kFramesPerVehicle / 2, 30s));
+  auto dropped = [](hopnav::test::OutputRecorder& r) {
+    auto lock = r.lock();
+    return r.statuses.empty() ? std::string("no status")
+                              : "dropped by the queue: " + std::to_string(r.statuses.back().frames_dropped_queue()) +
+                                    ", received: " + std::to_string(r.statuses.back().frames_received());
+  };
+  ASSERT_TRUE(uav0.wait_statuses(kFramesPerVehicle, 30s)) << dropped(uav0);
+  ASSERT_TRUE(uav1.wait_statuses(kFramesPerVehicle / 2, 30s)) << dropped(uav1);
   node0.signal(SIGTERM);
   node1.signal(SIGTERM);
   EXPECT_EQ(node0.wait(20s), 0);
@@ -93,7 +103,7 @@ TEST(NodeDiscoveryServer, NodeAndReplayMeetThroughTheServer) {
   EXPECT_FALSE(heard.wait_matched(3s)) << "matched without the discovery server: multicast is still on";
   ChildProcess server({"/usr/bin/fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", port}, log_of("server"));
   ASSERT_TRUE(heard.wait_matched(30s)) << "no match through the discovery server";
-  ChildProcess replay({program("hopnav-replay"), d.folder, "--domain", domain, "--rate", "20", "--frames",
+  ChildProcess replay({program("hopnav-replay"), d.folder, "--domain", domain, "--rate", kRate, "--frames",
                        std::to_string(kFramesPerVehicle), "--linger", "0.2"},
                       log_of("ds_replay"));
   ASSERT_EQ(replay.wait(60s), 0);

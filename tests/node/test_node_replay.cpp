@@ -35,7 +35,9 @@ TEST(NodeReplay, EveryFrameYieldsAnOutputAndTheSamePositionsAsTheEvaluator) {
                        "--gps"},
                       testing::TempDir() + "node_replay_replay.log");
   ASSERT_EQ(replay.wait(120s), 0) << "replay failed";
-  ASSERT_TRUE(heard.wait_statuses(d.frames.size(), 30s)) << "statuses: " << heard.statuses.size();
+  ASSERT_TRUE(heard.wait_statuses(d.frames.size(), 30s))
+      << "statuses: " << heard.statuses.size() << ", dropped by the queue: "
+      << (heard.statuses.empty() ? 0 : heard.statuses.back().frames_dropped_queue());
   node.signal(SIGTERM);
   EXPECT_EQ(node.wait(20s), 0) << "the node did not stop cleanly on SIGTERM";
 
