@@ -11,8 +11,7 @@
 
 namespace hopnav {
 namespace {
-constexpr size_t kGpsHistory = 200;                 // fixes kept: minutes of a 1-5 Hz receiver
-constexpr std::int64_t kGpsMatchNs = 500000000;     // a GPS fix this close in time compares with a frame
+constexpr std::int64_t kGpsMatchNs = 500000000;  // a GPS fix this close in time compares with a frame
 }  // namespace
 
 NavigationNode::NavigationNode(const NodeConfig& config, const Map& map)
@@ -97,38 +96,25 @@ void NavigationNode::heard_pose(const std::string& ns, const geographic_msgs::ms
 }
 
 void NavigationNode::heard_gps(const sensor_msgs::msg::NavSatFix& m) {
-  ++gps_fixes_;
   if (!std::isfinite(m.latitude()) || !std::isfinite(m.longitude()) ||
       m.status().status() < sensor_msgs::msg::NavSatStatus_Constants::STATUS_FIX) {
     drop("gps_no_fix");
     return;
   }
   record_.record_gps(messages::to_nanoseconds(m.header().stamp()), {m.latitude(), m.longitude()});
-  std::lock_guard<std::mutex> lock(mutex_);
-  gps_[messages::to_nanoseconds(m.header().stamp())] = {m.latitude(), m.longitude()};
-  while (gps_.size() > kGpsHistory) gps_.erase(gps_.begin());
 }
 
 double NavigationNode::gps_distance(std::int64_t t_ns, const LatLon& p) const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto after = gps_.lower_bound(t_ns);
-  auto best = gps_.end();
-  std::int64_t best_gap = kGpsMatchNs + 1;
-  for (auto it : {after, after == gps_.begin() ? gps_.end() : std::prev(after)}) {
-    if (it == gps_.end()) continue;
-    const std::int64_t gap = std::abs(it->first - t_ns);
-    if (gap < best_gap) best = it, best_gap = gap;
-  }
-  if (best == gps_.end()) return std::numeric_limits<double>::quiet_NaN();
-  return distance_m(p, best->second);
+  const auto gps = record_.gps_near(t_ns, kGpsMatchNs);
+  return gps ? distance_m(p, gps->position) : std::numeric_limits<double>::quiet_NaN();
 }
 
 void NavigationNode::publish(const PipelineOutput& out) {
   if (messages::has_new_position(out)) {
-    geopose_writer_->write(messages::to_geopose(out));
+    const auto pose = messages::to_geopose(out);
+    geopose_writer_->write(pose);
     fix_writer_->write(messages::to_navsatfix(out));
-    geographic_msgs::msg::GeoPoseWithCovarianceStamped own = messages::to_geopose(out);
-    heard_pose(config_.node.vehicle_namespace, own);
+    heard_pose(config_.node.vehicle_namespace, pose);
   }
   const double gps = out.estimate.has_position ? gps_distance(out.estimate.t_ns, out.estimate.position)
                                                : std::numeric_limits<double>::quiet_NaN();

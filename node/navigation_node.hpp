@@ -52,7 +52,6 @@ class NavigationNode {
   const NodeConfig& config() const { return config_; }
   PipelineCounters counters() const { return pipeline_->counters(); }
   std::map<std::string, VehiclePose> vehicles() const;
-  std::uint64_t gps_fixes() const { return gps_fixes_; }
 
  private:
   void drop(const std::string& reason);
@@ -81,8 +80,6 @@ class NavigationNode {
   FlightRecord record_;
   mutable std::mutex mutex_;
   std::map<std::string, VehiclePose> vehicles_;
-  std::map<std::int64_t, LatLon> gps_;  // recent GPS fixes by stamp, for comparison only
-  std::atomic<std::uint64_t> gps_fixes_{0};
 
   // Declared last: destroyed first, so no callback outlives what it uses.
   std::unique_ptr<dds::Participant> participant_;

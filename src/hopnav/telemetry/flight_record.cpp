@@ -1,6 +1,7 @@
 #include "hopnav/telemetry/flight_record.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <limits>
 
 #include "hopnav/core/statistics.hpp"
@@ -106,6 +107,21 @@ std::vector<TrackPoint> FlightRecord::track(std::int64_t since_ns, size_t limit)
 std::vector<GpsPoint> FlightRecord::gps(std::int64_t since_ns, size_t limit) const {
   std::lock_guard<std::mutex> lock(mutex_);
   return after(gps_, since_ns, limit);
+}
+
+std::optional<GpsPoint> FlightRecord::gps_near(std::int64_t t_ns, std::int64_t max_gap_ns) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto after = std::lower_bound(gps_.begin(), gps_.end(), t_ns,
+                                      [](const GpsPoint& g, std::int64_t t) { return g.t_ns < t; });
+  std::optional<GpsPoint> best;
+  std::int64_t best_gap = max_gap_ns;
+  auto consider = [&](const GpsPoint& g) {
+    const std::int64_t gap = std::abs(g.t_ns - t_ns);
+    if (gap <= best_gap) best = g, best_gap = gap;
+  };
+  if (after != gps_.begin()) consider(*std::prev(after));
+  if (after != gps_.end()) consider(*after);
+  return best;
 }
 
 FlightRecord::Snapshot FlightRecord::snapshot(Clock::time_point now) const {

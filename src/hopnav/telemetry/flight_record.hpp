@@ -55,6 +55,8 @@ class FlightRecord {
   // Points with t_ns > since_ns, oldest first, at most `limit`.
   std::vector<TrackPoint> track(std::int64_t since_ns, size_t limit) const;
   std::vector<GpsPoint> gps(std::int64_t since_ns, size_t limit) const;
+  // The GPS fix nearest in time to t_ns, if one is within max_gap_ns.
+  std::optional<GpsPoint> gps_near(std::int64_t t_ns, std::int64_t max_gap_ns) const;
 
   struct Snapshot {
     std::optional<TrackPoint> last;      // the last frame's result
