@@ -23,35 +23,35 @@ NavigationNode::NavigationNode(const NodeConfig& config, const Map& map)
   const NodeOptions& n = config_.node;
   const std::string& ns = n.vehicle_namespace;
   participant_ = std::make_unique<dds::Participant>(n.participant("hopnav_" + (ns.empty() ? "node" : ns)));
-  geopose_writer_ = std::make_unique<GeoPoseWriter>(*participant_, dds_topic_name(ns, n.topics.geopose),
+  geopose_writer_ = std::make_unique<dds::GeoPoseWriter>(*participant_, dds_topic_name(ns, n.topics.geopose),
                                                     dds::reliable_writer_qos());
-  fix_writer_ = std::make_unique<FixWriter>(*participant_, dds_topic_name(ns, n.topics.fix), dds::reliable_writer_qos());
-  status_writer_ = std::make_unique<StatusWriter>(*participant_, dds_topic_name(ns, n.topics.status),
+  fix_writer_ = std::make_unique<dds::FixWriter>(*participant_, dds_topic_name(ns, n.topics.fix), dds::reliable_writer_qos());
+  status_writer_ = std::make_unique<dds::StatusWriter>(*participant_, dds_topic_name(ns, n.topics.status),
                                                   dds::reliable_writer_qos());
-  image_reader_ = std::make_unique<ImageReader>(
+  image_reader_ = std::make_unique<dds::ImageReader>(
       *participant_, dds_topic_name(ns, n.topics.image), dds::sensor_data_reader_qos(),
       [this](const sensor_msgs::msg::Image& m) {
         auto d = messages::decode_image(m);
         d.value ? pipeline_->push(std::move(*d.value)) : drop(d.reason);
       });
-  imu_reader_ = std::make_unique<ImuReader>(*participant_, dds_topic_name(ns, n.topics.imu),
+  imu_reader_ = std::make_unique<dds::ImuReader>(*participant_, dds_topic_name(ns, n.topics.imu),
                                             dds::sensor_data_reader_qos(), [this](const sensor_msgs::msg::Imu& m) {
                                               auto d = messages::decode_imu(m, imu_frame_);
                                               d.value ? pipeline_->push(*d.value) : drop(d.reason);
                                             });
-  altitude_reader_ = std::make_unique<AltitudeReader>(
+  altitude_reader_ = std::make_unique<dds::AltitudeReader>(
       *participant_, dds_topic_name(ns, n.topics.altitude), dds::sensor_data_reader_qos(),
       [this](const mavros_msgs::msg::Altitude& m) {
         auto d = messages::decode_altitude(m, config_.node.altitude_field);
         d.value ? pipeline_->push(*d.value) : drop(d.reason);
       });
   if (n.subscribe_gps) {
-    gps_reader_ = std::make_unique<FixReader>(*participant_, dds_topic_name(ns, n.topics.gps),
+    gps_reader_ = std::make_unique<dds::FixReader>(*participant_, dds_topic_name(ns, n.topics.gps),
                                               dds::sensor_data_reader_qos(),
                                               [this](const sensor_msgs::msg::NavSatFix& m) { heard_gps(m); });
   }
   for (const std::string& other : n.fleet) {
-    fleet_readers_.push_back(std::make_unique<GeoPoseReader>(
+    fleet_readers_.push_back(std::make_unique<dds::GeoPoseReader>(
         *participant_, dds_topic_name(other, n.topics.geopose), dds::reliable_reader_qos(),
         [this, other](const geographic_msgs::msg::GeoPoseWithCovarianceStamped& m) { heard_pose(other, m); }));
   }

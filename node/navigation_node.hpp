@@ -7,20 +7,13 @@
 #include <string>
 
 #include "dds/dds_participant.hpp"
-#include "dds/dds_reader.hpp"
-#include "dds/dds_writer.hpp"
-#include "geographic_msgs/msg/GeoPoseWithCovarianceStampedPubSubTypes.h"
+#include "dds/ros_endpoints.hpp"
 #include "hopnav/geo/map.hpp"
 #include "hopnav/localizer/localizer.hpp"
 #include "hopnav/pipeline/localizer_pipeline.hpp"
 #include "hopnav/telemetry/flight_record.hpp"
-#include "hopnav_msgs/msg/RegistrationStatusPubSubTypes.h"
-#include "mavros_msgs/msg/AltitudePubSubTypes.h"
 #include "messages/input_messages.hpp"
 #include "node_config.hpp"
-#include "sensor_msgs/msg/ImagePubSubTypes.h"
-#include "sensor_msgs/msg/ImuPubSubTypes.h"
-#include "sensor_msgs/msg/NavSatFixPubSubTypes.h"
 
 namespace hopnav {
 
@@ -61,16 +54,6 @@ class NavigationNode {
   // Distance from the GPS fix nearest in time to t_ns (NaN: none close enough).
   double gps_distance(std::int64_t t_ns, const LatLon& position) const;
 
-  using ImageReader = dds::Reader<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
-  using ImuReader = dds::Reader<sensor_msgs::msg::Imu, sensor_msgs::msg::ImuPubSubType>;
-  using AltitudeReader = dds::Reader<mavros_msgs::msg::Altitude, mavros_msgs::msg::AltitudePubSubType>;
-  using FixReader = dds::Reader<sensor_msgs::msg::NavSatFix, sensor_msgs::msg::NavSatFixPubSubType>;
-  using GeoPoseReader = dds::Reader<geographic_msgs::msg::GeoPoseWithCovarianceStamped,
-                                    geographic_msgs::msg::GeoPoseWithCovarianceStampedPubSubType>;
-  using GeoPoseWriter = dds::Writer<geographic_msgs::msg::GeoPoseWithCovarianceStamped,
-                                    geographic_msgs::msg::GeoPoseWithCovarianceStampedPubSubType>;
-  using FixWriter = dds::Writer<sensor_msgs::msg::NavSatFix, sensor_msgs::msg::NavSatFixPubSubType>;
-  using StatusWriter = dds::Writer<hopnav_msgs::msg::RegistrationStatus, hopnav_msgs::msg::RegistrationStatusPubSubType>;
 
   NodeConfig config_;
   messages::ImuFrame imu_frame_;
@@ -83,14 +66,14 @@ class NavigationNode {
 
   // Declared last: destroyed first, so no callback outlives what it uses.
   std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<GeoPoseWriter> geopose_writer_;
-  std::unique_ptr<FixWriter> fix_writer_;
-  std::unique_ptr<StatusWriter> status_writer_;
-  std::unique_ptr<ImageReader> image_reader_;
-  std::unique_ptr<ImuReader> imu_reader_;
-  std::unique_ptr<AltitudeReader> altitude_reader_;
-  std::unique_ptr<FixReader> gps_reader_;
-  std::vector<std::unique_ptr<GeoPoseReader>> fleet_readers_;
+  std::unique_ptr<dds::GeoPoseWriter> geopose_writer_;
+  std::unique_ptr<dds::FixWriter> fix_writer_;
+  std::unique_ptr<dds::StatusWriter> status_writer_;
+  std::unique_ptr<dds::ImageReader> image_reader_;
+  std::unique_ptr<dds::ImuReader> imu_reader_;
+  std::unique_ptr<dds::AltitudeReader> altitude_reader_;
+  std::unique_ptr<dds::FixReader> gps_reader_;
+  std::vector<std::unique_ptr<dds::GeoPoseReader>> fleet_readers_;
 };
 
 }  // namespace hopnav

@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "../../src/apps/cli_args.hpp"
-#include "dds/dds_reader.hpp"
+#include "dds/ros_endpoints.hpp"
 #include "dds/qos.hpp"
 #include "geographic_msgs/msg/GeoPoseWithCovarianceStampedPubSubTypes.h"
 #include "hopnav_msgs/msg/RegistrationStatusPubSubTypes.h"
@@ -24,6 +24,9 @@
 #include "stop_signal.hpp"
 
 namespace {
+
+using hopnav::dds::GeoPoseReader;
+using hopnav::dds::StatusReader;
 const char* kUsage = R"(usage: hopnav-echo [--ns NAMESPACE] [--domain N] [--config FILE] [--count N] [--timeout S]
                    [--truth DATASET]
 
@@ -35,10 +38,6 @@ summary. Exit 0 when anything was received.
 )";
 
 
-using GeoPoseReader = hopnav::dds::Reader<geographic_msgs::msg::GeoPoseWithCovarianceStamped,
-                                          geographic_msgs::msg::GeoPoseWithCovarianceStampedPubSubType>;
-using StatusReader =
-    hopnav::dds::Reader<hopnav_msgs::msg::RegistrationStatus, hopnav_msgs::msg::RegistrationStatusPubSubType>;
 
 double seconds(const builtin_interfaces::msg::Time& t) {
   return static_cast<double>(hopnav::messages::to_nanoseconds(t)) * 1e-9;

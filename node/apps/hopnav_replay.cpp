@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "../../src/apps/cli_args.hpp"
-#include "dds/dds_writer.hpp"
+#include "dds/ros_endpoints.hpp"
 #include "dds/qos.hpp"
 #include "hopnav/sim/dataset_timeline.hpp"
 #include "mavros_msgs/msg/AltitudePubSubTypes.h"
@@ -20,6 +20,11 @@
 #include "stop_signal.hpp"
 
 namespace {
+
+using hopnav::dds::ImageWriter;
+using hopnav::dds::ImuWriter;
+using hopnav::dds::AltitudeWriter;
+using hopnav::dds::FixWriter;
 const char* kUsage = R"(usage: hopnav-replay DATASET [--rate R|max] [--ns NAMESPACE] [--domain N] [--gps]
                      [--config FILE] [--mono] [--frames N] [--wait S] [--linger S] [--settle S]
 
@@ -39,10 +44,6 @@ config/default.json), overridden by --ns and --domain.
 
 constexpr double kGpsSigmaM = 3.0;  // what a consumer GPS fix is good to
 
-using ImageWriter = hopnav::dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
-using ImuWriter = hopnav::dds::Writer<sensor_msgs::msg::Imu, sensor_msgs::msg::ImuPubSubType>;
-using AltitudeWriter = hopnav::dds::Writer<mavros_msgs::msg::Altitude, mavros_msgs::msg::AltitudePubSubType>;
-using FixWriter = hopnav::dds::Writer<sensor_msgs::msg::NavSatFix, sensor_msgs::msg::NavSatFixPubSubType>;
 
 int run(int argc, char** argv) {
   if (argc < 2 || std::string(argv[1]) == "--help") {

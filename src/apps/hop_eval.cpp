@@ -10,7 +10,7 @@
 
 namespace {
 
-const char* kUsage = R"(usage: hop-eval DATASET [--methods hop,hop_no_of,of_only,ncc] [--config FILE | --preset P]
+const char* kUsage = R"(usage: hop-eval DATASET [--methods hop,hop_no_of,of_only,ncc,gncc] [--config FILE | --preset P]
                 [--window PX] [--json REPORT] [--plots DIR]
 
 Runs each method over the dataset folder (made by hop-sim) in one process, on

@@ -12,8 +12,7 @@
 #include <thread>
 
 #include "../../src/apps/cli_args.hpp"
-#include "dds/dds_reader.hpp"
-#include "dds/dds_writer.hpp"
+#include "dds/ros_endpoints.hpp"
 #include "dds/qos.hpp"
 #include "geographic_msgs/msg/GeoPoseWithCovarianceStampedPubSubTypes.h"
 #include "hopnav/config/json_reader.hpp"
@@ -31,6 +30,12 @@
 #include "support/child_process.hpp"
 
 namespace {
+
+using hopnav::dds::ImageWriter;
+using hopnav::dds::ImuWriter;
+using hopnav::dds::AltitudeWriter;
+using hopnav::dds::GeoPoseReader;
+using hopnav::dds::StatusReader;
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
@@ -94,13 +99,6 @@ struct RunResult {
   double p50_ms = 0, p99_ms = 0, max_ms = 0;
 };
 
-using ImageWriter = hopnav::dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
-using ImuWriter = hopnav::dds::Writer<sensor_msgs::msg::Imu, sensor_msgs::msg::ImuPubSubType>;
-using AltitudeWriter = hopnav::dds::Writer<mavros_msgs::msg::Altitude, mavros_msgs::msg::AltitudePubSubType>;
-using PoseReader = hopnav::dds::Reader<geographic_msgs::msg::GeoPoseWithCovarianceStamped,
-                                       geographic_msgs::msg::GeoPoseWithCovarianceStampedPubSubType>;
-using StatusReader =
-    hopnav::dds::Reader<hopnav_msgs::msg::RegistrationStatus, hopnav_msgs::msg::RegistrationStatusPubSubType>;
 
 RunResult run(const Flight& flight, const Size& size, const std::string& profile, double rate_hz, int frames,
               int domain) {
@@ -122,7 +120,7 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
   std::map<std::int64_t, Clock::time_point> sent;
   std::vector<double> latencies;
   int statuses = 0;
-  PoseReader poses(participant, hopnav::dds_topic_name("uav0", n.topics.geopose), hopnav::dds::reliable_reader_qos(),
+  GeoPoseReader poses(participant, hopnav::dds_topic_name("uav0", n.topics.geopose), hopnav::dds::reliable_reader_qos(),
                    [&](const geographic_msgs::msg::GeoPoseWithCovarianceStamped& m) {
                      const auto now = Clock::now();
                      std::lock_guard<std::mutex> lock(mutex);

@@ -25,6 +25,7 @@
 #include "hopnav/sim/dataset.hpp"
 #include "hopnav/sim/dataset_timeline.hpp"
 #include "mavros_msgs/msg/Altitude.h"
+#include "messages/ros_frames.hpp"  // header-only, Eigen: no Fast DDS in this program
 #include "sensor_msgs/msg/Image.h"
 #include "sensor_msgs/msg/Imu.h"
 #include "sensor_msgs/msg/NavSatFix.h"
@@ -150,16 +151,13 @@ int publish(dds_entity_t participant, const std::string& ns, const std::string& 
     std::this_thread::sleep_until(start + std::chrono::nanoseconds(static_cast<std::int64_t>((e.t_ns - t0) / rate)));
     if (e.kind == hopnav::TimelineEvent::Kind::attitude) {
       const hopnav::ImuSample& s = d.imu[e.index];
-      // NED/FRD -> ENU/FLU: q_enu_flu = (ENU<-NED) q (FRD<-FLU).
-      Eigen::Matrix3d enu_from_ned;
-      enu_from_ned << 0, 1, 0, 1, 0, 0, 0, 0, -1;
-      const Eigen::Quaterniond q =
-          (Eigen::Quaterniond(enu_from_ned) * s.attitude * Eigen::Quaterniond(0, 1, 0, 0)).normalized();
+      const Eigen::Quaterniond q = hopnav::messages::enu_flu_from_ned_frd(s.attitude);
+      const Eigen::Vector3d w = hopnav::messages::flu_to_frd(s.body_rates);  // self-inverse
       sensor_msgs_msg_Imu m{};
       m.header.stamp = stamp(s.t_ns);
       m.header.frame_id = base;
       m.orientation = {q.x(), q.y(), q.z(), q.w()};
-      m.angular_velocity = {s.body_rates.x(), -s.body_rates.y(), -s.body_rates.z()};
+      m.angular_velocity = {w.x(), w.y(), w.z()};
       m.linear_acceleration_covariance[0] = -1.0;
       dds_write(imu_writer, &m);
     } else if (e.kind == hopnav::TimelineEvent::Kind::altitude) {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dds/dds_reader.hpp"
+#include "dds/ros_endpoints.hpp"
 #include "dds/qos.hpp"
 #include "geographic_msgs/msg/GeoPoseWithCovarianceStampedPubSubTypes.h"
 #include "hopnav_msgs/msg/RegistrationStatusPubSubTypes.h"
@@ -80,11 +80,9 @@ class OutputRecorder {
 
   std::mutex mutex_;
   std::condition_variable arrived_;
-  dds::Reader<geographic_msgs::msg::GeoPoseWithCovarianceStamped,
-              geographic_msgs::msg::GeoPoseWithCovarianceStampedPubSubType>
-      poses_;
-  dds::Reader<sensor_msgs::msg::NavSatFix, sensor_msgs::msg::NavSatFixPubSubType> fixes_;
-  dds::Reader<hopnav_msgs::msg::RegistrationStatus, hopnav_msgs::msg::RegistrationStatusPubSubType> status_;
+  dds::GeoPoseReader poses_;
+  dds::FixReader fixes_;
+  dds::StatusReader status_;
 };
 
 }  // namespace hopnav::test

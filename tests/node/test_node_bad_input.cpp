@@ -6,7 +6,7 @@
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 
-#include "dds/dds_writer.hpp"
+#include "dds/ros_endpoints.hpp"
 #include "mavros_msgs/msg/AltitudePubSubTypes.h"
 #include "messages/dataset_messages.hpp"
 #include "node_test_support.hpp"
@@ -17,15 +17,16 @@
 
 namespace {
 
+using hopnav::dds::ImageWriter;
+using hopnav::dds::ImuWriter;
+using hopnav::dds::AltitudeWriter;
+
 using namespace std::chrono_literals;
 using hopnav::test::ChildProcess;
 using hopnav::test::program;
 
 constexpr int kDomain = 62;
 
-using ImageWriter = hopnav::dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
-using ImuWriter = hopnav::dds::Writer<sensor_msgs::msg::Imu, sensor_msgs::msg::ImuPubSubType>;
-using AltitudeWriter = hopnav::dds::Writer<mavros_msgs::msg::Altitude, mavros_msgs::msg::AltitudePubSubType>;
 
 std::map<std::string, std::uint64_t> counts_of(const hopnav_msgs::msg::RegistrationStatus& s) {
   std::map<std::string, std::uint64_t> counts;

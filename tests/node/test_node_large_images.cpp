@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "dds/dds_writer.hpp"
+#include "dds/ros_endpoints.hpp"
 #include "hopnav/config/json_reader.hpp"
 #include "messages/dataset_messages.hpp"
 #include "node_test_support.hpp"
@@ -13,10 +13,11 @@
 
 namespace {
 
+using hopnav::dds::ImageWriter;
+
 using namespace std::chrono_literals;
 using hopnav::test::ChildProcess;
 using hopnav::test::program;
-using ImageWriter = hopnav::dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
 
 class LargeImages : public testing::TestWithParam<std::pair<const char*, int>> {};
 

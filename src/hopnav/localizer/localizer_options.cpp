@@ -2,6 +2,7 @@
 
 #include "hopnav/config/json_reader.hpp"
 #include "hopnav/core/error.hpp"
+#include "hopnav/search/correlation_signal.hpp"
 
 namespace hopnav {
 
@@ -10,7 +11,7 @@ void LocalizerOptions::read(JsonReader& in) {
   register_frames = in.boolean("register_frames", register_frames);
   matcher = in.choice("matcher", matcher, {"hop", "ncc", "gradient_ncc"});
   ncc_min_score = in.number("ncc_min_score", ncc_min_score, -1.0, 1.0);
-  gradient_signal = in.choice("gradient_signal", gradient_signal, {"grey", "gradient", "orientation", "orientation2"});
+  gradient_signal = in.choice("gradient_signal", gradient_signal, correlation_signal_names());
   gradient_blur_px = in.number("gradient_blur_px", gradient_blur_px, 0.0, 20.0);
   frame_margin_px = in.integer("frame_margin_px", frame_margin_px, 0, 256);
   min_coverage = in.number("min_coverage", min_coverage, 0.0, 1.0);

@@ -33,7 +33,6 @@ void LocalizerPipeline::process(PipelineInput input) {
     if (a->t_ns > newest_attitude_ns_) {
       newest_attitude_ns_ = a->t_ns;
       newest_attitude_ = *a;
-      has_attitude_ = true;
     }
   } else if (auto* h = std::get_if<AltitudeInput>(&input)) {
     localizer_.feed_altitude(h->t_ns, h->altitude_m);
@@ -68,7 +67,7 @@ void LocalizerPipeline::localise(ImageInput image) {
   PipelineOutput out;
   out.estimate = localizer_.feed_image(image.t_ns, image.grey);
   out.attitude = newest_attitude_;
-  out.has_attitude = has_attitude_;
+  out.has_attitude = newest_attitude_ns_ != INT64_MIN;
   ++images_localised_;
   out.latency_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - image.arrived).count();

@@ -72,7 +72,6 @@ class LocalizerPipeline {
   std::deque<ImageInput> held_;
   std::int64_t newest_attitude_ns_ = INT64_MIN, newest_altitude_ns_ = INT64_MIN;
   AttitudeInput newest_attitude_;
-  bool has_attitude_ = false;
 
   std::atomic<std::uint64_t> images_received_{0}, attitude_received_{0}, altitude_received_{0};
   std::atomic<std::uint64_t> images_localised_{0};

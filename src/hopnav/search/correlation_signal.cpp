@@ -1,5 +1,6 @@
 #include "hopnav/search/correlation_signal.hpp"
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 
 #include "hopnav/core/error.hpp"
@@ -11,8 +12,14 @@ namespace {
 constexpr float kMinGradient = 1.0f;
 }  // namespace
 
+const std::vector<std::string>& correlation_signal_names() {
+  static const std::vector<std::string> names = {"grey", "gradient", "orientation", "orientation2"};
+  return names;
+}
+
 std::vector<cv::Mat> correlation_channels(const cv::Mat& grey, const std::string& signal, double blur_sigma) {
-  if (signal != "grey" && signal != "gradient" && signal != "orientation" && signal != "orientation2") {
+  const auto& names = correlation_signal_names();
+  if (std::find(names.begin(), names.end(), signal) == names.end()) {
     throw Error("correlation signal '" + signal + "' unknown (grey, gradient, orientation, orientation2)");
   }
   cv::Mat f;

@@ -14,6 +14,8 @@ namespace hopnav {
 //                  to contrast reversal between dates.
 // A Gaussian of blur_sigma px first removes detail that changes between dates.
 // Throws hopnav::Error on an unknown signal.
+const std::vector<std::string>& correlation_signal_names();
+
 std::vector<cv::Mat> correlation_channels(const cv::Mat& grey, const std::string& signal, double blur_sigma);
 
 // The same channels merged into one multi-channel float image.

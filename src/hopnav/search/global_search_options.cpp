@@ -1,11 +1,12 @@
 #include "hopnav/search/global_search_options.hpp"
 
 #include "hopnav/config/json_reader.hpp"
+#include "hopnav/search/correlation_signal.hpp"
 
 namespace hopnav {
 
 void GlobalSearchOptions::read(JsonReader& in) {
-  signal = in.choice("signal", signal, {"grey", "gradient", "orientation", "orientation2"});
+  signal = in.choice("signal", signal, correlation_signal_names());
   blur_sigma = in.number("blur_sigma", blur_sigma, 0.0, 50.0);
   psr_exclusion_px = in.number("psr_exclusion_px", psr_exclusion_px, 0.0, 1000.0);
   pyramid_levels = in.integer("pyramid_levels", pyramid_levels, -1, 8);
