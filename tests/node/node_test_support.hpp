@@ -4,15 +4,21 @@
 // per test (tests run in parallel).
 #include <chrono>
 #include <condition_variable>
+#include <fstream>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "dds/ros_endpoints.hpp"
 #include "dds/qos.hpp"
 #include "geographic_msgs/msg/GeoPoseWithCovarianceStampedPubSubTypes.h"
 #include "hopnav_msgs/msg/RegistrationStatusPubSubTypes.h"
 #include "messages/stamp.hpp"
+#include "hopnav/config/json_reader.hpp"
 #include "node_config.hpp"
 #include "sensor_msgs/msg/NavSatFixPubSubTypes.h"
 #include "sensor_msgs/msg/NavSatStatus.h"
@@ -28,6 +34,19 @@ inline NodeConfig node_config(int domain, const std::string& ns = "uav0") {
   c.node.domain_id = domain;
   c.node.vehicle_namespace = ns;
   return c;
+}
+
+// A node configuration derived from config/default.json, written to the test's
+// temporary folder as NAME.json (paths made absolute, since the file moves),
+// after `change` edited its JSON. Returns the file's path.
+inline std::string write_node_config(const std::string& name, const std::function<void(nlohmann::json&)>& change) {
+  nlohmann::json j = read_json_file(default_config());
+  j["map"]["rasters"] = {demo_map_raster()};
+  j["node"]["profiles_file"] = repo_path("config/fastdds_profiles.xml");
+  change(j);
+  const std::string file = testing::TempDir() + name + ".json";
+  std::ofstream(file) << j.dump(2);
+  return file;
 }
 
 // Everything a node publishes for one namespace, as received.

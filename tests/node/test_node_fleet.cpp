@@ -34,14 +34,8 @@ std::string log_of(const std::string& name) { return testing::TempDir() + "node_
 TEST(NodeFleet, TwoVehiclesOnOneDomainDoNotInterfere) {
   const hopnav::Dataset& d = hopnav::test::demo_dataset();
   const std::string domain = std::to_string(kFleetDomain);
-  const std::string fleet_config = testing::TempDir() + "fleet_uav0.json";
-  {
-    nlohmann::json j = hopnav::read_json_file(hopnav::test::default_config());
-    j["map"]["rasters"] = {hopnav::test::demo_map_raster()};
-    j["node"]["profiles_file"] = hopnav::test::repo_path("config/fastdds_profiles.xml");
-    j["node"]["fleet"] = {"uav1"};
-    std::ofstream(fleet_config) << j.dump(2);
-  }
+  const std::string fleet_config =
+      hopnav::test::write_node_config("fleet_uav0", [](nlohmann::json& j) { j["node"]["fleet"] = {"uav1"}; });
   hopnav::dds::Participant participant(hopnav::test::node_config(kFleetDomain).node.participant("hopnav_test_fleet"));
   hopnav::test::OutputRecorder uav0(participant, hopnav::test::node_config(kFleetDomain, "uav0").node);
   hopnav::test::OutputRecorder uav1(participant, hopnav::test::node_config(kFleetDomain, "uav1").node);

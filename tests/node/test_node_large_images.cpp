@@ -23,14 +23,8 @@ class LargeImages : public testing::TestWithParam<std::pair<const char*, int>> {
 
 TEST_P(LargeImages, ReachTheNode) {
   const auto [profile, domain] = GetParam();
-  const std::string config_file = testing::TempDir() + "large_images_" + profile + ".json";
-  {
-    nlohmann::json j = hopnav::read_json_file(hopnav::test::default_config());
-    j["map"]["rasters"] = {hopnav::test::demo_map_raster()};
-    j["node"]["profiles_file"] = hopnav::test::repo_path("config/fastdds_profiles.xml");
-    j["node"]["participant_profile"] = profile;
-    std::ofstream(config_file) << j.dump(2);
-  }
+  const std::string config_file = hopnav::test::write_node_config(
+      std::string("large_images_") + profile, [&](nlohmann::json& j) { j["node"]["participant_profile"] = profile; });
   hopnav::NodeConfig config = hopnav::NodeConfig::load(config_file);
   config.node.domain_id = domain;
   hopnav::dds::Participant participant(config.node.participant("hopnav_test_large"));

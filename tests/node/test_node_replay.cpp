@@ -27,10 +27,17 @@ TEST(NodeReplay, EveryFrameYieldsAnOutputAndTheSamePositionsAsTheEvaluator) {
   hopnav::dds::Participant participant(config.node.participant("hopnav_test"));
   hopnav::test::OutputRecorder heard(participant, config.node);
 
-  ChildProcess node({program("hopnav-node"), "--no-http", "--domain", domain, "--quiet"}, testing::TempDir() + "node_replay_node.log");
+  // A queue as deep as the flight: this test compares every frame, and under
+  // parallel tests on two cores a first global search can lag the replay by
+  // more than the default's four frames (the drop itself is tested in
+  // test_pipeline). The rest is the default configuration.
+  const std::string config_file = hopnav::test::write_node_config("node_replay", [&](nlohmann::json& j) {
+    j["pipeline"]["max_queued_images"] = static_cast<int>(d.frames.size());
+  });
+  ChildProcess node({program("hopnav-node"), "--no-http", "--config", config_file, "--domain", domain, "--quiet"},
+                    testing::TempDir() + "node_replay_node.log");
   ASSERT_TRUE(heard.wait_matched(30s)) << "the node's writers never matched";
-  // Rate 20: a frame every 100 ms, well above the localiser's cost, so the
-  // bounded queue never has to drop one and every frame is comparable.
+  // Rate 20: a frame every 100 ms, well above the localiser's cost.
   ChildProcess replay({program("hopnav-replay"), d.folder, "--rate", "20", "--domain", domain, "--linger", "0.2",
                        "--gps"},
                       testing::TempDir() + "node_replay_replay.log");
