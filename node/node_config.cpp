@@ -94,7 +94,7 @@ NodeConfig NodeConfig::load(const std::string& file) {
   c.pipeline.read(p);
   p.finish();
   JsonReader h(http, "http");
-  c.http.read(h);
+  c.http.read(h, base_dir);
   h.finish();
   return c;
 }

@@ -4,19 +4,24 @@
 # and flies it through the product: hopnav-replay publishes the frames,
 # attitude and altitude over DDS, hopnav-node localises them, hopnav-echo
 # prints the geo-poses with their error against ground truth.
-# Everything lands in build/demo/ (dataset, node.log, echo.log).
-# Options: --rate R (replay speed, default 20x real time), --domain N (default 0).
+# Everything lands in build/demo/ (dataset, node.log, echo.log). While it
+# runs, the dashboard is at http://127.0.0.1:8080/ (the node's HTTP port).
+# Options: --rate R (replay speed, default 20x real time), --domain N (default 0),
+# --watch (replay at 2x and keep the node and its dashboard up until Ctrl-C).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-RATE=20
+RATE=""
 DOMAIN=0
+WATCH=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --rate) RATE="$2"; shift 2 ;;
     --domain) DOMAIN="$2"; shift 2 ;;
-    *) echo "demo.sh: unknown option $1 (--rate R, --domain N)" >&2; exit 1 ;;
+    --watch) WATCH=1; shift ;;
+    *) echo "demo.sh: unknown option $1 (--rate R, --domain N, --watch)" >&2; exit 1 ;;
   esac
 done
+if [ -z "$RATE" ]; then RATE=$([ "$WATCH" = 1 ] && echo 2 || echo 20); fi
 
 bash scripts/setup.sh
 bash scripts/build.sh
@@ -38,13 +43,20 @@ NODE_PID=$!
 ./build/bin/hopnav-echo --domain "$DOMAIN" --truth "$OUT/dataset" > "$OUT/echo.log" 2>&1 &
 ECHO_PID=$!
 echo "demo: hopnav-node (pid $NODE_PID) and hopnav-echo started; replaying at ${RATE}x"
+echo "demo: dashboard at http://127.0.0.1:8080/ while the node runs (--watch keeps it up)"
 ./build/bin/hopnav-replay "$OUT/dataset" --rate "$RATE" --domain "$DOMAIN"
-kill -INT "$NODE_PID"
+if [ "$WATCH" = 1 ]; then
+  echo "demo: flight replayed; the node keeps serving its dashboard until Ctrl-C"
+  trap 'echo; echo "demo: stopping"' INT
+  wait "$NODE_PID" || true  # returns on Ctrl-C
+  trap - INT
+fi
+kill -INT "$NODE_PID" 2>/dev/null || true
 wait "$NODE_PID"
 NODE_PID=""
 # The node waits for its last outputs to be acknowledged before it exits, so
 # the echo has heard everything by now.
-kill -INT "$ECHO_PID"
+kill -INT "$ECHO_PID" 2>/dev/null || true  # gone already if Ctrl-C reached it
 wait "$ECHO_PID" || true
 ECHO_PID=""
 echo "demo: the node said:"

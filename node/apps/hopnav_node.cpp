@@ -60,6 +60,7 @@ int run(int argc, char** argv) {
     http = std::make_unique<hopnav::StatusServer>(node, map, config.http);
     std::printf("hopnav-node: HTTP on http://%s:%d/ (status: /api/v1/status, health: /readyz)\n",
                 config.http.bind_address.c_str(), http->port());
+    std::printf("hopnav-node: %s\n", http->dashboard().c_str());
   }
   node.start();
   std::printf("hopnav-node: running on domain %d, namespace '%s'\n", config.node.domain_id,

@@ -45,6 +45,10 @@ std::string label(const std::string& v) {
 
 nlohmann::json frame_event(const TrackPoint& p) { return point_json(p); }
 
+nlohmann::json gps_event(const GpsPoint& g) {
+  return {{"t_ns", g.t_ns}, {"time_s", static_cast<double>(g.t_ns) * 1e-9}, {"lat", g.position.lat}, {"lon", g.position.lon}};
+}
+
 nlohmann::json readiness(const FlightRecord::Snapshot& s, const HttpOptions& o, bool* ready) {
   const bool frames = s.seconds_since_frame && *s.seconds_since_frame <= o.max_frame_age_s;
   const bool fix = s.seconds_since_fix && *s.seconds_since_fix <= o.max_fix_age_s;
@@ -107,6 +111,7 @@ nlohmann::json status(const FlightRecord::Snapshot& s, const NodeConfig& config,
                         {"matcher", config.hop.localizer.matcher},
                         {"motion", config.hop.localizer.motion},
                         {"window_px", config.hop.hog.window},
+                        {"md_threshold", config.hop.search.distance_threshold},
                         {"camera", config.camera.to_json()}};
   return j;
 }

@@ -30,6 +30,8 @@ nlohmann::json vehicles(const std::map<std::string, VehiclePose>& v, const std::
 
 // One frame as an event's data (the same fields as a trajectory point).
 nlohmann::json frame_event(const TrackPoint& p);
+// The event of one GPS fix received (comparison only).
+nlohmann::json gps_event(const GpsPoint& g);
 
 // Prometheus text exposition format (version 0.0.4).
 std::string metrics(const FlightRecord::Snapshot& s);

@@ -17,8 +17,11 @@ struct HttpOptions {
   double read_timeout_s = 5.0, write_timeout_s = 5.0;
   int max_body_bytes = 4096;       // GET-only API: bodies are not expected
   int max_trajectory_points = 10000;  // per request
+  // The dashboard: web/ of the repository (static/ is served at /, Leaflet
+  // from node_modules/ at /vendor/leaflet/). Relative to the config file.
+  std::string web_root = "../web";
 
-  void read(JsonReader& in);
+  void read(JsonReader& in, const std::string& base_dir);
   nlohmann::json to_json() const;
 };
 

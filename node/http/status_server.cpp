@@ -1,5 +1,6 @@
 #include "http/status_server.hpp"
 
+#include <filesystem>
 
 #include "hopnav/core/error.hpp"
 #include "http/api_documents.hpp"
@@ -21,6 +22,18 @@ void send_json(httplib::Response& res, int status, const nlohmann::json& body) {
 void send_error(httplib::Response& res, int status, const std::string& message) {
   send_json(res, status, {{"error", message}, {"status", status}});
 }
+
+// On every response: no MIME sniffing, no framing by other sites, no
+// referrer leaks, and a page that loads nothing from elsewhere (Leaflet sets
+// element styles from script, which CSP does not restrict; its CSS uses
+// data: images).
+const httplib::Headers kSecurityHeaders = {
+    {"X-Content-Type-Options", "nosniff"},
+    {"X-Frame-Options", "DENY"},
+    {"Referrer-Policy", "no-referrer"},
+    {"Content-Security-Policy",
+     "default-src 'self'; img-src 'self' data:; style-src 'self' 'unsafe-inline'; object-src 'none'; "
+     "base-uri 'none'; frame-ancestors 'none'"}};
 }  // namespace
 
 StatusServer::StatusServer(const NavigationNode& node, const Map& map, const HttpOptions& options)
@@ -30,8 +43,9 @@ StatusServer::StatusServer(const NavigationNode& node, const Map& map, const Htt
   server_->set_read_timeout(std::chrono::duration<double>(options_.read_timeout_s));
   server_->set_write_timeout(std::chrono::duration<double>(options_.write_timeout_s));
   server_->set_payload_max_length(static_cast<size_t>(options_.max_body_bytes));
-  server_->set_default_headers({{"X-Content-Type-Options", "nosniff"}});
+  server_->set_default_headers(kSecurityHeaders);
   routes();
+  serve_dashboard();
   port_ = options_.port == 0 ? server_->bind_to_any_port(options_.bind_address)
                              : (server_->bind_to_port(options_.bind_address, options_.port) ? options_.port : -1);
   if (port_ < 0) {
@@ -44,6 +58,32 @@ StatusServer::~StatusServer() {
   stopping_ = true;  // event streams end within one wait
   server_->stop();
   if (thread_.joinable()) thread_.join();
+}
+
+void StatusServer::serve_dashboard() {
+  namespace fs = std::filesystem;
+  const fs::path root(options_.web_root);
+  const fs::path pages = root / "static", leaflet = root / "node_modules" / "leaflet" / "dist";
+  if (options_.web_root.empty()) {
+    dashboard_ = "dashboard off (http.web_root is empty)";
+    return;
+  }
+  // cpp-httplib's mount points refuse paths with ".." segments and serve
+  // index.html for a directory, never a listing.
+  if (!fs::is_directory(pages) || !server_->set_mount_point("/", pages.string())) {
+    dashboard_ = "dashboard not served: no folder " + pages.string();
+    return;
+  }
+  if (!fs::is_directory(leaflet) || !server_->set_mount_point("/vendor/leaflet", leaflet.string())) {
+    dashboard_ = "dashboard without Leaflet: no folder " + leaflet.string() + " (scripts/setup.sh installs it)";
+    return;
+  }
+  server_->set_file_extension_and_mimetype_mapping("js", "text/javascript");
+  server_->set_file_extension_and_mimetype_mapping("map", "application/json");
+  // The page is small and changes with the node's version: always revalidated.
+  server_->set_file_request_handler(
+      [](const httplib::Request&, httplib::Response& res) { res.set_header("Cache-Control", "no-cache"); });
+  dashboard_ = "dashboard at / from " + pages.string();
 }
 
 void StatusServer::tile(const std::string& path, httplib::Response& res) {
@@ -81,7 +121,8 @@ void StatusServer::events(httplib::Response& res) {
   }
   struct StreamState {
     std::uint64_t frames_seen = 0;
-    std::int64_t last_t_ns = -1;
+    std::int64_t last_t_ns = -1, last_gps_t_ns = -1;
+    bool started = false;
     std::string last_state;
     std::chrono::steady_clock::time_point last_write = std::chrono::steady_clock::now();
   };
@@ -89,6 +130,8 @@ void StatusServer::events(httplib::Response& res) {
   state->frames_seen = node_.record().frames_recorded();
   const auto latest = node_.record().snapshot().last;
   if (latest) state->last_t_ns = latest->t_ns, state->last_state = latest->state;
+  const auto gps = node_.record().gps(-1, SIZE_MAX);
+  if (!gps.empty()) state->last_gps_t_ns = gps.back().t_ns;
   res.set_header("Cache-Control", "no-store");
   res.set_chunked_content_provider(
       "text/event-stream",
@@ -97,8 +140,15 @@ void StatusServer::events(httplib::Response& res) {
         constexpr std::chrono::seconds kKeepAlive(15);
         constexpr size_t kBatch = 1000;
         if (stopping_) return false;
-        state->frames_seen = node_.record().wait_for_frames_after(state->frames_seen, kWait);
+        constexpr int kRetryMs = 2000;  // how soon a browser reconnects after the node went away
         std::string out;
+        if (!state->started) {
+          // Sent at once: the browser's EventSource reports the stream open.
+          out = "retry: " + std::to_string(kRetryMs) + "\n\n";
+          state->started = true;
+          return sink.write(out.data(), out.size());
+        }
+        state->frames_seen = node_.record().wait_for_frames_after(state->frames_seen, kWait);
         for (const TrackPoint& p : node_.record().track(state->last_t_ns, kBatch)) {
           if (p.state != state->last_state) {
             out += "event: state\ndata: " +
@@ -109,6 +159,10 @@ void StatusServer::events(httplib::Response& res) {
             out += "event: fix\ndata: " + api::frame_event(p).dump() + "\n\n";
           }
           state->last_t_ns = p.t_ns;
+        }
+        for (const GpsPoint& g : node_.record().gps(state->last_gps_t_ns, kBatch)) {
+          out += "event: gps\ndata: " + api::gps_event(g).dump() + "\n\n";
+          state->last_gps_t_ns = g.t_ns;
         }
         const auto now = std::chrono::steady_clock::now();
         if (out.empty() && now - state->last_write > kKeepAlive) out = ": keep-alive\n\n";

@@ -30,11 +30,14 @@ class StatusServer {
 
   // The port bound (useful with port 0: the OS chose one).
   int port() const { return port_; }
+  // Where the dashboard is served from, or why it is not: for the node's log.
+  const std::string& dashboard() const { return dashboard_; }
   // The process loop calls this; /livez fails when it stops.
   void heartbeat() { last_beat_ns_ = std::chrono::steady_clock::now().time_since_epoch().count(); }
 
  private:
   void routes();
+  void serve_dashboard();
   void tile(const std::string& path, httplib::Response& res);
   void events(httplib::Response& res);
 
@@ -45,6 +48,7 @@ class StatusServer {
   std::unique_ptr<httplib::Server> server_;
   std::thread thread_;
   int port_ = 0;
+  std::string dashboard_;
   std::atomic<std::int64_t> last_beat_ns_{0};
   std::atomic<bool> stopping_{false};
   std::atomic<int> event_streams_{0};  // each holds a worker thread: bounded

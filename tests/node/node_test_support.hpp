@@ -7,7 +7,9 @@
 #include <fstream>
 #include <functional>
 #include <mutex>
+#include <regex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -36,6 +38,22 @@ inline NodeConfig node_config(int domain, const std::string& ns = "uav0") {
   return c;
 }
 
+// The port a node chose (--http-port 0), from the line it logs; -1 if it
+// did not say within `timeout`.
+inline int port_from_log(const std::string& log, std::chrono::seconds timeout) {
+  const std::regex line("HTTP on http://127\\.0\\.0\\.1:([0-9]+)/");
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    std::ifstream in(log);
+    for (std::string l; std::getline(in, l);) {
+      std::smatch m;
+      if (std::regex_search(l, m, line)) return std::stoi(m[1]);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // polling a file another process writes
+  }
+  return -1;
+}
+
 // A node configuration derived from config/default.json, written to the test's
 // temporary folder as NAME.json (paths made absolute, since the file moves),
 // after `change` edited its JSON. Returns the file's path.
@@ -43,6 +61,7 @@ inline std::string write_node_config(const std::string& name, const std::functio
   nlohmann::json j = read_json_file(default_config());
   j["map"]["rasters"] = {demo_map_raster()};
   j["node"]["profiles_file"] = repo_path("config/fastdds_profiles.xml");
+  j["http"]["web_root"] = repo_path("web");
   change(j);
   const std::string file = testing::TempDir() + name + ".json";
   std::ofstream(file) << j.dump(2);

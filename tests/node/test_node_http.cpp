@@ -28,21 +28,6 @@ using nlohmann::json;
 constexpr int kDomain = 69;
 constexpr int kFrames = 20;
 
-// The port the node chose (--http-port 0), from the line it logs.
-int port_from_log(const std::string& log, std::chrono::seconds timeout) {
-  const std::regex line("HTTP on http://127\\.0\\.0\\.1:([0-9]+)/");
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    std::ifstream in(log);
-    for (std::string l; std::getline(in, l);) {
-      std::smatch m;
-      if (std::regex_search(l, m, line)) return std::stoi(m[1]);
-    }
-    std::this_thread::sleep_for(50ms);  // polling a file another process writes
-  }
-  return -1;
-}
-
 json get_json(httplib::Client& c, const std::string& path, int expected_status) {
   const auto r = c.Get(path.c_str());
   EXPECT_TRUE(r) << path;
@@ -55,7 +40,7 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   const hopnav::Dataset& d = hopnav::test::demo_dataset();
   const std::string log = testing::TempDir() + "node_http.log";
   ChildProcess node({program("hopnav-node"), "--domain", std::to_string(kDomain), "--http-port", "0", "--quiet"}, log);
-  const int port = port_from_log(log, 30s);
+  const int port = hopnav::test::port_from_log(log, 30s);
   ASSERT_GT(port, 0) << "the node never said where it listens";
   httplib::Client c("127.0.0.1", port);
   c.set_read_timeout(10, 0);
@@ -102,6 +87,12 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   EXPECT_EQ(stream_fixes, kFrames - 1);
   EXPECT_NE(stream.find("event: state\ndata: {\"from\":\"\",\"t_ns\""), std::string::npos) << stream.substr(0, 300);
   EXPECT_NE(stream.find("\"to\":\"registered\""), std::string::npos);
+  EXPECT_EQ(stream.rfind("retry: 2000\n\n", 0), 0u) << "the stream opens with the browser's reconnect delay";
+  size_t gps_events = 0;
+  for (size_t at = stream.find("event: gps\ndata: {"); at != std::string::npos; at = stream.find("event: gps", at + 1)) {
+    ++gps_events;
+  }
+  EXPECT_GE(gps_events, static_cast<size_t>(kFrames - 2)) << "GPS fixes reach the stream too";
   {
     // Each fix event's data is one JSON object with the frame's fields.
     const size_t at = stream.find("event: fix\ndata: ");
@@ -114,6 +105,8 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   EXPECT_EQ(status.at("counts").at("gps_fixes"), kFrames);
   EXPECT_EQ(status.at("version"), HOPNAV_VERSION);
   EXPECT_EQ(status.at("configuration").at("namespace"), "uav0");
+  EXPECT_EQ(status.at("configuration").at("md_threshold"),
+            hopnav::NodeConfig::load(hopnav::test::default_config()).hop.search.distance_threshold);
   const json fix = status.at("last_fix");
   ASSERT_FALSE(fix.is_null());
   const json bounds = status.at("map").at("bounds");
@@ -237,6 +230,58 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   get_json(c, "/tiles/5/1/2.jpg", 400);
   get_json(c, "/tiles/" + std::to_string(zoom) + "/" + std::to_string(1 << zoom) + "/0.png", 400);
   get_json(c, "/tiles/1/-1/0.png", 400);
+
+  node.signal(SIGTERM);
+  EXPECT_EQ(node.wait(20s), 0);
+}
+
+// The dashboard's files, with the security headers, and nothing outside
+// web/: no parent folders however spelled, no directory listings.
+TEST(NodeHttp, ServesTheDashboardAndNothingOutsideWeb) {
+  constexpr int kStaticDomain = 71;  // no DDS traffic; its own domain all the same
+  const std::string log = testing::TempDir() + "node_http_static.log";
+  ChildProcess node({program("hopnav-node"), "--domain", std::to_string(kStaticDomain), "--http-port", "0", "--quiet"},
+                    log);
+  const int port = hopnav::test::port_from_log(log, 30s);
+  ASSERT_GT(port, 0);
+  httplib::Client c("127.0.0.1", port);
+  c.set_read_timeout(10, 0);
+
+  const auto page = c.Get("/");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  EXPECT_EQ(page->get_header_value("Content-Type"), "text/html");
+  EXPECT_NE(page->body.find("<title>hopnav"), std::string::npos);
+  EXPECT_NE(page->body.find("/vendor/leaflet/leaflet.js"), std::string::npos);
+  EXPECT_EQ(page->get_header_value("X-Frame-Options"), "DENY");
+  EXPECT_EQ(page->get_header_value("X-Content-Type-Options"), "nosniff");
+  EXPECT_EQ(page->get_header_value("Referrer-Policy"), "no-referrer");
+  EXPECT_NE(page->get_header_value("Content-Security-Policy").find("default-src 'self'"), std::string::npos);
+  EXPECT_EQ(page->get_header_value("Cache-Control"), "no-cache");
+  const auto script = c.Get("/js/main.js");
+  ASSERT_TRUE(script);
+  EXPECT_EQ(script->status, 200);
+  EXPECT_EQ(script->get_header_value("Content-Type"), "text/javascript");
+  const auto leaflet = c.Get("/vendor/leaflet/leaflet.js");
+  ASSERT_TRUE(leaflet);
+  EXPECT_EQ(leaflet->status, 200) << "web/node_modules/leaflet is missing: scripts/setup.sh installs it";
+  EXPECT_EQ(c.Get("/vendor/leaflet/leaflet.css")->get_header_value("Content-Type"), "text/css");
+  // The API keeps its routes and headers beside the files.
+  EXPECT_EQ(c.Get("/api/v1/status")->get_header_value("X-Frame-Options"), "DENY");
+
+  for (const char* escape : {"/../CMakeLists.txt", "/js/../../CMakeLists.txt", "/%2e%2e/CMakeLists.txt",
+                             "/js/%2E%2E/%2E%2E/package.json", "/vendor/leaflet/../../../package.json",
+                             "/vendor/leaflet/..%2f..%2f..%2fpackage.json", "/..\\CMakeLists.txt",
+                             "/js/%00main.js", "/js/", "/vendor/leaflet/", "/vendor/"}) {
+    const auto r = c.Get(escape);
+    ASSERT_TRUE(r) << escape;
+    EXPECT_EQ(r->status, 404) << escape << ": " << r->body.substr(0, 200);
+    EXPECT_EQ(r->body.find("cmake_minimum_required"), std::string::npos) << escape;
+    EXPECT_EQ(r->body.find("\"devDependencies\""), std::string::npos) << escape;
+  }
+  const auto post = c.Post("/", "x", "text/plain");
+  ASSERT_TRUE(post);
+  EXPECT_EQ(post->status, 404);  // nothing takes a POST
 
   node.signal(SIGTERM);
   EXPECT_EQ(node.wait(20s), 0);

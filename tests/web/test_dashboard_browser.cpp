@@ -1,0 +1,89 @@
+// The dashboard in a real browser (Debian's Chromium driven by
+// playwright-core, web/tests/dashboard_check.mjs) while a replay flies: tiles,
+// the live track, the status panel, laptop and tablet layouts, screenshots;
+// then the node restarts under the open page, which must reconnect by itself.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "node/node_test_support.hpp"
+#include "support/child_process.hpp"
+#include "support/demo_dataset.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using hopnav::test::ChildProcess;
+using hopnav::test::program;
+namespace fs = std::filesystem;
+
+constexpr int kDomain = 70;  // unique among the node tests
+constexpr const char* kChromium = "/usr/bin/chromium";
+
+std::string text_of(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(DashboardBrowser, ShowsTheLiveFlightAndReconnectsAfterTheNodeRestarts) {
+  const std::string web = hopnav::test::repo_path("web");
+  for (const std::string& needed : {std::string(HOPNAV_NODEJS), std::string(kChromium), web + "/node_modules/leaflet",
+                                    web + "/node_modules/playwright-core"}) {
+    ASSERT_TRUE(!needed.empty() && fs::exists(needed)) << "missing '" << needed << "': scripts/setup.sh installs it";
+  }
+  const hopnav::Dataset& d = hopnav::test::demo_dataset();
+  const std::string domain = std::to_string(kDomain);
+  const std::string dir = testing::TempDir();
+  std::optional<ChildProcess> node;
+  node.emplace(std::vector<std::string>{program("hopnav-node"), "--domain", domain, "--http-port", "0", "--quiet"},
+               dir + "dashboard_node1.log");
+  const int port = hopnav::test::port_from_log(dir + "dashboard_node1.log", 30s);
+  ASSERT_GT(port, 0) << "the node never said where it listens";
+
+  // Rate 4: a frame every 0.5 s, a minute of flight: the page is checked
+  // while it flies, and the restarted node still gets frames to localise.
+  ChildProcess replay({program("hopnav-replay"), d.folder, "--rate", "4", "--domain", domain, "--gps"},
+                      dir + "dashboard_replay.log");
+  const std::string restart_signal = dir + "dashboard_restart.signal";
+  fs::remove(restart_signal);
+  fs::create_directories(HOPNAV_ARTIFACT_DIR);
+  const std::string check_log = dir + "dashboard_check.log";
+  ChildProcess check({HOPNAV_NODEJS, web + "/tests/dashboard_check.mjs", "--url",
+                      "http://127.0.0.1:" + std::to_string(port) + "/", "--screenshot",
+                      std::string(HOPNAV_ARTIFACT_DIR) + "/dashboard.png", "--min-fixes", "10", "--restart-signal",
+                      restart_signal, "--timeout-s", "90"},
+                     check_log);
+
+  // The browser says when it has seen the flight; then the node restarts.
+  const auto until = std::chrono::steady_clock::now() + 150s;
+  while (!fs::exists(restart_signal) && !check.wait(0ms) && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(100ms);  // polling a file the browser check writes
+  }
+  ASSERT_TRUE(fs::exists(restart_signal)) << "the first checks failed:\n" << text_of(check_log);
+  node->signal(SIGTERM);
+  ASSERT_EQ(node->wait(20s), 0) << "the node did not stop on SIGTERM";
+  node.reset();
+  node.emplace(std::vector<std::string>{program("hopnav-node"), "--domain", domain, "--http-port",
+                                        std::to_string(port), "--quiet"},
+               dir + "dashboard_node2.log");
+
+  const auto rc = check.wait(180s);
+  const std::string out = text_of(check_log);
+  std::printf("%s", out.c_str());
+  EXPECT_EQ(rc, 0) << out << "\nnode after the restart:\n" << text_of(dir + "dashboard_node2.log");
+  EXPECT_NE(out.find("reconnected by itself"), std::string::npos);
+  EXPECT_TRUE(fs::exists(std::string(HOPNAV_ARTIFACT_DIR) + "/dashboard.png"));
+  EXPECT_TRUE(fs::exists(std::string(HOPNAV_ARTIFACT_DIR) + "/dashboard-tablet.png"));
+  replay.signal(SIGINT);
+  replay.wait(20s);
+  node->signal(SIGTERM);
+  EXPECT_EQ(node->wait(20s), 0);
+}
+
+}  // namespace
