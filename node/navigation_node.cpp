@@ -18,6 +18,14 @@ NavigationNode::NavigationNode(const NodeConfig& config, const Map& map)
     : config_(config),
       imu_frame_(messages::imu_frame_from_string(config.node.imu_frame)),
       localizer_(map, config.hop, config.hop.localizer, config.camera) {
+  if (config_.flight_log.enabled) {
+    flight_log_ = std::make_unique<FlightLog>(
+        config_.flight_log, nlohmann::json{{"namespace", config_.node.vehicle_namespace},
+                                           {"domain_id", config_.node.domain_id},
+                                           {"hopnav_version", HOPNAV_VERSION},
+                                           {"preset", config_.hop.preset},
+                                           {"map", config_.hop.map.rasters}});
+  }
   pipeline_ = std::make_unique<LocalizerPipeline>(localizer_, config_.pipeline,
                                                   [this](const PipelineOutput& out) { publish(out); });
   const NodeOptions& n = config_.node;
@@ -110,14 +118,17 @@ double NavigationNode::gps_distance(std::int64_t t_ns, const LatLon& p) const {
 }
 
 void NavigationNode::publish(const PipelineOutput& out) {
+  const double gps = out.estimate.has_position ? gps_distance(out.estimate.t_ns, out.estimate.position)
+                                               : std::numeric_limits<double>::quiet_NaN();
   if (messages::has_new_position(out)) {
+    // On disk before on the wire: whatever a subscriber heard survives a
+    // crash of the node.
+    if (flight_log_) flight_log_->append(track_point(out.estimate, gps));
     const auto pose = messages::to_geopose(out);
     geopose_writer_->write(pose);
     fix_writer_->write(messages::to_navsatfix(out));
     heard_pose(config_.node.vehicle_namespace, pose);
   }
-  const double gps = out.estimate.has_position ? gps_distance(out.estimate.t_ns, out.estimate.position)
-                                               : std::numeric_limits<double>::quiet_NaN();
   record_.record(out, gps);
   auto status = messages::to_status(out, dropped_input());
   status.gps_distance_m(gps);

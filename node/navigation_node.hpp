@@ -11,6 +11,7 @@
 #include "hopnav/geo/map.hpp"
 #include "hopnav/localizer/localizer.hpp"
 #include "hopnav/pipeline/localizer_pipeline.hpp"
+#include "hopnav/telemetry/flight_log.hpp"
 #include "hopnav/telemetry/flight_record.hpp"
 #include "messages/input_messages.hpp"
 #include "node_config.hpp"
@@ -42,6 +43,8 @@ class NavigationNode {
 
   std::map<std::string, std::uint64_t> dropped_input() const { return record_.input_dropped(); }
   const FlightRecord& record() const { return record_; }
+  // This flight's log on disk, or null when the log is off.
+  const FlightLog* flight_log() const { return flight_log_.get(); }
   const NodeConfig& config() const { return config_; }
   PipelineCounters counters() const { return pipeline_->counters(); }
   std::map<std::string, VehiclePose> vehicles() const;
@@ -61,6 +64,7 @@ class NavigationNode {
   std::unique_ptr<LocalizerPipeline> pipeline_;
 
   FlightRecord record_;
+  std::unique_ptr<FlightLog> flight_log_;
   mutable std::mutex mutex_;
   std::map<std::string, VehiclePose> vehicles_;
 

@@ -81,8 +81,9 @@ NodeConfig NodeConfig::load(const std::string& file) {
   NodeConfig c;
   const nlohmann::json empty = nlohmann::json::object();
   const nlohmann::json node = j.value("node", empty), camera = j.value("camera", empty),
-                       pipeline = j.value("pipeline", empty), http = j.value("http", empty);
-  for (const char* section : {"node", "camera", "pipeline", "http"}) j.erase(section);
+                       pipeline = j.value("pipeline", empty), http = j.value("http", empty),
+                       flight_log = j.value("flight_log", empty);
+  for (const char* section : {"node", "camera", "pipeline", "http", "flight_log"}) j.erase(section);
   c.hop = HopConfig::from_json(j, base_dir);
   JsonReader n(node, "node");
   c.node.read(n, base_dir);
@@ -96,6 +97,9 @@ NodeConfig NodeConfig::load(const std::string& file) {
   JsonReader h(http, "http");
   c.http.read(h, base_dir);
   h.finish();
+  JsonReader f(flight_log, "flight_log");
+  c.flight_log.read(f, base_dir);
+  f.finish();
   return c;
 }
 
@@ -105,6 +109,7 @@ nlohmann::json NodeConfig::to_json() const {
   j["pipeline"] = pipeline.to_json();
   j["node"] = node.to_json();
   j["http"] = http.to_json();
+  j["flight_log"] = flight_log.to_json();
   return j;
 }
 

@@ -7,6 +7,7 @@
 #include "hopnav/config/hop_config.hpp"
 #include "hopnav/frame/camera_model.hpp"
 #include "hopnav/pipeline/pipeline_options.hpp"
+#include "hopnav/telemetry/flight_log_options.hpp"
 #include "http/http_options.hpp"
 
 namespace hopnav {
@@ -55,6 +56,7 @@ struct NodeConfig {
   PipelineOptions pipeline;
   NodeOptions node;
   HttpOptions http;
+  FlightLogOptions flight_log;
 
   static NodeConfig load(const std::string& file);
   nlohmann::json to_json() const;

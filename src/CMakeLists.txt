@@ -21,6 +21,8 @@ add_library(hopnav_core
   hopnav/pipeline/pipeline_options.cpp
   hopnav/pipeline/localizer_pipeline.cpp
   hopnav/telemetry/flight_record.cpp
+  hopnav/telemetry/flight_log.cpp
+  hopnav/telemetry/flight_log_options.cpp
   hopnav/geo/tile_renderer.cpp
   hopnav/eval/crop_trials.cpp
   hopnav/eval/evaluator.cpp

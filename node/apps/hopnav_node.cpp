@@ -15,7 +15,8 @@
 #include "stop_signal.hpp"
 
 namespace {
-const char* kUsage = R"(usage: hopnav-node [--config FILE] [--domain N] [--ns NAMESPACE] [--http-port P] [--no-http] [--quiet]
+const char* kUsage = R"(usage: hopnav-node [--config FILE] [--domain N] [--ns NAMESPACE] [--http-port P] [--no-http]
+                   [--flight-log DIR] [--no-flight-log] [--quiet]
 
 Runs the localiser as a DDS node (Fast DDS, ROS 2 wire conventions):
   in:  rt/<ns>/camera/image_raw (sensor_msgs/Image), rt/<ns>/imu/data
@@ -25,7 +26,9 @@ Runs the localiser as a DDS node (Fast DDS, ROS 2 wire conventions):
        rt/<ns>/hop/fix (sensor_msgs/NavSatFix), rt/<ns>/hop/status
        (hopnav_msgs/RegistrationStatus)
 The configuration (default: config/default.json, the embedded demo map,
-namespace uav0) is echoed at start. A line of figures every 5 s.
+namespace uav0) is echoed at start. A line of figures every 5 s. Every fix
+is appended to this flight's log (flight_log.directory, or --flight-log DIR),
+whose path is printed at start.
 )";
 
 constexpr std::chrono::milliseconds kPoll(100);
@@ -42,7 +45,7 @@ void report(const hopnav::NavigationNode& node) {
 }
 
 int run(int argc, char** argv) {
-  const hopnav::cli::Args args(argc, argv, {"config", "domain", "ns", "http-port", "no-http", "quiet", "help"});
+  const hopnav::cli::Args args(argc, argv, {"config", "domain", "ns", "http-port", "no-http", "flight-log", "no-flight-log", "quiet", "help"});
   if (args.has("help")) {
     std::cout << kUsage;
     return 0;
@@ -50,11 +53,19 @@ int run(int argc, char** argv) {
   hopnav::NodeConfig config = hopnav::cli::node_config_from(args);
   config.http.port = static_cast<int>(args.number("http-port", config.http.port));
   if (args.has("no-http")) config.http.enabled = false;
+  config.flight_log.directory = args.one("flight-log", config.flight_log.directory);
+  if (args.has("no-flight-log")) config.flight_log.enabled = false;
   std::printf("hopnav-node: configuration %s\n", config.to_json().dump().c_str());
   const hopnav::Map map = hopnav::build_map(config.hop.map);
   std::printf("hopnav-node: map %d x %d px at %.3f px/m\n", map.width(), map.height(), map.px_per_m());
   hopnav::cli::install_stop_signals();
   hopnav::NavigationNode node(config, map);
+  if (node.flight_log()) {
+    std::printf("hopnav-node: flight log %s (fsync: %s)\n", node.flight_log()->path().c_str(),
+                config.flight_log.fsync.c_str());
+  } else {
+    std::printf("hopnav-node: flight log off\n");
+  }
   std::unique_ptr<hopnav::StatusServer> http;
   if (config.http.enabled) {
     http = std::make_unique<hopnav::StatusServer>(node, map, config.http);

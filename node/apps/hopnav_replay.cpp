@@ -26,7 +26,8 @@ using hopnav::dds::ImuWriter;
 using hopnav::dds::AltitudeWriter;
 using hopnav::dds::FixWriter;
 const char* kUsage = R"(usage: hopnav-replay DATASET [--rate R|max] [--ns NAMESPACE] [--domain N] [--gps]
-                     [--config FILE] [--mono] [--frames N] [--wait S] [--linger S] [--settle S]
+                     [--config FILE] [--mono] [--start K] [--frames N] [--topics LIST]
+                     [--wait S] [--linger S] [--settle S]
 
 Publishes the dataset's frames (sensor_msgs/Image), attitude (sensor_msgs/Imu,
 ROS ENU/FLU) and altitude (mavros_msgs/Altitude) in time order on
@@ -34,7 +35,10 @@ rt/<ns>/camera/image_raw, rt/<ns>/imu/data and rt/<ns>/altitude; with --gps
 also the ground truth as sensor_msgs/NavSatFix on rt/<ns>/gps/fix.
   --rate R    R times real time (default 1); max: as fast as possible
   --mono      frames as mono8 even when stored in colour
+  --start K   begin at frame K (0-based; the sensors from 1 s before it)
   --frames N  stop after N frames
+  --topics L  which inputs to publish, of image,imu,altitude (default all;
+              e.g. image,altitude: the IMU is down)
   --wait S    wait up to S s for a subscriber of the images (default 20)
   --linger S  keep the writers S s after the last sample (default 1)
   --settle S  after matching, wait S s for the subscriber's side (default 0.5)
@@ -52,18 +56,28 @@ int run(int argc, char** argv) {
   }
   const std::string folder = argv[1];
   const hopnav::cli::Args args(argc - 1, argv + 1,
-                               {"rate", "ns", "domain", "gps", "config", "mono", "frames", "wait", "linger", "settle"});
+                               {"rate", "ns", "domain", "gps", "config", "mono", "start", "frames", "topics", "wait",
+                                "linger", "settle"});
   hopnav::NodeConfig config = hopnav::cli::node_config_from(args);
   hopnav::NodeOptions& n = config.node;
   const std::string rate_text = args.one("rate", "1");
   const bool max_rate = rate_text == "max";
   const double rate = max_rate ? 0.0 : std::stod(rate_text);
   if (!max_rate && !(rate > 0.0)) throw hopnav::Error("replay: --rate must be positive or 'max'");
+  const auto first_frame = static_cast<size_t>(args.number("start", 0));
   const auto max_frames = static_cast<size_t>(args.number("frames", 1e18));
+  const std::string topics = "," + args.one("topics", "image,imu,altitude") + ",";
+  auto publishes = [&](const char* topic) { return topics.find(std::string(",") + topic + ",") != std::string::npos; };
+  for (size_t at = 1; at < topics.size();) {
+    const size_t next = topics.find(',', at);
+    const std::string t = topics.substr(at, next - at);
+    if (t != "image" && t != "imu" && t != "altitude") throw hopnav::Error("replay: unknown topic '" + t + "' in --topics");
+    at = next + 1;
+  }
   const hopnav::messages::ImuFrame imu_frame = hopnav::messages::imu_frame_from_string(n.imu_frame);
 
   hopnav::Dataset d = hopnav::read_dataset(folder);
-  hopnav::keep_first_frames(d, max_frames);
+  hopnav::keep_frames(d, first_frame, max_frames);
   const auto timeline = hopnav::dataset_timeline(d);
 
   hopnav::dds::Participant participant(n.participant("hopnav_replay"));
@@ -81,9 +95,9 @@ int run(int argc, char** argv) {
   std::printf("hopnav-replay: %s, %zu frames, waiting for a subscriber of %s\n", folder.c_str(), d.frames.size(),
               hopnav::dds_topic_name(ns, n.topics.image).c_str());
   std::fflush(stdout);
-  // Every input topic must be matched, or its first samples are lost.
-  if (!images.matched().wait_for(1, wait) || !imu.matched().wait_for(1, wait) ||
-      !altitude.matched().wait_for(1, wait)) {
+  // Every input topic published must be matched, or its first samples are lost.
+  if ((publishes("image") && !images.matched().wait_for(1, wait)) || (publishes("imu") && !imu.matched().wait_for(1, wait)) ||
+      (publishes("altitude") && !altitude.matched().wait_for(1, wait))) {
     std::fprintf(stderr, "hopnav-replay: no subscriber within %.0f s\n", wait.count() / 1000.0);
     return 2;
   }
@@ -105,13 +119,14 @@ int run(int argc, char** argv) {
     }
     switch (e.kind) {
       case hopnav::TimelineEvent::Kind::attitude:
-        imu.write(hopnav::messages::to_imu_message(d.imu[e.index], imu_frame));
+        if (publishes("imu")) imu.write(hopnav::messages::to_imu_message(d.imu[e.index], imu_frame));
         break;
       case hopnav::TimelineEvent::Kind::altitude:
-        altitude.write(hopnav::messages::to_altitude_message(d.altitude[e.index]));
+        if (publishes("altitude")) altitude.write(hopnav::messages::to_altitude_message(d.altitude[e.index]));
         break;
       case hopnav::TimelineEvent::Kind::image: {
         const hopnav::FrameRecord& f = d.frames[e.index];
+        if (!publishes("image")) break;
         const cv::Mat image =
             cv::imread(d.frame_path(f), args.has("mono") ? cv::IMREAD_GRAYSCALE : cv::IMREAD_UNCHANGED);
         if (image.empty()) throw hopnav::Error("replay: frame " + d.frame_path(f) + " does not load");

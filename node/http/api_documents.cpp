@@ -85,6 +85,16 @@ nlohmann::json map_info(const NodeConfig& config, const Map& map) {
 nlohmann::json status(const FlightRecord::Snapshot& s, const NodeConfig& config, const Map& map) {
   nlohmann::json j;
   j["state"] = s.last ? s.last->state : "initialising";
+  // No frame for longer than the localiser bridges: whatever the last frame
+  // said, the node does not know where the vehicle is now (its next frame
+  // re-initialises by global search).
+  const double gap_s = config.hop.localizer.max_frame_gap_s;
+  if (s.last && s.seconds_since_frame && *s.seconds_since_frame > gap_s) {
+    j["state"] = "lost";
+    j["state_reason"] = "no frame for more than " + std::to_string(static_cast<int>(gap_s)) + " s";
+  } else {
+    j["state_reason"] = nullptr;
+  }
   j["last_frame"] = s.last ? point_json(*s.last) : nlohmann::json(nullptr);
   j["last_fix"] = s.last_fix ? point_json(*s.last_fix) : nlohmann::json(nullptr);
   j["seconds_since_frame"] = optional_seconds(s.seconds_since_frame);
@@ -153,6 +163,36 @@ nlohmann::json trajectory(const std::vector<TrackPoint>& track, const std::vecto
   }
   // A foreign member (RFC 7946, 6.1): where the next page starts.
   return {{"type", "FeatureCollection"}, {"features", features}, {"next_since", last_t}};
+}
+
+nlohmann::json flights(const std::vector<FlightArchive::Summary>& list, const std::string& current_id) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& f : list) {
+    const nlohmann::json about = f.about.is_object() ? f.about : nlohmann::json::object();
+    out.push_back({{"id", f.id},
+                   {"current", f.id == current_id},
+                   {"started_utc", about.value("started_utc", "")},
+                   {"namespace", about.value("namespace", "")},
+                   {"fixes", f.fixes},
+                   {"bad_lines", f.bad_lines},
+                   {"first_t_ns", f.first_t_ns},
+                   {"last_t_ns", f.last_t_ns},
+                   {"bytes", f.bytes},
+                   {"url", "/api/v1/flights/" + f.id}});
+  }
+  return {{"flights", out}};
+}
+
+nlohmann::json flight(const FlightLogContents& c, bool current) {
+  nlohmann::json j = trajectory(c.points, {});
+  j.erase("next_since");
+  j["flight"] = {{"id", c.id},
+                 {"current", current},
+                 {"about", c.about},
+                 {"fixes", c.fixes},
+                 {"points", c.points.size()},
+                 {"bad_lines", c.bad_lines}};
+  return j;
 }
 
 nlohmann::json vehicles(const std::map<std::string, VehiclePose>& v, const std::string& own) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hopnav/geo/map.hpp"
+#include "hopnav/telemetry/flight_log.hpp"
 #include "hopnav/telemetry/flight_record.hpp"
 #include "http/http_options.hpp"
 #include "navigation_node.hpp"
@@ -27,6 +28,11 @@ nlohmann::json map_info(const NodeConfig& config, const Map& map);
 nlohmann::json trajectory(const std::vector<TrackPoint>& track, const std::vector<GpsPoint>& gps);
 
 nlohmann::json vehicles(const std::map<std::string, VehiclePose>& v, const std::string& own_namespace);
+
+// The flight logs on disk, newest first; `current_id` is this run's.
+nlohmann::json flights(const std::vector<FlightArchive::Summary>& list, const std::string& current_id);
+// One flight log as GeoJSON (as the trajectory, without GPS) with its summary.
+nlohmann::json flight(const FlightLogContents& c, bool current);
 
 // One frame as an event's data (the same fields as a trajectory point).
 nlohmann::json frame_event(const TrackPoint& p);

@@ -37,7 +37,12 @@ const httplib::Headers kSecurityHeaders = {
 }  // namespace
 
 StatusServer::StatusServer(const NavigationNode& node, const Map& map, const HttpOptions& options)
-    : node_(node), map_(map), options_(options), tiles_(map), server_(std::make_unique<httplib::Server>()) {
+    : node_(node),
+      map_(map),
+      options_(options),
+      tiles_(map),
+      flights_(node.config().flight_log.directory, static_cast<size_t>(options.max_trajectory_points)),
+      server_(std::make_unique<httplib::Server>()) {
   heartbeat();
   server_->new_task_queue = [threads = options_.threads] { return new httplib::ThreadPool(threads); };
   server_->set_read_timeout(std::chrono::duration<double>(options_.read_timeout_s));
@@ -229,6 +234,21 @@ void StatusServer::routes() {
         api::trajectory(record.track(since, static_cast<size_t>(limit)), record.gps(since, static_cast<size_t>(limit)));
     res.set_content(geojson.dump(), "application/geo+json");
   });
+  auto current_flight = [this] {
+    const FlightLog* log = node_.flight_log();
+    return log ? std::filesystem::path(log->path()).stem().string() : std::string();
+  };
+  s.Get("/api/v1/flights", [this, current_flight](const httplib::Request&, httplib::Response& res) {
+    const auto list = flights_.list(static_cast<size_t>(node_.config().flight_log.max_listed_flights));
+    send_json(res, 200, api::flights(list, current_flight()));
+  });
+  s.Get(R"(/api/v1/flights/([^/]+))", [this, current_flight](const httplib::Request& req, httplib::Response& res) {
+    const std::string id = req.matches[1];
+    if (!valid_flight_id(id)) return send_error(res, 400, "not a flight id: " + id);
+    const auto contents = flights_.read(id);
+    if (!contents) return send_error(res, 404, "no flight " + id);
+    res.set_content(api::flight(*contents, id == current_flight()).dump(), "application/geo+json");
+  });
   s.Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
     res.set_content(api::metrics(node_.record().snapshot()), "text/plain; version=0.0.4");
   });
@@ -238,7 +258,8 @@ void StatusServer::routes() {
     send_error(res, 405, "method not allowed");
   };
   for (const char* path : {"/livez", "/readyz", "/healthz", "/api/v1/status", "/api/v1/map", "/api/v1/vehicles",
-                           "/api/v1/trajectory", "/api/v1/events", "/metrics", R"(/tiles/(.*))"}) {
+                           "/api/v1/trajectory", "/api/v1/events", "/api/v1/flights", R"(/api/v1/flights/([^/]+))",
+                           "/metrics", R"(/tiles/(.*))"}) {
     s.Post(path, not_allowed);
     s.Put(path, not_allowed);
     s.Delete(path, not_allowed);

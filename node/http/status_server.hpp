@@ -45,6 +45,7 @@ class StatusServer {
   const Map& map_;
   HttpOptions options_;
   TileRenderer tiles_;
+  FlightArchive flights_;
   std::unique_ptr<httplib::Server> server_;
   std::thread thread_;
   int port_ = 0;

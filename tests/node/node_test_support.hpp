@@ -31,6 +31,23 @@ namespace hopnav::test {
 inline std::string program(const std::string& name) { return std::string(HOPNAV_BIN_DIR) + "/" + name; }
 inline std::string default_config() { return repo_path("config/default.json"); }
 
+// Where the running test's nodes keep their flight logs (never the repository's).
+inline std::string flight_log_dir() {
+  const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+  for (char& c : name) {
+    if (c == '/') c = '_';
+  }
+  return testing::TempDir() + "flights_" + name;
+}
+
+// The node program's command line with `args`, its flight logs in flight_log_dir().
+inline std::vector<std::string> node_command(std::vector<std::string> args) {
+  args.insert(args.begin(), program("hopnav-node"));
+  args.insert(args.end(), {"--flight-log", flight_log_dir()});
+  return args;
+}
+
 inline NodeConfig node_config(int domain, const std::string& ns = "uav0") {
   NodeConfig c = NodeConfig::load(default_config());
   c.node.domain_id = domain;

@@ -47,7 +47,7 @@ TEST(NodeBadInput, MalformedSamplesAreDroppedAndCountedAndTheNodeKeepsWorking) {
   AltitudeWriter altitude(participant, hopnav::dds_topic_name(n.vehicle_namespace, n.topics.altitude),
                           hopnav::dds::sensor_data_writer_qos());
 
-  ChildProcess node({program("hopnav-node"), "--no-http", "--domain", std::to_string(kDomain), "--quiet"},
+  ChildProcess node(hopnav::test::node_command({"--no-http", "--domain", std::to_string(kDomain), "--quiet"}),
                     testing::TempDir() + "node_bad_input.log");
   ASSERT_TRUE(heard.wait_matched(30s));
   ASSERT_TRUE(images.matched().wait_for(1, 30s) && imu.matched().wait_for(1, 30s) &&

@@ -46,7 +46,7 @@ TEST(NodeInterop, CycloneDdsPeerFeedsTheNodeAndReadsItsOutputs) {
   const std::string domain = std::to_string(kDomain);
   const std::string heard_file = testing::TempDir() + "cyclone_heard.txt";
   std::remove(heard_file.c_str());
-  ChildProcess node({program("hopnav-node"), "--no-http", "--domain", domain, "--quiet"}, testing::TempDir() + "cyclone_node.log");
+  ChildProcess node(hopnav::test::node_command({"--no-http", "--domain", domain, "--quiet"}), testing::TempDir() + "cyclone_node.log");
   ChildProcess listener({program("hopnav-cyclone-peer"), "listen", domain, "uav0", std::to_string(expected.size()),
                          heard_file, "90"},
                         testing::TempDir() + "cyclone_listener.log");

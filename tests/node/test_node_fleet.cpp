@@ -39,9 +39,9 @@ TEST(NodeFleet, TwoVehiclesOnOneDomainDoNotInterfere) {
   hopnav::dds::Participant participant(hopnav::test::node_config(kFleetDomain).node.participant("hopnav_test_fleet"));
   hopnav::test::OutputRecorder uav0(participant, hopnav::test::node_config(kFleetDomain, "uav0").node);
   hopnav::test::OutputRecorder uav1(participant, hopnav::test::node_config(kFleetDomain, "uav1").node);
-  ChildProcess node0({program("hopnav-node"), "--no-http", "--config", fleet_config, "--domain", domain, "--ns", "uav0", "--quiet"},
+  ChildProcess node0(hopnav::test::node_command({"--no-http", "--config", fleet_config, "--domain", domain, "--ns", "uav0", "--quiet"}),
                      log_of("node0"));
-  ChildProcess node1({program("hopnav-node"), "--no-http", "--domain", domain, "--ns", "uav1", "--quiet"}, log_of("node1"));
+  ChildProcess node1(hopnav::test::node_command({"--no-http", "--domain", domain, "--ns", "uav1", "--quiet"}), log_of("node1"));
   ASSERT_TRUE(uav0.wait_matched(30s) && uav1.wait_matched(30s));
 
   const std::string frames = std::to_string(kFramesPerVehicle);
@@ -93,7 +93,7 @@ TEST(NodeDiscoveryServer, NodeAndReplayMeetThroughTheServer) {
   const std::string domain = std::to_string(kServerDomain);
   hopnav::dds::Participant participant(hopnav::test::node_config(kServerDomain).node.participant("hopnav_test_ds"));
   hopnav::test::OutputRecorder heard(participant, hopnav::test::node_config(kServerDomain).node);
-  ChildProcess node({program("hopnav-node"), "--no-http", "--domain", domain, "--quiet"}, log_of("ds_node"));
+  ChildProcess node(hopnav::test::node_command({"--no-http", "--domain", domain, "--quiet"}), log_of("ds_node"));
   EXPECT_FALSE(heard.wait_matched(3s)) << "matched without the discovery server: multicast is still on";
   ChildProcess server({"/usr/bin/fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", port}, log_of("server"));
   ASSERT_TRUE(heard.wait_matched(30s)) << "no match through the discovery server";

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -39,7 +40,8 @@ json get_json(httplib::Client& c, const std::string& path, int expected_status) 
 TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   const hopnav::Dataset& d = hopnav::test::demo_dataset();
   const std::string log = testing::TempDir() + "node_http.log";
-  ChildProcess node({program("hopnav-node"), "--domain", std::to_string(kDomain), "--http-port", "0", "--quiet"}, log);
+  std::filesystem::remove_all(hopnav::test::flight_log_dir());
+  ChildProcess node(hopnav::test::node_command({"--domain", std::to_string(kDomain), "--http-port", "0", "--quiet"}), log);
   const int port = hopnav::test::port_from_log(log, 30s);
   ASSERT_GT(port, 0) << "the node never said where it listens";
   httplib::Client c("127.0.0.1", port);
@@ -171,6 +173,21 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   EXPECT_EQ(post->status, 405);
   EXPECT_EQ(post->get_header_value("Allow"), "GET, HEAD");
 
+  // The flight log: this flight, listed and readable.
+  const json flights = get_json(c, "/api/v1/flights", 200).at("flights");
+  ASSERT_EQ(flights.size(), 1u);
+  EXPECT_TRUE(flights[0].at("current").get<bool>());
+  EXPECT_EQ(flights[0].at("fixes"), kFrames - 1);
+  EXPECT_EQ(flights[0].at("namespace"), "uav0");
+  const std::string flight_url = flights[0].at("url");
+  const json flight = get_json(c, flight_url, 200);
+  EXPECT_EQ(flight.at("type"), "FeatureCollection");
+  EXPECT_EQ(flight.at("flight").at("points"), kFrames - 1);
+  EXPECT_EQ(flight.at("flight").at("bad_lines"), 0);
+  get_json(c, "/api/v1/flights/flight-19990101T000000Z-1", 404);
+  get_json(c, "/api/v1/flights/..%2f..%2fetc", 404);  // decoded to a path: no such route
+  get_json(c, "/api/v1/flights/not-a-flight", 400);
+
   // Vehicles, map, metrics.
   const json vehicles = get_json(c, "/api/v1/vehicles", 200).at("vehicles");
   ASSERT_EQ(vehicles.size(), 1u);
@@ -240,7 +257,7 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
 TEST(NodeHttp, ServesTheDashboardAndNothingOutsideWeb) {
   constexpr int kStaticDomain = 71;  // no DDS traffic; its own domain all the same
   const std::string log = testing::TempDir() + "node_http_static.log";
-  ChildProcess node({program("hopnav-node"), "--domain", std::to_string(kStaticDomain), "--http-port", "0", "--quiet"},
+  ChildProcess node(hopnav::test::node_command({"--domain", std::to_string(kStaticDomain), "--http-port", "0", "--quiet"}),
                     log);
   const int port = hopnav::test::port_from_log(log, 30s);
   ASSERT_GT(port, 0);

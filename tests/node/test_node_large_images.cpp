@@ -31,7 +31,7 @@ TEST_P(LargeImages, ReachTheNode) {
   hopnav::test::OutputRecorder heard(participant, config.node);
   ImageWriter images(participant, hopnav::dds_topic_name("uav0", config.node.topics.image),
                      hopnav::dds::sensor_data_writer_qos());
-  ChildProcess node({program("hopnav-node"), "--no-http", "--config", config_file, "--domain", std::to_string(domain), "--quiet"},
+  ChildProcess node(hopnav::test::node_command({"--no-http", "--config", config_file, "--domain", std::to_string(domain), "--quiet"}),
                     testing::TempDir() + "large_images_" + profile + ".log");
   ASSERT_TRUE(heard.wait_matched(30s));
   ASSERT_TRUE(images.matched().wait_for(1, 30s));

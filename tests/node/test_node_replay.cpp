@@ -34,7 +34,7 @@ TEST(NodeReplay, EveryFrameYieldsAnOutputAndTheSamePositionsAsTheEvaluator) {
   const std::string config_file = hopnav::test::write_node_config("node_replay", [&](nlohmann::json& j) {
     j["pipeline"]["max_queued_images"] = static_cast<int>(d.frames.size());
   });
-  ChildProcess node({program("hopnav-node"), "--no-http", "--config", config_file, "--domain", domain, "--quiet"},
+  ChildProcess node(hopnav::test::node_command({"--no-http", "--config", config_file, "--domain", domain, "--quiet"}),
                     testing::TempDir() + "node_replay_node.log");
   ASSERT_TRUE(heard.wait_matched(30s)) << "the node's writers never matched";
   // Rate 20: a frame every 100 ms, well above the localiser's cost.

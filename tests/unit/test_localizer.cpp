@@ -134,6 +134,30 @@ TEST(Localizer, KidnappedUavIsFoundAgainWithinFiveFrames) {
   EXPECT_LE(frames_to_recover("hop", 100.0), 5);
 }
 
+TEST(Localizer, AfterThirtySecondsWithoutFramesTheTrackIsFoundAgainByGlobalSearch) {
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  hopnav::Localizer loc(demo().map, config, config.localizer, hopnav::CameraOptions{});
+  const Flight f = straight_flight(22, 1000, 0.0);
+  auto error_m = [&](const hopnav::Estimate& e, int k) {
+    return cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
+  };
+  for (int k = 0; k < 5; ++k) {
+    feed_sensors(loc, k);
+    const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
+    ASSERT_EQ(e.state, hopnav::TrackState::registered) << k;
+  }
+  // Frames 5..19 never come (30 s; the UAV flies 1200 m meanwhile, six
+  // times the local search's reach); sensors keep coming.
+  for (int k = 5; k < 22; ++k) feed_sensors(loc, k);
+  for (int k = 20; k < 22; ++k) {
+    const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
+    EXPECT_EQ(e.state, hopnav::TrackState::registered) << k;
+    EXPECT_LT(error_m(e, k), 50.0) << k;
+    if (k == 20) EXPECT_EQ(e.level, hopnav::SearchLevel::global) << "the first frame after the gap searches globally";
+  }
+  EXPECT_EQ(loc.rejected().at("frame_gap_track_lost"), 1);
+}
+
 TEST(Localizer, BadInputIsRejectedWithACountedReason) {
   auto frame_time = [](int k) { return k * 2 * kSecond + 50000000; };
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");

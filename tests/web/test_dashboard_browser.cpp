@@ -38,10 +38,11 @@ TEST(DashboardBrowser, ShowsTheLiveFlightAndReconnectsAfterTheNodeRestarts) {
     ASSERT_TRUE(!needed.empty() && fs::exists(needed)) << "missing '" << needed << "': scripts/setup.sh installs it";
   }
   const hopnav::Dataset& d = hopnav::test::demo_dataset();
+  fs::remove_all(hopnav::test::flight_log_dir());  // the only earlier flight will be the one before the restart
   const std::string domain = std::to_string(kDomain);
   const std::string dir = testing::TempDir();
   std::optional<ChildProcess> node;
-  node.emplace(std::vector<std::string>{program("hopnav-node"), "--domain", domain, "--http-port", "0", "--quiet"},
+  node.emplace(hopnav::test::node_command({"--domain", domain, "--http-port", "0", "--quiet"}),
                dir + "dashboard_node1.log");
   const int port = hopnav::test::port_from_log(dir + "dashboard_node1.log", 30s);
   ASSERT_GT(port, 0) << "the node never said where it listens";
@@ -69,8 +70,8 @@ TEST(DashboardBrowser, ShowsTheLiveFlightAndReconnectsAfterTheNodeRestarts) {
   node->signal(SIGTERM);
   ASSERT_EQ(node->wait(20s), 0) << "the node did not stop on SIGTERM";
   node.reset();
-  node.emplace(std::vector<std::string>{program("hopnav-node"), "--domain", domain, "--http-port",
-                                        std::to_string(port), "--quiet"},
+  node.emplace(hopnav::test::node_command({"--domain", domain, "--http-port",
+                                        std::to_string(port), "--quiet"}),
                dir + "dashboard_node2.log");
 
   const auto rc = check.wait(180s);

@@ -135,6 +135,15 @@ async function main() {
       check(now.pageFixes <= now.nodeFixes + 2,
             `reconnected by itself to the restarted node (up ${now.uptime.toFixed(1)} s): ` +
             `${now.pageFixes} fixes shown of its ${now.nodeFixes}, the old flight's ${oldFixes} dropped`);
+      // The flight before the restart is on disk: the page shows it as an earlier flight.
+      await waitFor(page, () => Number(document.getElementById('status').dataset.previousFlights ?? 0) >= 1, null,
+                    'the flight before the restart among the earlier flights');
+      const previous = await page.evaluate(() => {
+        let points = 0;
+        window.hopnav.view.previousLayer.eachLayer((l) => { points += l.getLatLngs().length; });
+        return points;
+      });
+      check(previous >= oldFixes - 2, `the earlier flight drawn from the flight log: ${previous} points`);
       check(problems.filter((p) => p.startsWith('page error')).length === 0, 'no page errors across the restart');
     }
   } finally {

@@ -56,7 +56,7 @@ HopConfig HopConfig::from_json(const nlohmann::json& j, const std::string& base_
   localizer.finish();
   // Sections of the same file that other components read and validate (the
   // node's NodeConfig): accepted here, not interpreted.
-  for (const char* other : {"camera", "pipeline", "node", "http"}) in.child(other);
+  for (const char* other : {"camera", "pipeline", "node", "http", "flight_log"}) in.child(other);
   in.finish();
   return c;
 }

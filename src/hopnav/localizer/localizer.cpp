@@ -197,6 +197,17 @@ Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
   const auto altitude = altitude_.at(t_ns, gap);
   if (!altitude) return reject(e, "no_altitude_at_frame_time");
 
+  const double since_last_s = static_cast<double>(t_ns - last_frame_ns_) * 1e-9;
+  if (have_previous_ && state_ != TrackState::initialising && since_last_s > options_.max_frame_gap_s) {
+    // The vehicle may be anywhere it could fly in the gap.
+    tracker_.reset();
+    have_previous_ = false;
+    tentative_ = false;
+    sigma_m_ = grown_sigma(sigma_m_, options_.max_speed_mps * since_last_s);
+    state_ = TrackState::lost;
+    ++rejected_["frame_gap_track_lost"];
+  }
+
   auto t = Clock::now();
   const int side = config_.hog.window + 2 * options_.frame_margin_px;
   const RectifiedFrame rect =

@@ -29,6 +29,7 @@ void LocalizerOptions::read(JsonReader& in) {
   flow_sigma_fraction = in.number("flow_sigma_fraction", flow_sigma_fraction, 0.0, 10.0);
   flow_sigma_floor_m = in.number("flow_sigma_floor_m", flow_sigma_floor_m, 0.0, 1000.0);
   max_speed_mps = in.number("max_speed_mps", max_speed_mps, 0.1, 1e5);
+  max_frame_gap_s = in.number("max_frame_gap_s", max_frame_gap_s, 0.01, 1e6);
   JsonReader t = in.child("tracker");
   tracker.max_corners = t.integer("max_corners", tracker.max_corners, 8, 10000);
   tracker.detect_scale = t.number("detect_scale", tracker.detect_scale, 0.1, 1.0);
@@ -59,6 +60,7 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"flow_sigma_fraction", flow_sigma_fraction},
           {"flow_sigma_floor_m", flow_sigma_floor_m},
           {"max_speed_mps", max_speed_mps},
+          {"max_frame_gap_s", max_frame_gap_s},
           {"tracker",
            {{"max_corners", tracker.max_corners}, {"detect_scale", tracker.detect_scale},
             {"min_tracks", tracker.min_tracks}}}};

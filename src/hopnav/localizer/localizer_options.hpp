@@ -60,6 +60,11 @@ struct LocalizerOptions {
   // A flow translation faster than this is an outlier (e.g. the homography
   // across a 180-degree turn between frames) and is not used.
   double max_speed_mps = 150.0;
+  // Frames that stop for longer than this (camera or link down) end the
+  // track: the next frame re-initialises by global search, since neither the
+  // flow across the gap nor a search square around the old place can be
+  // trusted. The node also reports "lost" while no frame has come for this long.
+  double max_frame_gap_s = 5.0;
   std::vector<double> distortion;   // k1 k2 p1 p2 [k3] of the camera, empty: none
   TrackerOptions tracker;
 

@@ -44,6 +44,10 @@ void prepare_dataset_folder(const std::string& folder);
 // samples up to `sensor_margin_ns` after the last of them (so it ends there,
 // and the last frame still has samples after it to interpolate with).
 void keep_first_frames(Dataset& d, size_t frames, std::int64_t sensor_margin_ns = 1000000000);
+// Keeps frames [first, first + count) with their ground truth, and the
+// sensor samples from `sensor_margin_ns` before the first to as long after
+// the last (a replay that starts mid-flight).
+void keep_frames(Dataset& d, size_t first, size_t count, std::int64_t sensor_margin_ns = 1000000000);
 
 // Reads a dataset folder back, checking every header, field count, number
 // and time order; errors name the file and line.

@@ -9,12 +9,26 @@ namespace hopnav {
 
 void keep_first_frames(Dataset& d, size_t frames, std::int64_t sensor_margin_ns) {
   if (d.frames.size() <= frames) return;
-  d.frames.resize(frames);
-  const std::int64_t end = (frames == 0 ? 0 : d.frames.back().t_ns) + sensor_margin_ns;
-  auto after_end = [end](const auto& s) { return s.t_ns > end; };
-  d.imu.erase(std::remove_if(d.imu.begin(), d.imu.end(), after_end), d.imu.end());
-  d.altitude.erase(std::remove_if(d.altitude.begin(), d.altitude.end(), after_end), d.altitude.end());
-  d.groundtruth.resize(std::min(d.groundtruth.size(), frames));
+  keep_frames(d, 0, frames, sensor_margin_ns);
+}
+
+void keep_frames(Dataset& d, size_t first, size_t count, std::int64_t sensor_margin_ns) {
+  first = std::min(first, d.frames.size());
+  count = std::min(count, d.frames.size() - first);
+  const bool from_start = first == 0;
+  const std::int64_t begin = count == 0 ? 0 : d.frames[first].t_ns - sensor_margin_ns;
+  const std::int64_t end = count == 0 ? 0 : d.frames[first + count - 1].t_ns + sensor_margin_ns;
+  // From the start, every sensor sample before the first frame stays.
+  auto outside = [&](const auto& s) { return (!from_start && s.t_ns < begin) || s.t_ns > end; };
+  d.imu.erase(std::remove_if(d.imu.begin(), d.imu.end(), outside), d.imu.end());
+  d.altitude.erase(std::remove_if(d.altitude.begin(), d.altitude.end(), outside), d.altitude.end());
+  // Ground truth is per frame, in the same order.
+  const size_t truth_end = std::min(d.groundtruth.size(), first + count);
+  const size_t truth_first = std::min(first, truth_end);
+  d.groundtruth = std::vector<GroundTruthRecord>(d.groundtruth.begin() + static_cast<std::ptrdiff_t>(truth_first),
+                                           d.groundtruth.begin() + static_cast<std::ptrdiff_t>(truth_end));
+  d.frames = std::vector<FrameRecord>(d.frames.begin() + static_cast<std::ptrdiff_t>(first),
+                                      d.frames.begin() + static_cast<std::ptrdiff_t>(first + count));
 }
 
 std::vector<TimelineEvent> dataset_timeline(const Dataset& d) {

@@ -40,8 +40,7 @@ std::uint64_t FlightRecord::wait_for_frames_after(std::uint64_t seen, std::chron
   return outputs_;
 }
 
-void FlightRecord::record(const PipelineOutput& out, double gps_distance_m, Clock::time_point now) {
-  const Estimate& e = out.estimate;
+TrackPoint track_point(const Estimate& e, double gps_distance_m) {
   TrackPoint p;
   p.t_ns = e.t_ns;
   p.has_position = e.has_position;
@@ -53,6 +52,12 @@ void FlightRecord::record(const PipelineOutput& out, double gps_distance_m, Cloc
   p.psr = e.psr;
   p.level = to_string(e.level);
   p.gps_distance_m = gps_distance_m;
+  return p;
+}
+
+void FlightRecord::record(const PipelineOutput& out, double gps_distance_m, Clock::time_point now) {
+  const Estimate& e = out.estimate;
+  const TrackPoint p = track_point(e, gps_distance_m);
   std::unique_lock<std::mutex> lock(mutex_);
   // The track is kept in time order: a frame older than the last (rejected
   // as out of order) is counted but not drawn.

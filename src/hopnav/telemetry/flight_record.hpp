@@ -27,6 +27,9 @@ struct TrackPoint {
   double gps_distance_m = 0.0;  // NaN without a GPS fix of that time
 };
 
+// The track point of one estimate (gps_distance_m: NaN without GPS).
+TrackPoint track_point(const Estimate& e, double gps_distance_m);
+
 struct GpsPoint {
   std::int64_t t_ns = 0;
   LatLon position;

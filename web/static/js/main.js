@@ -4,7 +4,7 @@ import { MdPsrChart } from './chart.js';
 import { getJson, LiveFeed } from './live_feed.js';
 import { MapView } from './map_view.js';
 import { StatusPanel } from './status_panel.js';
-import { loadTrajectory, TrackModel } from './track_model.js';
+import { loadPreviousFlights, loadTrajectory, TrackModel } from './track_model.js';
 
 const CHART_EVERY_MS = 1000;
 
@@ -46,6 +46,9 @@ async function main() {
     Object.assign(model, fresh);
     view.reset(model);
     panel.setTrackCounts(model.counts());
+    const previous = await loadPreviousFlights(getJson);
+    view.setPreviousFlights(previous.flights);
+    panel.setPreviousFlights(previous);
   };
 
   const resync = () => {

@@ -14,6 +14,7 @@ const STYLE = {
   ellipse: { color: '#0d47a1', weight: 1.5, fillColor: '#42a5f5', fillOpacity: 0.2 },
   current: { radius: 4, color: '#0d47a1', weight: 2, fillColor: '#ffffff', fillOpacity: 1 },
   vehicle: { radius: 6, color: '#37474f', weight: 2, fillColor: '#ffca28', fillOpacity: 1 },
+  previous: { color: '#546e7a', weight: 2, opacity: 0.6, dashArray: '2 4' },
 };
 
 export class MapView {
@@ -27,6 +28,7 @@ export class MapView {
     this.current = null;
     this.vehicles = new Map();  // namespace -> marker
     this.vehicleLayer = L.layerGroup().addTo(this.map);
+    this.previousLayer = L.layerGroup().addTo(this.map);  // earlier flights from the flight log
     this.followed = true;       // pan to new fixes until the operator moves the map
     this.map.on('dragstart', () => { this.followed = false; });
     L.control.scale({ imperial: false }).addTo(this.map);
@@ -34,6 +36,7 @@ export class MapView {
     L.control.layers(null, {
       'estimated track': this.trackLine, 'fixes': this.fixLayer, 'GPS track': this.gpsLine,
       'covariance (95 %)': this.ellipse, 'other vehicles': this.vehicleLayer,
+      'previous flights': this.previousLayer,
     }, { collapsed: true }).addTo(this.map);
   }
 
@@ -116,6 +119,18 @@ export class MapView {
     if (this.followed && !this.map.getBounds().pad(-0.2).contains([fix.lat, fix.lon])) {
       this.map.panTo([fix.lat, fix.lon], { animate: false });
     }
+  }
+
+  // Earlier flights ({id, started_utc, fixes, latlngs}), drawn under the live one.
+  setPreviousFlights(flights) {
+    this.previousLayer.clearLayers();
+    for (const f of flights) {
+      if (f.latlngs.length < 2) continue;
+      L.polyline(f.latlngs, STYLE.previous)
+        .bindTooltip(`earlier flight ${f.started_utc || f.id}: ${f.fixes} fixes`)
+        .addTo(this.previousLayer);
+    }
+    this.previousLayer.eachLayer((l) => l.bringToBack());
   }
 
   // Other vehicles heard on the domain (the own vehicle is the track).

@@ -27,6 +27,12 @@ export class StatusPanel {
     this.set('gps_points', String(c.gps));
   }
 
+  setPreviousFlights({ flights, total }) {
+    const newest = flights[0];
+    this.set('previous_flights', total ? `${total}${newest ? `, last started ${newest.started_utc}` : ''}` : 'none');
+    this.root.dataset.previousFlights = String(flights.filter((f) => f.latlngs.length > 1).length);
+  }
+
   setStatus(s) {
     this.set('state', s.state, `badge ${stateClass(s.state)}`);
     this.root.dataset.state = s.state;

@@ -85,3 +85,19 @@ export async function loadTrajectory(model, fetchPage, maxPages = 100) {
   }
   return model;
 }
+
+// The earlier flights of /api/v1/flights (the current one left out), each
+// read from /api/v1/flights/{id} as GeoJSON: at most `max` of them.
+export async function loadPreviousFlights(getJson, max = 5) {
+  const list = (await getJson('/api/v1/flights')).flights ?? [];
+  const earlier = list.filter((f) => !f.current).slice(0, max);
+  const flights = [];
+  for (const f of earlier) {
+    const doc = await getJson(f.url);
+    const latlngs = (doc.features ?? [])
+      .filter((x) => x.geometry?.type === 'Point' && x.properties?.kind === 'estimate')
+      .map((x) => [x.geometry.coordinates[1], x.geometry.coordinates[0]]);
+    flights.push({ id: f.id, started_utc: f.started_utc, fixes: f.fixes, latlngs });
+  }
+  return { flights, total: list.filter((f) => !f.current).length };
+}

@@ -1,7 +1,7 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 
-import { loadTrajectory, MAX_SERIES_POINTS, TrackModel } from '../../static/js/track_model.js';
+import { loadPreviousFlights, loadTrajectory, MAX_SERIES_POINTS, TrackModel } from '../../static/js/track_model.js';
 
 const fix = (t, state = 'registered', extra = {}) =>
   ({ t_ns: t, lat: 52.78 + t * 1e-12, lon: 12.68, state, md: 0.2, psr: 3, sigma_m: 10, level: 'coarse', ...extra });
@@ -49,4 +49,23 @@ test('the chart series holds the last few minutes only', () => {
   const s = m.series();
   assert.equal(s.length, MAX_SERIES_POINTS);
   assert.equal(s[s.length - 1].t, MAX_SERIES_POINTS + 50);
+});
+
+test('earlier flights come from the flight log, the current one left out, [lon, lat] turned round', async () => {
+  const docs = {
+    '/api/v1/flights': { flights: [
+      { id: 'flight-3', current: true, url: '/api/v1/flights/flight-3', fixes: 1 },
+      { id: 'flight-2', current: false, url: '/api/v1/flights/flight-2', fixes: 2, started_utc: '2026-12-13T10:00:00Z' },
+      { id: 'flight-1', current: false, url: '/api/v1/flights/flight-1', fixes: 1 },
+    ] },
+    '/api/v1/flights/flight-2': page([fix(1e9), fix(2e9)], 0),
+    '/api/v1/flights/flight-1': page([fix(1e9)], 0),
+  };
+  const asked = [];
+  const got = await loadPreviousFlights(async (path) => { asked.push(path); return docs[path]; }, 1);
+  assert.equal(got.total, 2);
+  assert.equal(got.flights.length, 1);
+  assert.equal(got.flights[0].id, 'flight-2');
+  assert.deepEqual(got.flights[0].latlngs[0], [fix(1e9).lat, 12.68]);
+  assert.ok(!asked.includes('/api/v1/flights/flight-3'), 'the current flight is not fetched');
 });
