@@ -17,6 +17,7 @@ add_library(hopnav_node STATIC
   node_config.cpp
   navigation_node.cpp
   http/http_options.cpp
+  http/access.cpp
   http/api_documents.cpp
   http/status_server.cpp
 )

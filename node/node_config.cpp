@@ -74,10 +74,14 @@ std::string dds_topic_name(const std::string& vehicle_namespace, const std::stri
 }
 
 NodeConfig NodeConfig::load(const std::string& file) {
-  nlohmann::json j = read_json_file(file);
+  const nlohmann::json j = read_json_file(file);
   if (!j.is_object()) throw Error("config: " + file + " is not a JSON object");
   const std::string base = std::filesystem::path(file).parent_path().string();
-  const std::string base_dir = base.empty() ? "." : base;
+  return from_json(j, base.empty() ? "." : base);
+}
+
+NodeConfig NodeConfig::from_json(nlohmann::json j, const std::string& base_dir) {
+  if (!j.is_object()) throw Error("config: not a JSON object");
   NodeConfig c;
   const nlohmann::json empty = nlohmann::json::object();
   const nlohmann::json node = j.value("node", empty), camera = j.value("camera", empty),

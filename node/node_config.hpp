@@ -59,6 +59,8 @@ struct NodeConfig {
   FlightLogOptions flight_log;
 
   static NodeConfig load(const std::string& file);
+  // The same from a parsed document; relative paths resolve from base_dir.
+  static NodeConfig from_json(nlohmann::json j, const std::string& base_dir);
   nlohmann::json to_json() const;
 };
 

@@ -53,6 +53,7 @@ int run(int argc, char** argv) {
   hopnav::NodeConfig config = hopnav::cli::node_config_from(args);
   config.http.port = static_cast<int>(args.number("http-port", config.http.port));
   if (args.has("no-http")) config.http.enabled = false;
+  config.http.take_token_from_environment();
   config.flight_log.directory = args.one("flight-log", config.flight_log.directory);
   if (args.has("no-flight-log")) config.flight_log.enabled = false;
   std::printf("hopnav-node: configuration %s\n", config.to_json().dump().c_str());

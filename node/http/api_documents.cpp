@@ -258,4 +258,52 @@ IntegerParam parse_integer(const std::string& name, const std::string& text, std
   return {v, ""};
 }
 
+TilePath parse_tile_path(const std::string& path) {
+  TilePath t;
+  const size_t a = path.find('/'), b = a == std::string::npos ? a : path.find('/', a + 1);
+  constexpr const char* kSuffix = ".png";
+  constexpr size_t kSuffixLength = 4;
+  if (b == std::string::npos || path.find('/', b + 1) != std::string::npos || path.size() < b + 1 + kSuffixLength ||
+      path.compare(path.size() - kSuffixLength, kSuffixLength, kSuffix) != 0) {
+    t.error = "tile path must be /tiles/{z}/{x}/{y}.png";
+    return t;
+  }
+  constexpr int kMaxZoom = 30;
+  const auto z = parse_integer("z", path.substr(0, a), 0, kMaxZoom);
+  const auto x = parse_integer("x", path.substr(a + 1, b - a - 1), 0, INT32_MAX);
+  const auto y = parse_integer("y", path.substr(b + 1, path.size() - b - 1 - kSuffixLength), 0, INT32_MAX);
+  for (const auto* p : {&z, &x, &y}) {
+    if (!p->value) {
+      t.error = p->error;
+      return t;
+    }
+  }
+  t.z = static_cast<int>(*z.value);
+  t.x = static_cast<int>(*x.value);
+  t.y = static_cast<int>(*y.value);
+  return t;
+}
+
+TrajectoryQuery parse_trajectory_query(const std::multimap<std::string, std::string>& params, std::int64_t max_points) {
+  TrajectoryQuery q;
+  q.limit = max_points;
+  for (const auto& [key, value] : params) {
+    if (key != "since" && key != "limit") {
+      q.error = "unknown query parameter '" + key + "'";
+      return q;
+    }
+    if (params.count(key) > 1) {
+      q.error = "'" + key + "' given more than once";
+      return q;
+    }
+    const auto p = key == "since" ? parse_integer(key, value, -1, INT64_MAX) : parse_integer(key, value, 1, max_points);
+    if (!p.value) {
+      q.error = p.error;
+      return q;
+    }
+    (key == "since" ? q.since : q.limit) = *p.value;
+  }
+  return q;
+}
+
 }  // namespace hopnav::api

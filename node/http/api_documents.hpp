@@ -50,4 +50,19 @@ struct IntegerParam {
 };
 IntegerParam parse_integer(const std::string& name, const std::string& text, std::int64_t min, std::int64_t max);
 
+// "{z}/{x}/{y}.png" (what follows /tiles/): the tile, or the error message.
+struct TilePath {
+  int z = 0, x = 0, y = 0;
+  std::string error;  // empty when valid
+};
+TilePath parse_tile_path(const std::string& path);
+
+// The query of /api/v1/trajectory: since (t_ns, -1 = from the start) and
+// limit (1..max_points, default max_points); any other key is an error.
+struct TrajectoryQuery {
+  std::int64_t since = -1, limit = 0;
+  std::string error;  // empty when valid
+};
+TrajectoryQuery parse_trajectory_query(const std::multimap<std::string, std::string>& params, std::int64_t max_points);
+
 }  // namespace hopnav::api

@@ -1,14 +1,38 @@
 #include "http/http_options.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "hopnav/config/json_reader.hpp"
+#include "hopnav/core/error.hpp"
 
 namespace hopnav {
 namespace {
 constexpr int kMaxPort = 65535;
 constexpr double kMaxSeconds = 86400.0;
+constexpr size_t kMinTokenLength = 16, kMaxTokenLength = 256;
+constexpr const char* kTokenVariable = "HOPNAV_HTTP_TOKEN";
 }  // namespace
+
+void HttpOptions::check_token(const std::string& where, const std::string& token) {
+  if (token.empty()) return;
+  if (token.size() < kMinTokenLength || token.size() > kMaxTokenLength) {
+    throw Error(where + " must be " + std::to_string(kMinTokenLength) + " to " + std::to_string(kMaxTokenLength) +
+                " characters");
+  }
+  for (char c : token) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+                    c == '.' || c == '_' || c == '~' || c == '+' || c == '/' || c == '=';
+    if (!ok) throw Error(where + " may hold only letters, digits and - . _ ~ + / =");
+  }
+}
+
+void HttpOptions::take_token_from_environment() {
+  const char* value = std::getenv(kTokenVariable);
+  if (value == nullptr || *value == '\0') return;
+  check_token(kTokenVariable, value);
+  token = value;
+}
 
 void HttpOptions::read(JsonReader& in, const std::string& base_dir) {
   enabled = in.boolean("enabled", enabled);
@@ -21,6 +45,8 @@ void HttpOptions::read(JsonReader& in, const std::string& base_dir) {
   write_timeout_s = in.number("write_timeout_s", write_timeout_s, 0.1, 600.0);
   max_body_bytes = in.integer("max_body_bytes", max_body_bytes, 0, 1 << 20);
   max_trajectory_points = in.integer("max_trajectory_points", max_trajectory_points, 1, 1000000);
+  token = in.text("token", token);
+  check_token("config: 'http.token'", token);
   web_root = in.text("web_root", web_root);
   if (!web_root.empty() && std::filesystem::path(web_root).is_relative()) {
     web_root = (std::filesystem::path(base_dir) / web_root).lexically_normal().string();
@@ -38,7 +64,8 @@ nlohmann::json HttpOptions::to_json() const {
           {"write_timeout_s", write_timeout_s},
           {"max_body_bytes", max_body_bytes},
           {"max_trajectory_points", max_trajectory_points},
-          {"web_root", web_root}};
+          {"web_root", web_root},
+          {"token", token.empty() ? "" : "(set)"}};
 }
 
 }  // namespace hopnav

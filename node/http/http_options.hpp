@@ -20,9 +20,18 @@ struct HttpOptions {
   // The dashboard: web/ of the repository (static/ is served at /, Leaflet
   // from node_modules/ at /vendor/leaflet/). Relative to the config file.
   std::string web_root = "../web";
+  // A bearer token every route but /livez and /readyz then needs (empty:
+  // none). The environment variable HOPNAV_HTTP_TOKEN, when set, takes its
+  // place, so that the secret need not be in a file. Echoed as "(set)".
+  std::string token;
 
   void read(JsonReader& in, const std::string& base_dir);
   nlohmann::json to_json() const;
+  // Throws Error unless `token` is empty or 16 to 256 characters of RFC 6750's
+  // b64token alphabet (letters, digits, - . _ ~ + / =).
+  static void check_token(const std::string& where, const std::string& token);
+  // HOPNAV_HTTP_TOKEN over the configured token.
+  void take_token_from_environment();
 };
 
 }  // namespace hopnav

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "hopnav/core/error.hpp"
+#include "http/access.hpp"
 #include "http/api_documents.hpp"
 // Last: it pulls in <resolv.h>, whose _res macro breaks Eigen headers after it.
 #include <httplib.h>
@@ -92,19 +93,9 @@ void StatusServer::serve_dashboard() {
 }
 
 void StatusServer::tile(const std::string& path, httplib::Response& res) {
-  // "{z}/{x}/{y}.png", each a small non-negative integer.
-  const size_t a = path.find('/'), b = a == std::string::npos ? a : path.find('/', a + 1);
-  constexpr const char* kSuffix = ".png";
-  if (b == std::string::npos || path.size() < b + 1 + 4 || path.compare(path.size() - 4, 4, kSuffix) != 0) {
-    return send_error(res, 400, "tile path must be /tiles/{z}/{x}/{y}.png");
-  }
-  const auto z = api::parse_integer("z", path.substr(0, a), 0, 30);
-  const auto x = api::parse_integer("x", path.substr(a + 1, b - a - 1), 0, INT32_MAX);
-  const auto y = api::parse_integer("y", path.substr(b + 1, path.size() - b - 1 - 4), 0, INT32_MAX);
-  for (const auto* p : {&z, &x, &y}) {
-    if (!p->value) return send_error(res, 400, p->error);
-  }
-  const int zi = static_cast<int>(*z.value), xi = static_cast<int>(*x.value), yi = static_cast<int>(*y.value);
+  const api::TilePath t = api::parse_tile_path(path);
+  if (!t.error.empty()) return send_error(res, 400, t.error);
+  const int zi = t.z, xi = t.x, yi = t.y;
   if (zi < tiles_.min_zoom() || zi > tiles_.max_zoom()) {
     return send_error(res, 404, "zoom " + std::to_string(zi) + " outside " + std::to_string(tiles_.min_zoom()) + ".." +
                                     std::to_string(tiles_.max_zoom()));
@@ -182,6 +173,35 @@ void StatusServer::events(httplib::Response& res) {
 
 void StatusServer::routes() {
   httplib::Server& s = *server_;
+  // Before any route or file: the bearer token, when one is configured.
+  s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    using Handled = httplib::Server::HandlerResponse;
+    const std::string& token = options_.token;
+    if (token.empty()) return Handled::Unhandled;
+    if (req.path == "/" && req.has_param("token")) {
+      // A browser's login: the token becomes a cookie (sent with the event
+      // stream and tiles too) and leaves the address bar.
+      if (!api::same_secret(req.get_param_value("token"), token)) {
+        send_error(res, 401, "wrong token");
+        return Handled::Handled;
+      }
+      res.status = 303;
+      res.set_header("Location", "/");
+      res.set_header("Set-Cookie", std::string(api::kTokenCookie) + "=" + token + "; Path=/; HttpOnly; SameSite=Strict");
+      return Handled::Handled;
+    }
+    const api::Access access =
+        api::check_access({req.path, req.get_header_value("Authorization"), req.get_header_value("Cookie")}, token);
+    if (access == api::Access::missing_token || access == api::Access::wrong_token) {
+      res.set_header("WWW-Authenticate", "Bearer realm=\"hopnav\"");
+      send_error(res, 401,
+                 access == api::Access::wrong_token
+                     ? "wrong token"
+                     : "this node needs its token: 'Authorization: Bearer <token>', or open /?token=<token> in a browser");
+      return Handled::Handled;
+    }
+    return Handled::Unhandled;
+  });
   s.Get("/livez", [this](const httplib::Request&, httplib::Response& res) {
     const auto age = std::chrono::steady_clock::now().time_since_epoch() -
                      std::chrono::steady_clock::duration(last_beat_ns_.load());
@@ -214,21 +234,9 @@ void StatusServer::routes() {
     send_json(res, 200, api::vehicles(node_.vehicles(), node_.config().node.vehicle_namespace));
   });
   s.Get("/api/v1/trajectory", [this](const httplib::Request& req, httplib::Response& res) {
-    std::int64_t since = -1;
-    std::int64_t limit = options_.max_trajectory_points;
-    for (const auto& [key, value] : req.params) {
-      if (key != "since" && key != "limit") return send_error(res, 400, "unknown query parameter '" + key + "'");
-    }
-    if (req.has_param("since")) {
-      const auto p = api::parse_integer("since", req.get_param_value("since"), -1, INT64_MAX);
-      if (!p.value) return send_error(res, 400, p.error);
-      since = *p.value;
-    }
-    if (req.has_param("limit")) {
-      const auto p = api::parse_integer("limit", req.get_param_value("limit"), 1, options_.max_trajectory_points);
-      if (!p.value) return send_error(res, 400, p.error);
-      limit = *p.value;
-    }
+    const api::TrajectoryQuery q = api::parse_trajectory_query(req.params, options_.max_trajectory_points);
+    if (!q.error.empty()) return send_error(res, 400, q.error);
+    const std::int64_t since = q.since, limit = q.limit;
     const auto& record = node_.record();
     const nlohmann::json geojson =
         api::trajectory(record.track(since, static_cast<size_t>(limit)), record.gps(since, static_cast<size_t>(limit)));

@@ -304,4 +304,57 @@ TEST(NodeHttp, ServesTheDashboardAndNothingOutsideWeb) {
   EXPECT_EQ(node.wait(20s), 0);
 }
 
+// With a token configured, only the probes answer without it; scripts send
+// it as a bearer header, browsers log in once and carry a cookie.
+TEST(NodeHttp, WithATokenOnlyTheProbesAnswerWithoutIt) {
+  constexpr int kTokenDomain = 77;
+  const std::string token = "s3cret-token-0123456789";
+  const std::string config =
+      hopnav::test::write_node_config("node_http_token", [&](json& j) { j["http"]["token"] = token; });
+  const std::string log = testing::TempDir() + "node_http_token.log";
+  ChildProcess node(hopnav::test::node_command({"--config", config, "--domain", std::to_string(kTokenDomain),
+                                                "--http-port", "0", "--quiet"}),
+                    log);
+  const int port = hopnav::test::port_from_log(log, 30s);
+  ASSERT_GT(port, 0);
+  httplib::Client c("127.0.0.1", port);
+  c.set_read_timeout(10, 0);
+  auto status_of = [&](const char* path, const httplib::Headers& headers = {}) {
+    const auto r = c.Get(path, headers);
+    return r ? r->status : -1;
+  };
+  EXPECT_EQ(status_of("/livez"), 200);
+  EXPECT_EQ(status_of("/readyz"), 503);  // open, and not ready: no frames yet
+  for (const char* path : {"/healthz", "/", "/js/main.js", "/api/v1/status", "/api/v1/events", "/api/v1/trajectory",
+                           "/api/v1/flights", "/metrics", "/tiles/14/8800/5360.png", "/no/such/route"}) {
+    const auto r = c.Get(path);
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 401) << path;
+    EXPECT_EQ(r->get_header_value("WWW-Authenticate"), "Bearer realm=\"hopnav\"") << path;
+    EXPECT_NE(r->body.find("Authorization: Bearer"), std::string::npos) << path << ": " << r->body;
+  }
+  EXPECT_EQ(status_of("/api/v1/status", {{"Authorization", "Bearer wrong-token-0123456789"}}), 401);
+  EXPECT_EQ(status_of("/api/v1/status", {{"Authorization", "Bearer " + token}}), 200);
+  EXPECT_EQ(status_of("/metrics", {{"Authorization", "Bearer " + token}}), 200);
+  // The browser's way: /?token= sets the cookie and sends it on to /.
+  EXPECT_EQ(status_of("/?token=wrong-token-0123456789"), 401);
+  const auto login = c.Get(("/?token=" + token).c_str());
+  ASSERT_TRUE(login);
+  EXPECT_EQ(login->status, 303);
+  EXPECT_EQ(login->get_header_value("Location"), "/");
+  const std::string cookie = login->get_header_value("Set-Cookie");
+  EXPECT_NE(cookie.find("HttpOnly"), std::string::npos);
+  EXPECT_NE(cookie.find("SameSite=Strict"), std::string::npos);
+  const std::string pair = cookie.substr(0, cookie.find(';'));
+  EXPECT_EQ(status_of("/", {{"Cookie", pair}}), 200);
+  EXPECT_EQ(status_of("/api/v1/map", {{"Cookie", pair}}), 200);
+  // The configuration echo does not print the secret.
+  std::ifstream in(log);
+  const std::string logged((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(logged.find(token), std::string::npos) << "the token is in the node's log";
+  EXPECT_NE(logged.find("\"token\":\"(set)\""), std::string::npos);
+  node.signal(SIGTERM);
+  EXPECT_EQ(node.wait(20s), 0);
+}
+
 }  // namespace
