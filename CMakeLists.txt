@@ -14,6 +14,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(HOPNAV_BUILD_TESTS "Build the test suite" ON)
 option(HOPNAV_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(HOPNAV_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+set(HOPNAV_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined or thread (scripts/sanitize.sh)")
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect video calib3d)
 find_package(GDAL 3 REQUIRED)
@@ -21,6 +23,19 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_compile_options(-Wall -Wextra)
+
+if(HOPNAV_SANITIZE)
+  # Stop at the first report, so that a test fails rather than logs.
+  add_compile_options(-fsanitize=${HOPNAV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${HOPNAV_SANITIZE})
+endif()
+if(HOPNAV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HOPNAV_FUZZ needs clang (scripts/fuzz.sh sets it)")
+  endif()
+  # Coverage for the fuzzer in all of hopnav's own code, not only the targets.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Where the repository's own data lives, so programs and tests find the demo
 # map from any working directory.
@@ -32,4 +47,7 @@ add_subdirectory(node)
 if(HOPNAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(HOPNAV_FUZZ OR HOPNAV_BUILD_TESTS)
+  add_subdirectory(tests/fuzz)
 endif()

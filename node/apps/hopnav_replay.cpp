@@ -27,7 +27,7 @@ using hopnav::dds::AltitudeWriter;
 using hopnav::dds::FixWriter;
 const char* kUsage = R"(usage: hopnav-replay DATASET [--rate R|max] [--ns NAMESPACE] [--domain N] [--gps]
                      [--config FILE] [--mono] [--start K] [--frames N] [--topics LIST]
-                     [--wait S] [--linger S] [--settle S]
+                     [--loop N] [--wait S] [--linger S] [--settle S]
 
 Publishes the dataset's frames (sensor_msgs/Image), attitude (sensor_msgs/Imu,
 ROS ENU/FLU) and altitude (mavros_msgs/Altitude) in time order on
@@ -39,6 +39,8 @@ also the ground truth as sensor_msgs/NavSatFix on rt/<ns>/gps/fix.
   --frames N  stop after N frames
   --topics L  which inputs to publish, of image,imu,altitude (default all;
               e.g. image,altitude: the IMU is down)
+  --loop N    fly the flight N times, each lap's stamps after the last's
+              (long runs: soak and load tests)
   --wait S    wait up to S s for a subscriber of the images (default 20)
   --linger S  keep the writers S s after the last sample (default 1)
   --settle S  after matching, wait S s for the subscriber's side (default 0.5)
@@ -56,7 +58,7 @@ int run(int argc, char** argv) {
   }
   const std::string folder = argv[1];
   const hopnav::cli::Args args(argc - 1, argv + 1,
-                               {"rate", "ns", "domain", "gps", "config", "mono", "start", "frames", "topics", "wait",
+                               {"rate", "ns", "domain", "gps", "config", "mono", "start", "frames", "topics", "loop", "wait",
                                 "linger", "settle"});
   hopnav::NodeConfig config = hopnav::cli::node_config_from(args);
   hopnav::NodeOptions& n = config.node;
@@ -109,37 +111,57 @@ int run(int argc, char** argv) {
   hopnav::cli::install_stop_signals();
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t t0 = timeline.empty() ? 0 : timeline.front().t_ns;
-  size_t frames = 0, k_gps = 0;
-  const size_t report_every = std::max<size_t>(1, d.frames.size() / 10);
-  for (const hopnav::TimelineEvent& e : timeline) {
-    if (hopnav::cli::stop_requested()) break;
-    if (!max_rate) {
-      const auto due = start + std::chrono::nanoseconds(static_cast<std::int64_t>((e.t_ns - t0) / rate));
-      std::this_thread::sleep_until(due);
-    }
-    switch (e.kind) {
-      case hopnav::TimelineEvent::Kind::attitude:
-        if (publishes("imu")) imu.write(hopnav::messages::to_imu_message(d.imu[e.index], imu_frame));
-        break;
-      case hopnav::TimelineEvent::Kind::altitude:
-        if (publishes("altitude")) altitude.write(hopnav::messages::to_altitude_message(d.altitude[e.index]));
-        break;
-      case hopnav::TimelineEvent::Kind::image: {
-        const hopnav::FrameRecord& f = d.frames[e.index];
-        if (!publishes("image")) break;
-        const cv::Mat image =
-            cv::imread(d.frame_path(f), args.has("mono") ? cv::IMREAD_GRAYSCALE : cv::IMREAD_UNCHANGED);
-        if (image.empty()) throw hopnav::Error("replay: frame " + d.frame_path(f) + " does not load");
-        images.write(hopnav::messages::to_image_message(f.t_ns, image, "camera"));
-        // The ground truth of this frame, as a GPS would give it.
-        while (gps && k_gps < d.groundtruth.size() && d.groundtruth[k_gps].t_ns <= f.t_ns) {
-          gps->write(hopnav::messages::to_gps_message(d.groundtruth[k_gps++], kGpsSigmaM));
+  const int laps = static_cast<int>(args.number("loop", 1));
+  if (laps < 1) throw hopnav::Error("replay: --loop must be at least 1");
+  // A lap lasts the flight plus one frame interval, so stamps keep rising.
+  const std::int64_t frame_interval = d.frames.size() > 1 ? d.frames[1].t_ns - d.frames[0].t_ns : 1000000000;
+  const std::int64_t lap_ns = (timeline.empty() ? 0 : timeline.back().t_ns - t0) + frame_interval;
+  size_t frames = 0;
+  const size_t total = d.frames.size() * static_cast<size_t>(laps);
+  const size_t report_every = std::max<size_t>(1, total / 10);
+  for (int lap = 0; lap < laps && !hopnav::cli::stop_requested(); ++lap) {
+    const std::int64_t shift = lap * lap_ns;
+    size_t k_gps = 0;
+    for (const hopnav::TimelineEvent& e : timeline) {
+      if (hopnav::cli::stop_requested()) break;
+      if (!max_rate) {
+        const auto due = start + std::chrono::nanoseconds(static_cast<std::int64_t>((e.t_ns + shift - t0) / rate));
+        std::this_thread::sleep_until(due);
+      }
+      switch (e.kind) {
+        case hopnav::TimelineEvent::Kind::attitude:
+          if (publishes("imu")) {
+            hopnav::ImuSample sample = d.imu[e.index];
+            sample.t_ns += shift;
+            imu.write(hopnav::messages::to_imu_message(sample, imu_frame));
+          }
+          break;
+        case hopnav::TimelineEvent::Kind::altitude:
+          if (publishes("altitude")) {
+            hopnav::AltitudeSample sample = d.altitude[e.index];
+            sample.t_ns += shift;
+            altitude.write(hopnav::messages::to_altitude_message(sample));
+          }
+          break;
+        case hopnav::TimelineEvent::Kind::image: {
+          const hopnav::FrameRecord& f = d.frames[e.index];
+          if (!publishes("image")) break;
+          const cv::Mat image =
+              cv::imread(d.frame_path(f), args.has("mono") ? cv::IMREAD_GRAYSCALE : cv::IMREAD_UNCHANGED);
+          if (image.empty()) throw hopnav::Error("replay: frame " + d.frame_path(f) + " does not load");
+          images.write(hopnav::messages::to_image_message(f.t_ns + shift, image, "camera"));
+          // The ground truth of this frame, as a GPS would give it.
+          while (gps && k_gps < d.groundtruth.size() && d.groundtruth[k_gps].t_ns <= f.t_ns) {
+            hopnav::GroundTruthRecord truth = d.groundtruth[k_gps++];
+            truth.t_ns += shift;
+            gps->write(hopnav::messages::to_gps_message(truth, kGpsSigmaM));
+          }
+          if (++frames % report_every == 0) {
+            std::printf("hopnav-replay: %zu / %zu frames\n", frames, total);
+            std::fflush(stdout);
+          }
+          break;
         }
-        if (++frames % report_every == 0) {
-          std::printf("hopnav-replay: %zu / %zu frames\n", frames, d.frames.size());
-          std::fflush(stdout);
-        }
-        break;
       }
     }
   }

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The test suite under sanitizers, in its own build folder:
+#   bash scripts/sanitize.sh address [CTEST ARGS]   # ASan + UBSan, the whole suite (build-asan/)
+#   bash scripts/sanitize.sh thread  [CTEST ARGS]   # TSan, the threaded parts: pipeline, node, HTTP (build-tsan/)
+# Extra arguments go to ctest (e.g. -R Localizer). Exit code: ctest's.
+# Fast DDS, GDAL and OpenCV come from Debian uninstrumented: ASan still sees
+# every access hopnav makes; TSan cannot see their internal locking, so
+# tests/sanitizers/tsan.supp names their internals.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+KIND="${1:-}"
+shift || true
+case "$KIND" in
+  address) FLAGS=address,undefined; OUT=build-asan; SUBSET=() ;;
+  thread) FLAGS=thread; OUT=build-tsan; SUBSET=(-R "LocalizerPipeline|InputQueue|Node|Dashboard|FlightLog") ;;
+  *) echo "usage: sanitize.sh address|thread [ctest args]" >&2; exit 2 ;;
+esac
+bash scripts/setup.sh > /dev/null
+cmake -S . -B "$OUT" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHOPNAV_SANITIZE="$FLAGS" \
+  -DHOPNAV_BUILD_BENCHMARKS=OFF > "$OUT.log" 2>&1 || { cat "$OUT.log"; exit 1; }
+echo "sanitize: building with -fsanitize=$FLAGS into $OUT/"
+cmake --build "$OUT" -j"$(nproc)" >> "$OUT.log" 2>&1 \
+  || { grep -E "error|FAILED" "$OUT.log" | head -30; echo "sanitize: build failed ($OUT.log)" >&2; exit 1; }
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0"
+export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export TSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/tsan.supp:halt_on_error=1:second_deadlock_stack=1"
+cd "$OUT"
+if [ $# -gt 0 ]; then SUBSET=("$@"); fi
+# Sanitized programs run 2-10x slower: one test at a time per core, longer timeouts.
+ctest --output-on-failure -j"$(nproc)" --timeout 600 "${SUBSET[@]}"
