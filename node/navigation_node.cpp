@@ -76,6 +76,19 @@ NavigationNode::~NavigationNode() {
 }
 
 void NavigationNode::start() { pipeline_->start(); }
+
+std::map<std::string, std::uint64_t> NavigationNode::dropped_input() const {
+  auto dropped = record_.input_dropped();
+  const std::pair<const char*, std::uint64_t> malformed[] = {
+      {"image_malformed_cdr", dds::GuardedType<sensor_msgs::msg::ImagePubSubType>::malformed()},
+      {"imu_malformed_cdr", dds::GuardedType<sensor_msgs::msg::ImuPubSubType>::malformed()},
+      {"altitude_malformed_cdr", dds::GuardedType<mavros_msgs::msg::AltitudePubSubType>::malformed()},
+      {"gps_malformed_cdr", dds::GuardedType<sensor_msgs::msg::NavSatFixPubSubType>::malformed()}};
+  for (const auto& [reason, n] : malformed) {
+    if (n > 0) dropped[reason] = n;
+  }
+  return dropped;
+}
 void NavigationNode::stop() {
   pipeline_->stop();
   // What the last frames produced reaches the subscribers before the writers go.

@@ -41,7 +41,9 @@ class NavigationNode {
   void start();
   void stop();  // finishes the queued input, then returns
 
-  std::map<std::string, std::uint64_t> dropped_input() const { return record_.input_dropped(); }
+  // Input dropped before the localiser, by reason: bad samples the decoders
+  // refused and samples Fast CDR could not parse (malformed on the wire).
+  std::map<std::string, std::uint64_t> dropped_input() const;
   const FlightRecord& record() const { return record_; }
   // This flight's log on disk, or null when the log is off.
   const FlightLog* flight_log() const { return flight_log_.get(); }

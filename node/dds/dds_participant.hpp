@@ -4,6 +4,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "dds/guarded_type.hpp"
 #include <map>
 #include <memory>
 #include <mutex>
@@ -20,7 +22,8 @@ struct ParticipantOptions {
 
 // One DDS participant with one publisher and one subscriber, created and
 // destroyed as a unit (RAII: the destructor deletes every contained entity).
-// Topics are made on first use, with their type registered once.
+// Topics are made on first use, with their type registered once (guarded:
+// malformed samples are dropped and counted, guarded_type.hpp).
 class Participant {
  public:
   explicit Participant(const ParticipantOptions& options);
@@ -30,7 +33,7 @@ class Participant {
 
   template <typename PubSubType>
   eprosima::fastdds::dds::Topic* topic(const std::string& name) {
-    return topic_of(name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    return topic_of(name, eprosima::fastdds::dds::TypeSupport(new GuardedType<PubSubType>()));
   }
 
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }

@@ -66,6 +66,12 @@ StatusServer::~StatusServer() {
   if (thread_.joinable()) thread_.join();
 }
 
+FlightRecord::Snapshot StatusServer::snapshot() const {
+  FlightRecord::Snapshot s = node_.record().snapshot();
+  s.input_dropped = node_.dropped_input();  // with the samples malformed on the wire
+  return s;
+}
+
 void StatusServer::serve_dashboard() {
   namespace fs = std::filesystem;
   const fs::path root(options_.web_root);
@@ -124,7 +130,7 @@ void StatusServer::events(httplib::Response& res) {
   };
   auto state = std::make_shared<StreamState>();
   state->frames_seen = node_.record().frames_recorded();
-  const auto latest = node_.record().snapshot().last;
+  const auto latest = snapshot().last;
   if (latest) state->last_t_ns = latest->t_ns, state->last_state = latest->state;
   const auto gps = node_.record().gps(-1, SIZE_MAX);
   if (!gps.empty()) state->last_gps_t_ns = gps.back().t_ns;
@@ -211,13 +217,13 @@ void StatusServer::routes() {
   });
   auto ready = [this](const httplib::Request&, httplib::Response& res) {
     bool ok = false;
-    const nlohmann::json body = api::readiness(node_.record().snapshot(), options_, &ok);
+    const nlohmann::json body = api::readiness(snapshot(), options_, &ok);
     send_json(res, ok ? 200 : 503, body);
   };
   s.Get("/readyz", ready);
   s.Get("/healthz", ready);
   s.Get("/api/v1/status", [this](const httplib::Request&, httplib::Response& res) {
-    send_json(res, 200, api::status(node_.record().snapshot(), node_.config(), map_));
+    send_json(res, 200, api::status(snapshot(), node_.config(), map_));
   });
   s.Get("/api/v1/map", [this](const httplib::Request&, httplib::Response& res) {
     nlohmann::json j = api::map_info(node_.config(), map_);
@@ -258,7 +264,7 @@ void StatusServer::routes() {
     res.set_content(api::flight(*contents, id == current_flight()).dump(), "application/geo+json");
   });
   s.Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
-    res.set_content(api::metrics(node_.record().snapshot()), "text/plain; version=0.0.4");
+    res.set_content(api::metrics(snapshot()), "text/plain; version=0.0.4");
   });
   // Only GET/HEAD exist; anything else on a known path is 405, unknown paths 404.
   auto not_allowed = [](const httplib::Request&, httplib::Response& res) {

@@ -38,6 +38,7 @@ class StatusServer {
  private:
   void routes();
   void serve_dashboard();
+  FlightRecord::Snapshot snapshot() const;
   void tile(const std::string& path, httplib::Response& res);
   void events(httplib::Response& res);
 

@@ -4,6 +4,7 @@
 // under an attitude and altitude taken from the input's first bytes.
 #include <cmath>
 
+#include "dds/guarded_type.hpp"
 #include "fuzz_support.hpp"
 #include "hopnav/frame/frame_rectifier.hpp"
 #include "messages/input_messages.hpp"
@@ -12,7 +13,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   constexpr size_t kPose = 4;  // roll, pitch, yaw, altitude: one byte each
   if (size < kPose) return 0;
-  sensor_msgs::msg::ImagePubSubType type;
+  hopnav::dds::GuardedType<sensor_msgs::msg::ImagePubSubType> type;  // as the node registers it
   sensor_msgs::msg::Image msg;
   auto payload = hopnav::fuzz::payload_of(data + kPose, size - kPose);
   if (!type.deserialize(&payload, &msg)) return 0;

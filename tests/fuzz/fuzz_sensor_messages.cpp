@@ -1,6 +1,7 @@
 // sensor_msgs/Imu, mavros_msgs/Altitude and sensor_msgs/NavSatFix from the
 // wire (the first byte chooses which): CDR deserialisation and the node's
 // validation (NaN, infinities, quaternion norm, unknown orientation).
+#include "dds/guarded_type.hpp"
 #include "fuzz_support.hpp"
 #include "mavros_msgs/msg/AltitudePubSubTypes.h"
 #include "messages/input_messages.hpp"
@@ -12,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   auto payload = hopnav::fuzz::payload_of(data + 1, size - 1);
   switch (data[0] % 3) {
     case 0: {
-      sensor_msgs::msg::ImuPubSubType type;
+      hopnav::dds::GuardedType<sensor_msgs::msg::ImuPubSubType> type;
       sensor_msgs::msg::Imu msg;
       if (!type.deserialize(&payload, &msg)) return 0;
       (void)hopnav::messages::decode_imu(msg, hopnav::messages::ImuFrame::enu_flu);
@@ -20,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       break;
     }
     case 1: {
-      mavros_msgs::msg::AltitudePubSubType type;
+      hopnav::dds::GuardedType<mavros_msgs::msg::AltitudePubSubType> type;
       mavros_msgs::msg::Altitude msg;
       if (!type.deserialize(&payload, &msg)) return 0;
       for (const char* field : {"monotonic", "amsl", "local", "relative", "terrain", "bottom_clearance"}) {
@@ -29,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       break;
     }
     default: {
-      sensor_msgs::msg::NavSatFixPubSubType type;
+      hopnav::dds::GuardedType<sensor_msgs::msg::NavSatFixPubSubType> type;
       sensor_msgs::msg::NavSatFix msg;
       (void)type.deserialize(&payload, &msg);  // the node reads it as it comes: only the parse can fail
       break;

@@ -6,6 +6,14 @@
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+
+#include <cstring>
+#include <thread>
+
 #include "dds/ros_endpoints.hpp"
 #include "mavros_msgs/msg/AltitudePubSubTypes.h"
 #include "messages/dataset_messages.hpp"
@@ -26,6 +34,31 @@ using hopnav::test::ChildProcess;
 using hopnav::test::program;
 
 constexpr int kDomain = 62;
+
+// Sends bytes as they are under another type's name: what a broken or
+// hostile peer puts on the wire.
+class RawPayloadType : public eprosima::fastdds::dds::TopicDataType {
+ public:
+  explicit RawPayloadType(const std::string& name) {
+    setName(name.c_str());
+    m_typeSize = 1 << 20;
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    const auto& bytes = *static_cast<std::vector<uint8_t>*>(data);
+    if (bytes.size() > payload->max_size) return false;
+    std::memcpy(payload->data, bytes.data(), bytes.size());
+    payload->length = static_cast<uint32_t>(bytes.size());
+    return true;
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override { return false; }
+  std::function<uint32_t()> getSerializedSizeProvider(void* data) override {
+    return [data] { return static_cast<uint32_t>(static_cast<std::vector<uint8_t>*>(data)->size()); };
+  }
+  void* createData() override { return new std::vector<uint8_t>(); }
+  void deleteData(void* data) override { delete static_cast<std::vector<uint8_t>*>(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
 
 
 std::map<std::string, std::uint64_t> counts_of(const hopnav_msgs::msg::RegistrationStatus& s) {
@@ -106,6 +139,35 @@ TEST(NodeBadInput, MalformedSamplesAreDroppedAndCountedAndTheNodeKeepsWorking) {
   nan_alt.relative(std::numeric_limits<float>::quiet_NaN());
   altitude.write(nan_alt);
 
+  // Payloads Fast CDR cannot parse, from a second participant that calls
+  // raw bytes an Image: a bad encapsulation (made the generated code throw
+  // out of the receive thread before dds/guarded_type.hpp), a cut message,
+  // a sequence longer than the message.
+  {
+    using namespace eprosima::fastdds::dds;
+    hopnav::dds::Participant raw(n.participant("hopnav_test_raw"));
+    TypeSupport type(new RawPayloadType(sensor_msgs::msg::ImagePubSubType().getName()));
+    ASSERT_EQ(type.register_type(raw.get()), ReturnCode_t::RETCODE_OK);
+    Topic* topic = raw.get()->create_topic(hopnav::dds_topic_name(n.vehicle_namespace, n.topics.image),
+                                           type.get_type_name(), TOPIC_QOS_DEFAULT);
+    ASSERT_NE(topic, nullptr);
+    DataWriter* writer = raw.publisher()->create_datawriter(topic, hopnav::dds::sensor_data_writer_qos());
+    ASSERT_NE(writer, nullptr);
+    PublicationMatchedStatus matched;
+    for (int k = 0; k < 300 && (writer->get_publication_matched_status(matched), matched.current_count) < 1; ++k) {
+      std::this_thread::sleep_for(10ms);  // waiting for the node's reader to match
+    }
+    std::this_thread::sleep_for(500ms);  // the reader's side of discovery (see the probe above)
+    std::vector<uint8_t> bad_encapsulation = {0x00, 0x80, 0x80, 0x40, 0x10, 0x00, 0x01, 0x00, 0x00, 0x0c, 0x00, 0x00};
+    std::vector<uint8_t> cut = {0x00, 0x01, 0x00, 0x00, 0x0c, 0x00, 0x00, 0x00};
+    std::vector<uint8_t> long_sequence = {0x00, 0x01, 0x00, 0x00, 0, 0, 0, 0, 0, 0, 0, 0, 0x06, 0, 0, 0,
+                                          'c', 'a', 'm', 0, 0, 0, 0, 0, 0xff, 0xff, 0xff, 0x7f};
+    for (auto* bytes : {&bad_encapsulation, &cut, &long_sequence}) ASSERT_TRUE(writer->write(bytes));
+    std::this_thread::sleep_for(500ms);  // best effort: the samples' way to the node
+    raw.publisher()->delete_datawriter(writer);
+    raw.get()->delete_topic(topic);
+  }
+
   // Then good sensors around the frame and the frame: it is localised.
   publish_sensors_near(t);
   images.write(good_image);
@@ -128,6 +190,8 @@ TEST(NodeBadInput, MalformedSamplesAreDroppedAndCountedAndTheNodeKeepsWorking) {
           << reason;
     }
     EXPECT_GE(old.frames_received(), frames_before + 2);  // the two well-formed ones, and nothing lost
+    EXPECT_GE(counts.count("image_malformed_cdr") ? counts.at("image_malformed_cdr") : 0, 1u)
+        << "the payloads Fast CDR refused are counted";
   }
   EXPECT_FALSE(node.wait(0ms).has_value()) << "the node must still run";
   node.signal(SIGTERM);
