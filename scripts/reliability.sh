@@ -67,7 +67,10 @@ print(f'/tiles/{z}/{x}/{y}.png')")
   sleep 3  # the first fix and some track
   : > "$OUT/load.txt"
   for path in /api/v1/status "/api/v1/trajectory?limit=100" "$TILE"; do
-    wrk -t2 -c16 -d8s --latency "http://127.0.0.1:$PORT$path" > "$OUT/wrk.txt" 2>&1
+    # The load generator shares this machine's two cores with the node: it runs
+    # at the HTTP workers' nice level (10), so that it competes with them,
+    # not with the localiser it is meant to disturb only through the server.
+    nice -n 10 wrk -t2 -c16 -d8s --latency "http://127.0.0.1:$PORT$path" > "$OUT/wrk.txt" 2>&1
     rps=$(awk '/Requests\/sec/ {print $2}' "$OUT/wrk.txt")
     p99=$(awk '$1 == "99%" {print $2}' "$OUT/wrk.txt")
     p50=$(awk '$1 == "50%" {print $2}' "$OUT/wrk.txt")

@@ -41,6 +41,7 @@ void HttpOptions::read(JsonReader& in, const std::string& base_dir) {
   max_frame_age_s = in.number("max_frame_age_s", max_frame_age_s, 0.0, kMaxSeconds);
   max_fix_age_s = in.number("max_fix_age_s", max_fix_age_s, 0.0, kMaxSeconds);
   threads = in.integer("threads", threads, 1, 64);
+  keep_alive_requests = in.integer("keep_alive_requests", keep_alive_requests, 1, 100000);
   read_timeout_s = in.number("read_timeout_s", read_timeout_s, 0.1, 600.0);
   write_timeout_s = in.number("write_timeout_s", write_timeout_s, 0.1, 600.0);
   max_body_bytes = in.integer("max_body_bytes", max_body_bytes, 0, 1 << 20);
@@ -60,6 +61,7 @@ nlohmann::json HttpOptions::to_json() const {
           {"max_frame_age_s", max_frame_age_s},
           {"max_fix_age_s", max_fix_age_s},
           {"threads", threads},
+          {"keep_alive_requests", keep_alive_requests},
           {"read_timeout_s", read_timeout_s},
           {"write_timeout_s", write_timeout_s},
           {"max_body_bytes", max_body_bytes},

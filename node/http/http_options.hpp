@@ -13,7 +13,8 @@ struct HttpOptions {
   // /readyz: frames must have arrived and a fix been made this recently.
   double max_frame_age_s = 5.0;
   double max_fix_age_s = 30.0;
-  int threads = 4;                 // request workers
+  int threads = 8;                 // request workers (a keep-alive connection holds one)
+  int keep_alive_requests = 100;   // per connection, then it is closed
   double read_timeout_s = 5.0, write_timeout_s = 5.0;
   int max_body_bytes = 4096;       // GET-only API: bodies are not expected
   int max_trajectory_points = 10000;  // per request

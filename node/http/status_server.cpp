@@ -1,5 +1,9 @@
 #include "http/status_server.hpp"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "hopnav/core/error.hpp"
@@ -13,6 +17,30 @@ namespace {
 // /livez fails when the process loop has not beaten for this long.
 constexpr std::chrono::seconds kLivenessTimeout(3);
 constexpr const char* kJson = "application/json";
+
+// The request workers, one nice level group below the rest of the node: under
+// a flood of requests the localiser thread still gets the CPU first (with
+// equal priorities, 12,000 status requests/s on this 2-core machine cost 60
+// of 1,440 frames at 30 Hz; README "Reliability").
+constexpr int kWorkerNiceness = 10;
+
+class LowPriorityWorkers : public httplib::TaskQueue {
+ public:
+  explicit LowPriorityWorkers(size_t threads) : pool_(threads) {}
+  void enqueue(std::function<void()> fn) override {
+    pool_.enqueue([fn = std::move(fn)] {
+      // Linux keeps a nice value per thread: set once for each worker.
+      static thread_local const bool lowered =
+          ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), kWorkerNiceness) == 0;
+      (void)lowered;
+      fn();
+    });
+  }
+  void shutdown() override { pool_.shutdown(); }
+
+ private:
+  httplib::ThreadPool pool_;
+};
 
 void send_json(httplib::Response& res, int status, const nlohmann::json& body) {
   res.status = status;
@@ -45,10 +73,16 @@ StatusServer::StatusServer(const NavigationNode& node, const Map& map, const Htt
       flights_(node.config().flight_log.directory, static_cast<size_t>(options.max_trajectory_points)),
       server_(std::make_unique<httplib::Server>()) {
   heartbeat();
-  server_->new_task_queue = [threads = options_.threads] { return new httplib::ThreadPool(threads); };
+  // httplib takes ownership of the queue it is given.
+  server_->new_task_queue = [threads = options_.threads] { return new LowPriorityWorkers(static_cast<size_t>(threads)); };
   server_->set_read_timeout(std::chrono::duration<double>(options_.read_timeout_s));
   server_->set_write_timeout(std::chrono::duration<double>(options_.write_timeout_s));
   server_->set_payload_max_length(static_cast<size_t>(options_.max_body_bytes));
+  // Small answers go out at once: without it, headers and body leave in two
+  // segments and the second waits for the client's delayed ACK (~40 ms a
+  // request: 146 requests/s measured with wrk, README "Reliability").
+  server_->set_tcp_nodelay(true);
+  server_->set_keep_alive_max_count(static_cast<size_t>(options_.keep_alive_requests));
   server_->set_default_headers(kSecurityHeaders);
   routes();
   serve_dashboard();
@@ -64,6 +98,29 @@ StatusServer::~StatusServer() {
   stopping_ = true;  // event streams end within one wait
   server_->stop();
   if (thread_.joinable()) thread_.join();
+}
+
+std::string StatusServer::trajectory_document(std::int64_t since, std::int64_t limit) {
+  // Dashboards poll the same pages: the last document built is reused until
+  // the record changes (a frame or a GPS fix), instead of rebuilding it for
+  // every request (README "Reliability": 975 requests/s before, under wrk).
+  const auto& record = node_.record();
+  const std::uint64_t version = record.version();
+  {
+    std::lock_guard<std::mutex> lock(trajectory_cache_.mutex);
+    const auto& c = trajectory_cache_;
+    if (c.valid && c.version == version && c.since == since && c.limit == limit) return c.body;
+  }
+  const std::string body =
+      api::trajectory(record.track(since, static_cast<size_t>(limit)), record.gps(since, static_cast<size_t>(limit))).dump();
+  std::lock_guard<std::mutex> lock(trajectory_cache_.mutex);
+  auto& c = trajectory_cache_;
+  c.valid = true;
+  c.version = version;
+  c.since = since;
+  c.limit = limit;
+  c.body = body;
+  return body;
 }
 
 FlightRecord::Snapshot StatusServer::snapshot() const {
@@ -243,10 +300,7 @@ void StatusServer::routes() {
     const api::TrajectoryQuery q = api::parse_trajectory_query(req.params, options_.max_trajectory_points);
     if (!q.error.empty()) return send_error(res, 400, q.error);
     const std::int64_t since = q.since, limit = q.limit;
-    const auto& record = node_.record();
-    const nlohmann::json geojson =
-        api::trajectory(record.track(since, static_cast<size_t>(limit)), record.gps(since, static_cast<size_t>(limit)));
-    res.set_content(geojson.dump(), "application/geo+json");
+    res.set_content(trajectory_document(since, limit), "application/geo+json");
   });
   auto current_flight = [this] {
     const FlightLog* log = node_.flight_log();

@@ -2,6 +2,7 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -39,6 +40,7 @@ class StatusServer {
   void routes();
   void serve_dashboard();
   FlightRecord::Snapshot snapshot() const;
+  std::string trajectory_document(std::int64_t since, std::int64_t limit);
   void tile(const std::string& path, httplib::Response& res);
   void events(httplib::Response& res);
 
@@ -54,6 +56,13 @@ class StatusServer {
   std::atomic<std::int64_t> last_beat_ns_{0};
   std::atomic<bool> stopping_{false};
   std::atomic<int> event_streams_{0};  // each holds a worker thread: bounded
+  struct TrajectoryCache {
+    std::mutex mutex;
+    bool valid = false;
+    std::uint64_t version = 0;
+    std::int64_t since = 0, limit = 0;
+    std::string body;
+  } trajectory_cache_;
 };
 
 }  // namespace hopnav

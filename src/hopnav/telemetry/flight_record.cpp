@@ -29,6 +29,11 @@ const std::vector<double>& FlightRecord::latency_buckets_s() {
 FlightRecord::FlightRecord(size_t max_points)
     : max_points_(max_points), started_(Clock::now()), buckets_(latency_buckets_s().size(), 0) {}
 
+std::uint64_t FlightRecord::version() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return outputs_ + gps_fixes_;
+}
+
 std::uint64_t FlightRecord::frames_recorded() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return outputs_;
@@ -130,7 +135,7 @@ std::optional<GpsPoint> FlightRecord::gps_near(std::int64_t t_ns, std::int64_t m
 }
 
 FlightRecord::Snapshot FlightRecord::snapshot(Clock::time_point now) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::mutex> lock(mutex_);
   Snapshot s;
   if (!track_.empty()) s.last = track_.back();
   s.last_fix = last_fix_;
@@ -151,14 +156,15 @@ FlightRecord::Snapshot FlightRecord::snapshot(Clock::time_point now) const {
   s.outputs = outputs_;
   s.fixes = fixes_;
   s.gps_fixes = gps_fixes_;
-  if (!recent_latency_ms_.empty()) {
-    const std::vector<double> l(recent_latency_ms_.begin(), recent_latency_ms_.end());
+  s.latency_buckets = buckets_;
+  s.latency_sum_s = latency_sum_s_;
+  const std::vector<double> l(recent_latency_ms_.begin(), recent_latency_ms_.end());
+  lock.unlock();  // the percentiles sort: not while the localiser waits to record
+  if (!l.empty()) {
     s.latency_p50_ms = percentile(l, 50);
     s.latency_p90_ms = percentile(l, 90);
     s.latency_p99_ms = percentile(l, 99);
   }
-  s.latency_buckets = buckets_;
-  s.latency_sum_s = latency_sum_s_;
   return s;
 }
 

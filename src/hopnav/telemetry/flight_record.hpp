@@ -53,6 +53,9 @@ class FlightRecord {
   // How many frames were recorded; waits up to `timeout` for it to pass `seen`
   // (live streams wake on new frames instead of polling).
   std::uint64_t frames_recorded() const;
+  // Changes whenever a frame or a GPS fix is recorded: documents built from
+  // the record can be reused while it stays the same.
+  std::uint64_t version() const;
   std::uint64_t wait_for_frames_after(std::uint64_t seen, std::chrono::milliseconds timeout) const;
 
   // Points with t_ns > since_ns, oldest first, at most `limit`.
