@@ -34,6 +34,11 @@ start_node() {
   [ -n "$PORT" ] || { cat "$log"; echo "reliability: the node did not start" >&2; exit 1; }
 }
 stop_node() { kill -INT "$NODE_PID"; wait "$NODE_PID"; NODE_PID=""; }
+# "N received, N dropped by the queue, latency p99 X ms" of the running node.
+frame_figures() {
+  echo "$(status_field counts.frames_received) received, $(status_field counts.frames_dropped_queue) dropped by the queue," \
+       "latency p99 $(status_field latency_ms.p99) ms"
+}
 status_field() {  # a number from /api/v1/status, by a jq-like dotted path
   curl -s "http://127.0.0.1:$PORT/api/v1/status" |
     python3 -c "import json,sys; d=json.load(sys.stdin)
@@ -49,9 +54,7 @@ if [ "$MODE" = load ]; then
   start_node "$OUT/load_node_alone.log"
   ./build/bin/hopnav-replay "$DATA" --domain "$DOMAIN" --rate "$RATE" --loop "$LAPS" > "$OUT/load_replay_alone.log"
   sleep 1
-  alone_received=$(status_field counts.frames_received)
-  alone_dropped=$(status_field counts.frames_dropped_queue)
-  alone_p99=$(status_field latency_ms.p99)
+  alone=$(frame_figures)
   stop_node
 
   echo "load: 2) the same replay with wrk on /api/v1/status, /api/v1/trajectory and a tile"
@@ -79,14 +82,9 @@ print(f'/tiles/{z}/{x}/{y}.png')")
   done
   wait "$REPLAY_PID"
   sleep 1
-  wrk_received=$(status_field counts.frames_received)
-  wrk_dropped=$(status_field counts.frames_dropped_queue)
-  wrk_p99=$(status_field latency_ms.p99)
+  with_wrk=$(frame_figures)
   stop_node
-  {
-    echo "frames: replay alone $alone_received received, $alone_dropped dropped by the queue, latency p99 $alone_p99 ms"
-    echo "frames: with wrk     $wrk_received received, $wrk_dropped dropped by the queue, latency p99 $wrk_p99 ms"
-  } | tee -a "$OUT/load.txt"
+  printf "frames: replay alone %s\nframes: with wrk     %s\n" "$alone" "$with_wrk" | tee -a "$OUT/load.txt"
   echo "load: figures in $OUT/load.txt"
   exit 0
 fi

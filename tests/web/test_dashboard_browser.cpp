@@ -10,6 +10,10 @@
 #include <sstream>
 #include <thread>
 
+#include <atomic>
+
+#include "dds/qos.hpp"
+#include "hopnav/geo/map_builder.hpp"
 #include "node/node_test_support.hpp"
 #include "support/child_process.hpp"
 #include "support/demo_dataset.hpp"
@@ -41,8 +45,30 @@ TEST(DashboardBrowser, ShowsTheLiveFlightAndReconnectsAfterTheNodeRestarts) {
   fs::remove_all(hopnav::test::flight_log_dir());  // the only earlier flight will be the one before the restart
   const std::string domain = std::to_string(kDomain);
   const std::string dir = testing::TempDir();
+  // The node follows another vehicle, uav1, whose geo-poses this test
+  // publishes from the middle of the map.
+  const std::string config =
+      hopnav::test::write_node_config("dashboard", [](nlohmann::json& j) { j["node"]["fleet"] = {"uav1"}; });
+  const hopnav::NodeConfig node_config = hopnav::test::node_config(kDomain);
+  hopnav::dds::Participant participant(node_config.node.participant("hopnav_test_dashboard"));
+  hopnav::dds::GeoPoseWriter uav1(participant, hopnav::dds_topic_name("uav1", node_config.node.topics.geopose),
+                                  hopnav::dds::reliable_writer_qos());
+  const hopnav::Map map = hopnav::build_map(node_config.hop.map);
+  const hopnav::LatLon middle = map.pixel_to_latlon({map.width() / 2.0, map.height() / 2.0});
+  std::atomic<bool> flying{true};
+  std::thread other_vehicle([&] {
+    for (int k = 0; flying; ++k) {
+      geographic_msgs::msg::GeoPoseWithCovarianceStamped pose;
+      pose.header().stamp().sec(k);
+      pose.pose().pose().position().latitude(middle.lat);
+      pose.pose().pose().position().longitude(middle.lon);
+      pose.pose().pose().orientation().w(1.0);
+      uav1.write(pose);
+      std::this_thread::sleep_for(500ms);  // a 2 Hz vehicle
+    }
+  });
   std::optional<ChildProcess> node;
-  node.emplace(hopnav::test::node_command({"--domain", domain, "--http-port", "0", "--quiet"}),
+  node.emplace(hopnav::test::node_command({"--config", config, "--domain", domain, "--http-port", "0", "--quiet"}),
                dir + "dashboard_node1.log");
   const int port = hopnav::test::port_from_log(dir + "dashboard_node1.log", 30s);
   ASSERT_GT(port, 0) << "the node never said where it listens";
@@ -70,7 +96,7 @@ TEST(DashboardBrowser, ShowsTheLiveFlightAndReconnectsAfterTheNodeRestarts) {
   node->signal(SIGTERM);
   ASSERT_EQ(node->wait(20s), 0) << "the node did not stop on SIGTERM";
   node.reset();
-  node.emplace(hopnav::test::node_command({"--domain", domain, "--http-port",
+  node.emplace(hopnav::test::node_command({"--config", config, "--domain", domain, "--http-port",
                                         std::to_string(port), "--quiet"}),
                dir + "dashboard_node2.log");
 
@@ -81,6 +107,9 @@ TEST(DashboardBrowser, ShowsTheLiveFlightAndReconnectsAfterTheNodeRestarts) {
   EXPECT_NE(out.find("reconnected by itself"), std::string::npos);
   EXPECT_TRUE(fs::exists(std::string(HOPNAV_ARTIFACT_DIR) + "/dashboard.png"));
   EXPECT_TRUE(fs::exists(std::string(HOPNAV_ARTIFACT_DIR) + "/dashboard-tablet.png"));
+  EXPECT_NE(out.find("other vehicle uav1 on the map"), std::string::npos);
+  flying = false;
+  other_vehicle.join();
   replay.signal(SIGINT);
   replay.wait(20s);
   node->signal(SIGTERM);

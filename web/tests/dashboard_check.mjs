@@ -82,6 +82,11 @@ async function main() {
     check(tileResponses.length > 0 && tileResponses.every((s) => s === 200),
           `every tile request answered 200 (${tileResponses.length})`);
 
+    // Other vehicles the node hears (the test flies uav1 in the middle of the map).
+    await waitFor(page, () => window.hopnav.view.vehicles.size > 0, null, 'another vehicle on the map');
+    const others = await page.evaluate(() => [...window.hopnav.view.vehicles.keys()]);
+    check(others.includes('uav1'), `other vehicle uav1 on the map (${others.join(', ')})`);
+
     // The status panel shows the tracking state and live figures.
     await waitFor(page, () => ['registered', 'predicted'].includes(document.getElementById('status').dataset.state),
                   null, 'a tracking state in the status panel');
