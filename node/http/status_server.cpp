@@ -18,7 +18,7 @@ namespace {
 constexpr std::chrono::seconds kLivenessTimeout(3);
 constexpr const char* kJson = "application/json";
 
-// The request workers, one nice level group below the rest of the node: under
+// The request workers run at nice 10, below the rest of the node: under
 // a flood of requests the localiser thread still gets the CPU first (with
 // equal priorities, 12,000 status requests/s on this 2-core machine cost 60
 // of 1,440 frames at 30 Hz; README "Reliability").
