@@ -21,7 +21,10 @@ cmake -S . -B "$OUT" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHOPNAV_SANITIZ
 echo "sanitize: building with -fsanitize=$FLAGS into $OUT/"
 cmake --build "$OUT" -j"$(nproc)" >> "$OUT.log" 2>&1 \
   || { grep -E "error|FAILED" "$OUT.log" | head -30; echo "sanitize: build failed ($OUT.log)" >&2; exit 1; }
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0"
+# new_delete_type_mismatch: Fast DDS 2.9's own RTPSReader/RTPSWriter
+# destructors delete their statistics implementation through another type
+# (seen on every reader and writer hopnav deletes); off, or no DDS test passes.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0:new_delete_type_mismatch=0"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export TSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/tsan.supp:halt_on_error=1:second_deadlock_stack=1"
