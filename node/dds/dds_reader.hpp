@@ -4,6 +4,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <functional>
+#include <mutex>
 #include <string>
 
 #include "dds/dds_participant.hpp"
@@ -36,6 +37,11 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   const MatchCounter& matched() const { return matched_; }
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    // Each transport (shared memory, UDP) has receive threads of its own
+    // that may call this at once: without the lock two of them took into the
+    // same sample_, and one bad image was counted three times while a good
+    // one came out rejected (seen under load).
+    std::lock_guard<std::mutex> lock(take_mutex_);
     eprosima::fastdds::dds::SampleInfo info;
     while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
       if (info.valid_data) callback_(sample_);
@@ -52,7 +58,8 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   Participant& participant_;
   Callback callback_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;  // owned by the subscriber, deleted by us
-  Message sample_;  // reused: images are large (one receive thread per reader calls this)
+  std::mutex take_mutex_;
+  Message sample_;  // reused (images are large), under take_mutex_
   MatchCounter matched_;
 };
 

@@ -59,7 +59,7 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   // A live event stream, open before the flight: every fix and state change.
   std::string stream;
   std::atomic<int> stream_fixes{0};
-  std::thread listener([&] {
+  std::thread listener_thread([&] {
     httplib::Client sse("127.0.0.1", port);
     sse.set_read_timeout(60, 0);
     sse.Get("/api/v1/events", [&](const char* data, size_t length) {
@@ -70,6 +70,13 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
       return stream_fixes < kFrames - 1;  // then hang up
     });
   });
+  // Joined however the test ends: a failed ASSERT must not leave it running.
+  struct JoinOnExit {
+    std::thread& t;
+    ~JoinOnExit() {
+      if (t.joinable()) t.join();
+    }
+  } listener{listener_thread};
 
   ChildProcess replay({program("hopnav-replay"), d.folder, "--domain", std::to_string(kDomain), "--rate", "20",
                        "--frames", std::to_string(kFrames), "--gps", "--linger", "0.2"},
@@ -85,7 +92,7 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   ASSERT_EQ(status.at("counts").at("frames_localised"), kFrames);
 
   EXPECT_TRUE(get_json(c, "/readyz", 200).at("ready").get<bool>());
-  listener.join();
+  listener_thread.join();
   EXPECT_EQ(stream_fixes, kFrames - 1);
   EXPECT_NE(stream.find("event: state\ndata: {\"from\":\"\",\"t_ns\""), std::string::npos) << stream.substr(0, 300);
   EXPECT_NE(stream.find("\"to\":\"registered\""), std::string::npos);

@@ -67,6 +67,15 @@ TEST(DashboardBrowser, ShowsTheLiveFlightAndReconnectsAfterTheNodeRestarts) {
       std::this_thread::sleep_for(500ms);  // a 2 Hz vehicle
     }
   });
+  // Stopped and joined however the test ends: a failed ASSERT must not leave it running.
+  struct StopOnExit {
+    std::atomic<bool>& flying;
+    std::thread& t;
+    ~StopOnExit() {
+      flying = false;
+      if (t.joinable()) t.join();
+    }
+  } stop_other_vehicle{flying, other_vehicle};
   std::optional<ChildProcess> node;
   node.emplace(hopnav::test::node_command({"--config", config, "--domain", domain, "--http-port", "0", "--quiet"}),
                dir + "dashboard_node1.log");
@@ -108,8 +117,6 @@ TEST(DashboardBrowser, ShowsTheLiveFlightAndReconnectsAfterTheNodeRestarts) {
   EXPECT_TRUE(fs::exists(std::string(HOPNAV_ARTIFACT_DIR) + "/dashboard.png"));
   EXPECT_TRUE(fs::exists(std::string(HOPNAV_ARTIFACT_DIR) + "/dashboard-tablet.png"));
   EXPECT_NE(out.find("other vehicle uav1 on the map"), std::string::npos);
-  flying = false;
-  other_vehicle.join();
   replay.signal(SIGINT);
   replay.wait(20s);
   node->signal(SIGTERM);

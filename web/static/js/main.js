@@ -46,6 +46,10 @@ async function main() {
     Object.assign(model, fresh);
     view.reset(model);
     panel.setTrackCounts(model.counts());
+  };
+  // Earlier flights come after the live track is drawn again: fixes that
+  // arrive meanwhile are drawn as they come.
+  const showPreviousFlights = async () => {
     const previous = await loadPreviousFlights(getJson);
     view.setPreviousFlights(previous.flights);
     panel.setPreviousFlights(previous);
@@ -53,7 +57,11 @@ async function main() {
 
   const resync = () => {
     model.clear();
-    reloading = reload().catch((err) => console.warn('hopnav: reload failed', err)).finally(() => { reloading = null; });
+    reloading = reload()
+      .catch((err) => console.warn('hopnav: reload failed', err))
+      .finally(() => { reloading = null; })
+      .then(showPreviousFlights)
+      .catch((err) => console.warn('hopnav: earlier flights failed', err));
   };
   let lastUptime = null;
   const feed = new LiveFeed({
