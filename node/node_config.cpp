@@ -1,4 +1,5 @@
 #include "node_config.hpp"
+#include "hopnav/config/paths.hpp"
 
 #include <filesystem>
 #include <regex>
@@ -40,10 +41,7 @@ void NodeOptions::read(JsonReader& in, const std::string& base_dir) {
   JsonReader t = in.child("topics");
   topics.read(t);
   t.finish();
-  profiles_file = in.text("profiles_file", profiles_file);
-  if (!profiles_file.empty() && std::filesystem::path(profiles_file).is_relative()) {
-    profiles_file = (std::filesystem::path(base_dir) / profiles_file).lexically_normal().string();
-  }
+  profiles_file = resolve_path(in.text("profiles_file", profiles_file), base_dir);
   participant_profile = in.text("participant_profile", participant_profile);
   altitude_field = in.choice("altitude_field", altitude_field,
                              {"monotonic", "amsl", "local", "relative", "terrain", "bottom_clearance"});

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "hopnav/config/json_reader.hpp"
+#include "hopnav/config/paths.hpp"
 #include "hopnav/core/error.hpp"
 
 namespace hopnav {
@@ -48,10 +49,7 @@ void HttpOptions::read(JsonReader& in, const std::string& base_dir) {
   max_trajectory_points = in.integer("max_trajectory_points", max_trajectory_points, 1, 1000000);
   token = in.text("token", token);
   check_token("config: 'http.token'", token);
-  web_root = in.text("web_root", web_root);
-  if (!web_root.empty() && std::filesystem::path(web_root).is_relative()) {
-    web_root = (std::filesystem::path(base_dir) / web_root).lexically_normal().string();
-  }
+  web_root = resolve_path(in.text("web_root", web_root), base_dir);
 }
 
 nlohmann::json HttpOptions::to_json() const {

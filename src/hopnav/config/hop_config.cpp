@@ -1,4 +1,5 @@
 #include "hopnav/config/hop_config.hpp"
+#include "hopnav/config/paths.hpp"
 
 #include <filesystem>
 
@@ -37,11 +38,7 @@ HopConfig HopConfig::from_json(const nlohmann::json& j, const std::string& base_
   JsonReader map = in.child("map");
   c.map.read(map);
   map.finish();
-  for (auto& r : c.map.rasters) {
-    if (!r.empty() && std::filesystem::path(r).is_relative()) {
-      r = (std::filesystem::path(base_dir) / r).lexically_normal().string();
-    }
-  }
+  for (auto& r : c.map.rasters) r = resolve_path(r, base_dir);
   JsonReader hog = in.child("hog");
   c.hog.read(hog);
   hog.finish();

@@ -3,17 +3,10 @@
 #include <filesystem>
 
 #include "hopnav/config/json_reader.hpp"
+#include "hopnav/config/paths.hpp"
 #include "hopnav/core/error.hpp"
 
 namespace hopnav {
-namespace {
-
-std::string resolve(const std::string& path, const std::string& base) {
-  if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
-  return (std::filesystem::path(base) / path).lexically_normal().string();
-}
-
-}  // namespace
 
 Scenario Scenario::from_json(const nlohmann::json& j, const std::string& base) {
   Scenario s;
@@ -29,7 +22,7 @@ Scenario Scenario::from_json(const nlohmann::json& j, const std::string& base) {
   s.map.read(map);
   map.finish();
   if (s.map.rasters.empty()) throw Error("scenario: 'map.rasters' is required");
-  for (auto& r : s.map.rasters) r = resolve(r, base);
+  for (auto& r : s.map.rasters) r = resolve_path(r, base);
 
   JsonReader world = in.child("world");
   s.world = s.map;
@@ -38,12 +31,12 @@ Scenario Scenario::from_json(const nlohmann::json& j, const std::string& base) {
   s.world.read(world);
   world.finish();
   if (s.world.rasters.empty()) s.world.rasters = s.map.rasters;
-  else for (auto& r : s.world.rasters) r = resolve(r, base);
+  else for (auto& r : s.world.rasters) r = resolve_path(r, base);
 
   JsonReader t = in.child("trajectory");
   TrajectoryOptions& tr = s.trajectory;
   tr.kind = t.choice("kind", tr.kind, {"log", "lawnmower"});
-  tr.file = resolve(t.text("file", ""), base);
+  tr.file = resolve_path(t.text("file", ""), base);
   tr.from_index = t.integer("from_index", tr.from_index, 0, 100000000);
   tr.to_index = t.integer("to_index", tr.to_index, -1, 100000000);
   tr.airborne_only = t.boolean("airborne_only", tr.airborne_only);

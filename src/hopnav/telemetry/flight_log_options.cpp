@@ -3,15 +3,13 @@
 #include <filesystem>
 
 #include "hopnav/config/json_reader.hpp"
+#include "hopnav/config/paths.hpp"
 
 namespace hopnav {
 
 void FlightLogOptions::read(JsonReader& in, const std::string& base_dir) {
   enabled = in.boolean("enabled", enabled);
-  directory = in.text("directory", directory);
-  if (!directory.empty() && std::filesystem::path(directory).is_relative()) {
-    directory = (std::filesystem::path(base_dir) / directory).lexically_normal().string();
-  }
+  directory = resolve_path(in.text("directory", directory), base_dir);
   fsync = in.choice("fsync", fsync, {"every_fix", "interval", "never"});
   fsync_interval_s = in.number("fsync_interval_s", fsync_interval_s, 0.0, 3600.0);
   max_listed_flights = in.integer("max_listed_flights", max_listed_flights, 0, 10000);
