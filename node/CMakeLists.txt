@@ -10,6 +10,7 @@ include(msgs.cmake)
 
 add_library(hopnav_node STATIC
   dds/dds_participant.cpp
+  dds/dds_security.cpp
   dds/qos.cpp
   messages/input_messages.cpp
   messages/output_messages.cpp

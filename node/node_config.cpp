@@ -49,6 +49,9 @@ void NodeOptions::read(JsonReader& in, const std::string& base_dir) {
   subscribe_gps = in.boolean("subscribe_gps", subscribe_gps);
   fleet = in.texts("fleet", fleet);
   for (const auto& ns : fleet) check_name(in.key_path("fleet"), ns, false);
+  JsonReader sec = in.child("security");
+  security.read(sec, base_dir);
+  sec.finish();
 }
 
 nlohmann::json NodeOptions::to_json() const {
@@ -60,11 +63,12 @@ nlohmann::json NodeOptions::to_json() const {
           {"altitude_field", altitude_field},
           {"imu_frame", imu_frame},
           {"subscribe_gps", subscribe_gps},
-          {"fleet", fleet}};
+          {"fleet", fleet},
+          {"security", security.to_json()}};
 }
 
 dds::ParticipantOptions NodeOptions::participant(const std::string& name) const {
-  return {domain_id, profiles_file, participant_profile, name};
+  return {domain_id, profiles_file, participant_profile, name, security};
 }
 
 std::string dds_topic_name(const std::string& vehicle_namespace, const std::string& relative) {

@@ -39,6 +39,7 @@ struct NodeOptions {
   std::string imu_frame = "enu_flu";        // enu_flu (ROS, MAVROS) or ned_frd
   bool subscribe_gps = true;
   std::vector<std::string> fleet;           // other vehicles' namespaces whose geo-poses are followed
+  dds::SecurityOptions security;            // authentication, access control, encryption (off)
 
   void read(JsonReader& in, const std::string& base_dir);
   nlohmann::json to_json() const;

@@ -14,7 +14,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   chromium
   clang libclang-rt-14-dev wrk
-  python3 bc curl
+  python3 bc curl openssl
 )
 # Node.js and npm: Debian's, unless the machine already has a Node.js with npm.
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then

@@ -18,20 +18,20 @@ Participant::Participant(const ParticipantOptions& options) {
   if (options.domain_id < 0 || options.domain_id > 232) {
     throw Error("dds: domain id " + std::to_string(options.domain_id) + " is outside 0..232");
   }
-  if (!options.participant_profile.empty()) {
-    DomainParticipantQos qos;
-    if (factory->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
-      throw Error("dds: no participant profile '" + options.participant_profile + "' in '" +
-                  options.profiles_file + "'");
-    }
-    qos.name(options.name);
-    participant_ = factory->create_participant(options.domain_id, qos);
-  } else {
-    DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
-    qos.name(options.name);
-    participant_ = factory->create_participant(options.domain_id, qos);
+  DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
+  if (!options.participant_profile.empty() &&
+      factory->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw Error("dds: no participant profile '" + options.participant_profile + "' in '" + options.profiles_file + "'");
   }
-  if (participant_ == nullptr) throw Error("dds: cannot create a participant on domain " + std::to_string(options.domain_id));
+  qos.name(options.name);
+  options.security.apply(qos);
+  participant_ = factory->create_participant(options.domain_id, qos);
+  if (participant_ == nullptr) {
+    throw Error("dds: cannot create a participant on domain " + std::to_string(options.domain_id) +
+                (options.security.enabled ? " with DDS Security (Fast DDS's log above names the certificate or "
+                                            "document it refused)"
+                                          : ""));
+  }
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {

@@ -5,6 +5,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "dds/dds_security.hpp"
 #include "dds/guarded_type.hpp"
 #include <map>
 #include <memory>
@@ -18,6 +19,7 @@ struct ParticipantOptions {
   std::string profiles_file;        // Fast DDS XML profiles; empty: built-in defaults
   std::string participant_profile;  // a participant profile in that file; empty: default QoS
   std::string name = "hopnav";
+  SecurityOptions security;         // DDS Security plugins; off by default
 };
 
 // One DDS participant with one publisher and one subscriber, created and

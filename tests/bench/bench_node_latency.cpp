@@ -4,11 +4,14 @@
 // 30 Hz and as fast as possible. A measuring program: prints a table, asserts
 // nothing. Frames are rendered from the demo map (a straight flight at 2000 m,
 // 80 m/s) with IMU at 50 Hz and altitude at 20 Hz of the same sensor time.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "../../src/apps/cli_args.hpp"
@@ -40,10 +43,30 @@ using hopnav::dds::StatusReader;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-const char* kUsage = R"(usage: hopnav-bench-latency [--frames N] [--domain D] [--sizes 640,1280] [--quick]
-  --frames N  frames per run (default 150; the 5 Hz runs use N/3)
-  --quick     one run: 640 x 480, shared memory, 30 Hz
+const char* kUsage = R"(usage: hopnav-bench-latency [--frames N] [--domain D] [--sizes 640,1280] [--transports shm,udp]
+                            [--rates 5,30,max] [--quick]
+  --frames N      frames per run (default 150; the 5 Hz runs use N/3)
+  --sizes W,...   frame widths to run (640: 640 x 480, 1280: 1280 x 960; default both)
+  --transports    shm, udp or both (default both)
+  --rates         5, 30, max or a list of them (default all three)
+  --quick         one run: 640 x 480, shared memory, 30 Hz
 )";
+
+// Keeps the entries whose key is among the comma-separated `wanted` words
+// (all of them when the option is absent); an unknown word is an error.
+template <typename T>
+std::vector<T> select(const std::vector<T>& all, const std::vector<std::string>& keys, const std::string& wanted,
+                      const char* option) {
+  if (wanted.empty()) return all;
+  std::vector<T> kept;
+  std::stringstream words(wanted);
+  for (std::string word; std::getline(words, word, ',');) {
+    const auto at = std::find(keys.begin(), keys.end(), word);
+    if (at == keys.end()) throw std::invalid_argument(std::string("--") + option + ": unknown value '" + word + "'");
+    kept.push_back(all[static_cast<std::size_t>(at - keys.begin())]);
+  }
+  return kept;
+}
 
 constexpr double kHeight = 2000.0, kSpeed = 80.0;       // m, m/s
 constexpr double kImuHz = 50.0, kAltitudeHz = 20.0;
@@ -208,7 +231,7 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
 }
 
 int bench(int argc, char** argv) {
-  const hopnav::cli::Args args(argc, argv, {"frames", "domain", "quick", "help"});
+  const hopnav::cli::Args args(argc, argv, {"frames", "domain", "sizes", "transports", "rates", "quick", "help"});
   if (args.has("help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -223,6 +246,9 @@ int bench(int argc, char** argv) {
   std::vector<std::pair<std::string, std::string>> transports = {{"shared memory", "hopnav_participant"},
                                                                  {"UDP", "hopnav_participant_udp"}};
   std::vector<std::pair<std::string, double>> rates = {{"5 Hz", 5.0}, {"30 Hz", 30.0}, {"max", 0.0}};
+  sizes = select(sizes, {"640", "1280"}, args.one("sizes"), "sizes");
+  transports = select(transports, {"shm", "udp"}, args.one("transports"), "transports");
+  rates = select(rates, {"5", "30", "max"}, args.one("rates"), "rates");
   if (args.has("quick")) {
     sizes.resize(1);
     transports.resize(1);

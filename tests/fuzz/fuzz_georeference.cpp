@@ -26,6 +26,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     (void)hopnav::inspect_raster(png);
     hopnav::MapOptions options;
     options.rasters = {png};
+    // The fuzzer's memory budget (2 GiB): the bound itself is what is under
+    // test when a sidecar asks for a huge grid.
+    options.max_megapixels = 4.0;
     (void)hopnav::build_map(options);
   } catch (const hopnav::Error&) {
   }

@@ -203,6 +203,14 @@ TEST(NodeConfig, LoadsEchoesAndRejectsBadValuesByName) {
   EXPECT_NE(error_of(write_config("bad_camera.json", R"({"camera": {"fx": -1}})")).find("camera.fx"), std::string::npos);
   EXPECT_NE(error_of(write_config("bad_topic.json", R"({"node": {"topics": {"image": "/x//y"}}})")).find("node.topics.image"),
             std::string::npos);
+  // Security on needs every file; off, the paths may stay empty.
+  EXPECT_FALSE(def.node.security.enabled);
+  EXPECT_NE(error_of(write_config("bad_security.json", R"({"node": {"security": {"enabled": true}}})"))
+                .find("node.security.identity_ca must be set"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_config("bad_security_key.json", R"({"node": {"security": {"ca": "x"}}})"))
+                .find("node.security.ca"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -1,11 +1,14 @@
 #pragma once
 // A program of the build run as a child process (for tests across
-// processes): started with posix_spawn, output to a log file, stopped by a
-// signal, its exit code awaited with a timeout. Killed if still running when
-// the object goes.
+// processes): output to a log file, stopped by a signal, its exit code
+// awaited with a timeout. Killed if still running when the object goes, and
+// by the kernel when the starting thread dies (PR_SET_PDEATHSIG): a test
+// process that aborts skips destructors, and its nodes would otherwise stay
+// on their DDS domain and disturb the next test there. Start children from
+// the test's main thread (the signal follows the thread, not the process).
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,16 +26,25 @@ namespace hopnav::test {
 class ChildProcess {
  public:
   ChildProcess(const std::vector<std::string>& argv, const std::string& log_file) {
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    // Everything the child needs is made before fork: after it, a child of a
+    // multi-threaded process may only make async-signal-safe calls.
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
-    const int rc = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) throw std::runtime_error("cannot start " + argv[0]);
+    // The log is emptied before this returns (a caller may read it at once
+    // and must not see the previous run's lines).
+    const int log = ::open(log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (log < 0) throw std::runtime_error("cannot write " + log_file);
+    const pid_t parent = ::getpid();
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      if (::dup2(log, STDOUT_FILENO) < 0 || ::dup2(log, STDERR_FILENO) < 0) ::_exit(127);
+      if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) ::_exit(127);
+      ::execve(args[0], args.data(), environ);
+      ::_exit(127);
+    }
+    ::close(log);
+    if (pid_ < 0) throw std::runtime_error("cannot start " + argv[0]);
   }
   ~ChildProcess() {
     if (!exit_code_) {

@@ -153,7 +153,9 @@ TEST(Localizer, AfterThirtySecondsWithoutFramesTheTrackIsFoundAgainByGlobalSearc
     const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
     EXPECT_EQ(e.state, hopnav::TrackState::registered) << k;
     EXPECT_LT(error_m(e, k), 50.0) << k;
-    if (k == 20) EXPECT_EQ(e.level, hopnav::SearchLevel::global) << "the first frame after the gap searches globally";
+    if (k == 20) {
+      EXPECT_EQ(e.level, hopnav::SearchLevel::global) << "the first frame after the gap searches globally";
+    }
   }
   EXPECT_EQ(loc.rejected().at("frame_gap_track_lost"), 1);
 }

@@ -9,6 +9,7 @@
 #include <gdal.h>
 #include <gdal_utils.h>
 
+#include "hopnav/config/json_reader.hpp"
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_builder.hpp"
 #include "support/map_checks.hpp"
@@ -179,6 +180,26 @@ TEST_F(MapErrors, WorldFilePlusPrjLoads) {
   const cv::Point2d inward(1.5, 1.5);
   EXPECT_TRUE(valid_at(map, ul + inward));
   EXPECT_FALSE(valid_at(map, ul - inward));
+}
+
+TEST(Map, GridFinerThanTheBoundAllowsIsRefusedBeforeAnyAllocation) {
+  // 100 px/m over the demo's 7.85 km: 6 * 10^11 pixels, said as an error
+  // at once instead of an allocation that takes the machine down.
+  hopnav::MapOptions o = demo_options();
+  o.px_per_m = 100.0;
+  const std::string e = error_of(o);
+  EXPECT_NE(e.find("max_megapixels = 300 Mpx"), std::string::npos) << e;
+}
+
+TEST(Map, GridLargerThanTheBoundIsRefusedAndTheBoundIsAConfigKey) {
+  hopnav::MapOptions o = demo_options();
+  o.max_megapixels = 0.5;  // the demo map is 785 x 785 = 0.62 Mpx
+  EXPECT_THROW(hopnav::build_map(o), hopnav::Error);
+  o.max_megapixels = 0.7;
+  EXPECT_EQ(hopnav::build_map(o).width(), 785);
+  nlohmann::json j = {{"rasters", {"a.tif"}}, {"max_megapixels", -1}};
+  hopnav::JsonReader in(j, "map");
+  EXPECT_THROW(o.read(in), hopnav::Error);
 }
 
 TEST_F(MapErrors, JpegWithWorldFileLoads) {

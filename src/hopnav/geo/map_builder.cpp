@@ -88,6 +88,20 @@ double input_metres_per_pixel(const Located& r, const OGRSpatialReference& local
   return std::sqrt(dx * dy);
 }
 
+// A map of width x height grid pixels must fit options.max_megapixels, said
+// before anything is allocated: a world file with a tiny pixel size (or a
+// px_per_m far finer than the imagery) would otherwise ask for gigabytes.
+void check_grid_size(double width, double height, const MapOptions& options) {
+  const double megapixels = width * height / 1.0e6;
+  if (width >= 1.0 && height >= 1.0 && megapixels <= options.max_megapixels) return;
+  std::ostringstream msg;
+  msg.precision(4);
+  msg << "geo: a map grid of " << width << " x " << height << " px (" << megapixels
+      << " Mpx) is not usable: it must be at least 1 x 1 and at most map.max_megapixels = "
+      << options.max_megapixels << " Mpx; check the rasters' georeference or choose a coarser px_per_m";
+  throw Error(msg.str());
+}
+
 std::string resampling_for(const MapOptions& options, double input_m_per_px, double grid_px_per_m) {
   if (options.resampling != "auto") return options.resampling;
   const double finer_by = (1.0 / grid_px_per_m) / input_m_per_px;
@@ -262,20 +276,16 @@ Map build_map(const MapOptions& options) {
   grid.px_per_m = options.px_per_m > 0.0 ? options.px_per_m : finest;
   grid.origin_east = min_e;
   grid.origin_north = max_n;
-  grid.width = static_cast<int>(std::ceil((max_e - min_e) * grid.px_per_m));
-  grid.height = static_cast<int>(std::ceil((max_n - min_n) * grid.px_per_m));
-  constexpr double kMaxPixels = 2.0e9;
-  if (grid.width < 1 || grid.height < 1 ||
-      static_cast<double>(grid.width) * grid.height > kMaxPixels) {
-    std::ostringstream msg;
-    msg << "geo: a map grid of " << grid.width << " x " << grid.height
-        << " px is not usable; choose another px_per_m";
-    throw Error(msg.str());
-  }
+  const double width = std::ceil((max_e - min_e) * grid.px_per_m);
+  const double height = std::ceil((max_n - min_n) * grid.px_per_m);
+  check_grid_size(width, height, options);
+  grid.width = static_cast<int>(width);
+  grid.height = static_cast<int>(height);
   return compose(inputs, grid, options);
 }
 
 Map build_map_on_grid(const MapOptions& options, const MapGrid& grid) {
+  check_grid_size(grid.width, grid.height, options);
   return compose(locate_all(options), grid, options);
 }
 
@@ -294,8 +304,14 @@ MapGrid rescaled_grid(const MapGrid& grid, double px_per_m) {
   if (!(px_per_m > 0.0)) throw Error("geo: a grid needs a positive px_per_m");
   MapGrid out = grid;
   out.px_per_m = px_per_m;
-  out.width = static_cast<int>(std::ceil(grid.width / grid.px_per_m * px_per_m));
-  out.height = static_cast<int>(std::ceil(grid.height / grid.px_per_m * px_per_m));
+  const double width = std::ceil(grid.width / grid.px_per_m * px_per_m);
+  const double height = std::ceil(grid.height / grid.px_per_m * px_per_m);
+  // int is the grid's type: a size past it cannot be a grid at all (the
+  // builder's own bound, max_megapixels, is checked when a map is built).
+  constexpr double kLargestSide = std::numeric_limits<int>::max();
+  if (!(width <= kLargestSide && height <= kLargestSide)) throw Error("geo: a rescaled grid would be too large");
+  out.width = static_cast<int>(width);
+  out.height = static_cast<int>(height);
   return out;
 }
 

@@ -9,6 +9,7 @@ void MapOptions::read(JsonReader& in) {
   px_per_m = in.number("px_per_m", px_per_m, 0.0, 1000.0);
   nodata = in.optional_number("nodata", nodata, -1.0e12, 1.0e12);
   resampling = in.choice("resampling", resampling, {"auto", "nearest", "bilinear", "cubic", "average"});
+  max_megapixels = in.number("max_megapixels", max_megapixels, 0.001, 2000.0);
 }
 
 nlohmann::json MapOptions::to_json() const {
@@ -17,6 +18,7 @@ nlohmann::json MapOptions::to_json() const {
   j["px_per_m"] = px_per_m;
   j["nodata"] = nodata ? nlohmann::json(*nodata) : nlohmann::json(nullptr);
   j["resampling"] = resampling;
+  j["max_megapixels"] = max_megapixels;
   return j;
 }
 

@@ -19,6 +19,11 @@ struct MapOptions {
   // "auto": area average when an input is finer than the grid (no aliasing),
   // bilinear otherwise.
   std::string resampling = "auto";
+  // Largest map grid to build (width x height / 10^6). A bound said up front:
+  // a georeference error (a world file's pixel size off by 1000) otherwise
+  // becomes an allocation of gigabytes. 300 Mpx holds a 5 km x 5 km area at the
+  // paper's 3.15 px/m (250 Mpx).
+  double max_megapixels = 300.0;
   // Also keep a BGR image (when every input has colour bands): for rendering
   // simulated colour frames. Not a configuration key: the simulator sets it.
   bool colour = false;
