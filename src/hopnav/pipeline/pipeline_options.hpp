@@ -7,9 +7,13 @@ class JsonReader;
 
 // The stage between receiving input and the localiser.
 struct PipelineOptions {
-  // Bounded queue: the newest images win (drop oldest, counted). At 30 Hz four
-  // images are 130 ms of backlog, more than a navigation output should carry.
-  int max_queued_images = 4;
+  // Bounded queue: the newest images win (drop oldest, counted). At 30 Hz
+  // eight images are 270 ms of backlog: enough to ride out a global search
+  // (re-initialisation) with HTTP clients sharing the CPU — measured with
+  // scripts/reliability.sh load: 4 dropped 4 (alone) and 15 (under wrk) of
+  // 1,440 frames, 8 dropped none in either — and still a bound on how stale
+  // a published position can get.
+  int max_queued_images = 8;
   // Sensor samples queued (50 Hz IMU + 20 Hz altitude: 4000 are ~57 s).
   int max_queued_sensor_samples = 4000;
   // An image waits until attitude and altitude from its own time on have
