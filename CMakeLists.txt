@@ -17,7 +17,7 @@ option(HOPNAV_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(HOPNAV_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 set(HOPNAV_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined or thread (scripts/sanitize.sh)")
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect video calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect video calib3d features2d)
 find_package(GDAL 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -7,6 +7,7 @@
 # build-fuzz/findings/<target>/. Prints one line per target with the
 # executions done.
 #   bash scripts/fuzz.sh [--seconds S] [--write-seeds] [TARGET...]
+# CI's smoke run (scripts/test.sh) is `--seconds 10` over every target.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_EACH=60
@@ -26,7 +27,10 @@ ALL=(fuzz_image_message fuzz_sensor_messages fuzz_config_json fuzz_scenario_json
 
 bash scripts/setup.sh > /dev/null
 OUT=build-fuzz
-CC=clang CXX=clang++ cmake -S . -B "$OUT" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHOPNAV_FUZZ=ON \
+# -O1 with line tables: libFuzzer's usual build (readable stacks, half the
+# compile time of -O2 -g, which matters when CI builds it from scratch).
+CC=clang CXX=clang++ cmake -S . -B "$OUT" -G Ninja -DCMAKE_BUILD_TYPE=Fuzz \
+  -DCMAKE_C_FLAGS_FUZZ="-O1 -gline-tables-only" -DCMAKE_CXX_FLAGS_FUZZ="-O1 -gline-tables-only" -DHOPNAV_FUZZ=ON \
   -DHOPNAV_SANITIZE=address,undefined -DHOPNAV_BUILD_TESTS=OFF -DHOPNAV_BUILD_BENCHMARKS=OFF > "$OUT.log" 2>&1 \
   || { cat "$OUT.log"; exit 1; }
 echo "fuzz: building ${TARGETS[*]} (clang, ASan, UBSan)"

@@ -16,6 +16,7 @@ add_library(hopnav_core
   hopnav/search/global_search_options.cpp
   hopnav/search/registrar.cpp
   hopnav/search/ncc_search.cpp
+  hopnav/search/feature_search.cpp
   hopnav/search/correlation_signal.cpp
   hopnav/pipeline/input_queue.cpp
   hopnav/pipeline/pipeline_options.cpp

@@ -10,7 +10,7 @@
 
 namespace {
 
-const char* kUsage = R"(usage: hop-eval DATASET [--methods hop,hop_no_of,of_only,ncc,gncc] [--config FILE | --preset P]
+const char* kUsage = R"(usage: hop-eval DATASET [--methods hop,hop_no_of,of_only,ncc,gncc,orb,sift] [--config FILE | --preset P]
                 [--window PX] [--json REPORT] [--plots DIR]
 
 Runs each method over the dataset folder (made by hop-sim) in one process, on
@@ -58,13 +58,22 @@ int run(int argc, char** argv) {
     }));
   }
 
-  std::printf("\n%-10s %9s %9s %9s %9s %9s %9s %9s %8s\n", "method", "rmse m", "mean m", "p95 m", "max m",
-              "failures", "ms med", "ms p99", "Hz");
+  // Ratios to hop when it ran: what a user weighs when choosing a method.
+  const hopnav::MethodReport* hop = nullptr;
+  for (const auto& r : reports) {
+    if (r.name == "hop") hop = &r;
+  }
+  std::printf("\n%-10s %9s %9s %9s %9s %9s %9s %9s %8s", "method", "rmse m", "mean m", "p95 m", "max m", "failures",
+              "ms med", "ms p99", "Hz");
+  if (hop) std::printf(" %9s %9s", "rmse/hop", "ms/hop");
+  std::printf("\n");
   nlohmann::json report = {{"dataset", d.meta.value("name", "")}, {"frames", d.frames.size()},
                            {"config", config.to_json()}};
   for (const auto& r : reports) {
-    std::printf("%-10s %9.2f %9.2f %9.2f %9.2f %8.1f%% %9.2f %9.2f %8.0f\n", r.name.c_str(), r.rmse_m, r.mean_m,
+    std::printf("%-10s %9.2f %9.2f %9.2f %9.2f %8.1f%% %9.2f %9.2f %8.0f", r.name.c_str(), r.rmse_m, r.mean_m,
                 r.p95_m, r.max_m, 100 * r.failure_rate, r.ms_median, r.ms_p99, r.hz);
+    if (hop) std::printf(" %9.2f %9.2f", r.rmse_m / hop->rmse_m, r.ms_median / hop->ms_median);
+    std::printf("\n");
     report["methods"][r.name] = r.to_json();
   }
   std::printf("\nper stage (median ms; global: mean per frame): ");

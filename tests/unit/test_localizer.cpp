@@ -112,6 +112,20 @@ TEST(Localizer, GradientNccMatcherTracksTheDemoFlight) {
   EXPECT_LT(gncc.failure_rate, 0.10);
 }
 
+// The side-by-side baseline runs through the same localiser: ORB keypoints +
+// RANSAC homography as the local matcher track the demo flight.
+TEST(Localizer, FeatureMatcherTracksTheDemoFlight) {
+  const hopnav::Dataset& d = demo_dataset();
+  const hopnav::Map map = hopnav::dataset_map(d);
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  const auto orb = hopnav::run_method("orb", d, map, config, nullptr);
+  std::printf("demo: orb RMSE %.1f m (%.1f %% failures)\n", orb.rmse_m, 100 * orb.failure_rate);
+  ASSERT_GT(orb.scored, 100);
+  // Measured 31.3 m with 5.1 % failures (hop: 29.9 m, 0 %).
+  EXPECT_LT(orb.rmse_m, 45.0);
+  EXPECT_LT(orb.failure_rate, 0.15);
+}
+
 TEST(Localizer, SameInputSameOutput) {
   const hopnav::Dataset& d = demo_dataset();
   const hopnav::Map map = hopnav::dataset_map(d);

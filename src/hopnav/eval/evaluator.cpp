@@ -59,7 +59,11 @@ LocalizerOptions method_options(const std::string& method, const LocalizerOption
     o.matcher = "gradient_ncc";
     return o;
   }
-  throw Error("eval: unknown method '" + method + "' (hop, hop_no_of, of_only, ncc, gncc)");
+  if (method == "orb" || method == "sift") {
+    o.matcher = method;
+    return o;
+  }
+  throw Error("eval: unknown method '" + method + "' (hop, hop_no_of, of_only, ncc, gncc, orb, sift)");
 }
 
 MethodReport run_method(const std::string& method, const Dataset& d, const Map& map, const HopConfig& config,

@@ -48,6 +48,11 @@ Localizer::Localizer(const Map& map, const HopConfig& config, const LocalizerOpt
     map_signal_ = correlation_image(map_.grey(), options_.gradient_signal, options_.gradient_blur_px);
     map_signal_.setTo(0, map_.valid() == 0);
   }
+  if (options_.matcher == "orb" || options_.matcher == "sift") {
+    FeatureSearchOptions f = options_.features;
+    f.detector = options_.matcher;
+    feature_search_.emplace(f);
+  }
 }
 
 bool Localizer::feed_attitude(std::int64_t t_ns, const Eigen::Quaterniond& q, const Eigen::Vector3d& rates) {
@@ -134,8 +139,23 @@ bool Localizer::register_by_ncc(const cv::Mat& rectified, cv::Point2d predicted,
   return true;
 }
 
+bool Localizer::register_by_features(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e) {
+  const int w = config_.hog.window;
+  const cv::Rect middle((rectified.cols - w) / 2, (rectified.rows - w) / 2, w, w);
+  const FeatureResult r = feature_search_->locate(map_.grey(), rectified(middle), predicted, config_.search.coarse_side);
+  e.level = SearchLevel::coarse;
+  // The score scale of the other matchers (0 best): the share of matches the
+  // homography rejects; PSR slot: the inlier count.
+  e.md = r.matches > 0 ? 1.0 - static_cast<double>(r.inliers) / r.matches : 1.0;
+  e.psr = r.inliers;
+  if (!r.accepted) return false;
+  position_px_ = r.centre;
+  return true;
+}
+
 bool Localizer::register_near(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e) {
   if (options_.matcher == "ncc" || options_.matcher == "gradient_ncc") return register_by_ncc(rectified, predicted, e);
+  if (feature_search_) return register_by_features(rectified, predicted, e);
   const Registration r = registrar_.locate_near(rectified, predicted);
   e.level = r.level;
   e.md = r.md;

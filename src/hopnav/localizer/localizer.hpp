@@ -4,6 +4,7 @@
 #include <deque>
 #include <map>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 
 #include "hopnav/config/hop_config.hpp"
@@ -61,6 +62,7 @@ class Localizer {
   Estimate reject(Estimate e, const std::string& reason);
   bool register_near(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
   bool register_by_ncc(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
+  bool register_by_features(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
   bool register_global(const cv::Mat& rectified, Estimate& e, double radius_m = 0.0);
   // The current state, position and 1-sigma into an estimate.
   void describe_state(Estimate& e) const;
@@ -76,6 +78,7 @@ class Localizer {
   CameraOptions camera_;
   Registrar registrar_;
   cv::Mat map_signal_;  // the map as the gradient_ncc matcher compares it
+  std::optional<FeatureSearch> feature_search_;  // matcher "orb" / "sift"
   FeatureTracker tracker_;
   AttitudeBuffer attitude_;
   ScalarBuffer altitude_;

@@ -9,10 +9,16 @@ namespace hopnav {
 void LocalizerOptions::read(JsonReader& in) {
   motion = in.choice("motion", motion, {"homography", "motion_field", "none"});
   register_frames = in.boolean("register_frames", register_frames);
-  matcher = in.choice("matcher", matcher, {"hop", "ncc", "gradient_ncc"});
+  matcher = in.choice("matcher", matcher, {"hop", "ncc", "gradient_ncc", "orb", "sift"});
   ncc_min_score = in.number("ncc_min_score", ncc_min_score, -1.0, 1.0);
   gradient_signal = in.choice("gradient_signal", gradient_signal, correlation_signal_names());
   gradient_blur_px = in.number("gradient_blur_px", gradient_blur_px, 0.0, 20.0);
+  JsonReader f = in.child("features");
+  features.features = f.integer("count", features.features, 10, 100000);
+  features.ratio = f.number("ratio", features.ratio, 0.1, 1.0);
+  features.ransac_px = f.number("ransac_px", features.ransac_px, 0.1, 100.0);
+  features.min_inliers = f.integer("min_inliers", features.min_inliers, 4, 100000);
+  f.finish();
   frame_margin_px = in.integer("frame_margin_px", frame_margin_px, 0, 256);
   min_coverage = in.number("min_coverage", min_coverage, 0.0, 1.0);
   min_contrast = in.number("min_contrast", min_contrast, 0.0, 128.0);
@@ -44,6 +50,11 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"ncc_min_score", ncc_min_score},
           {"gradient_signal", gradient_signal},
           {"gradient_blur_px", gradient_blur_px},
+          {"features",
+           {{"count", features.features},
+            {"ratio", features.ratio},
+            {"ransac_px", features.ransac_px},
+            {"min_inliers", features.min_inliers}}},
           {"frame_margin_px", frame_margin_px},
           {"min_coverage", min_coverage},
           {"min_contrast", min_contrast},

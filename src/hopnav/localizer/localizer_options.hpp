@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "hopnav/motion/feature_tracker.hpp"
+#include "hopnav/search/feature_search.hpp"
 
 namespace hopnav {
 class JsonReader;
@@ -18,11 +19,13 @@ struct LocalizerOptions {
   // "hop": HOG particle search; "ncc": matchTemplate of grey levels in the
   // coarse square (the baseline); "gradient_ncc": the same on the gradient
   // signal below (a descriptor candidate: edges, not brightness; README,
-  // "Descriptor study").
+  // "Descriptor study"); "orb" / "sift": keypoints + RANSAC homography (the
+  // feature baseline of the side-by-side benchmark, `features` below).
   std::string matcher = "hop";
   double ncc_min_score = 0.3;
   std::string gradient_signal = "orientation";  // correlation_signal.hpp
   double gradient_blur_px = 2.0;
+  FeatureSearchOptions features;    // matcher "orb"/"sift" (its detector follows the matcher)
   int frame_margin_px = 8;          // rectified frame = window + 2 margin
   // Share of the matched window the raw frame must cover for registration
   // (below it the frame only carries the flow): at 80 m a 640 x 480 frame
