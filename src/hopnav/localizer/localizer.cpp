@@ -22,6 +22,12 @@ constexpr double kSaturatedFraction = 0.95;
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// The matched window (side w) in the middle of the rectified frame, whose
+// margin holds the neighbours the window's edge gradients see.
+cv::Rect middle_window(const cv::Mat& rectified, int w) {
+  return {(rectified.cols - w) / 2, (rectified.rows - w) / 2, w, w};
+}
 }  // namespace
 
 std::string to_string(TrackState s) {
@@ -121,8 +127,7 @@ void Localizer::remember_md(double md) {
 }
 
 bool Localizer::register_by_ncc(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e) {
-  const int w = config_.hog.window;
-  const cv::Rect middle((rectified.cols - w) / 2, (rectified.rows - w) / 2, w, w);
+  const cv::Rect middle = middle_window(rectified, config_.hog.window);
   const bool gradient = options_.matcher == "gradient_ncc";
   // The signal of the whole rectified frame, then its middle: the blur and
   // gradients at the window's edge see real neighbours, as in the map.
@@ -140,8 +145,7 @@ bool Localizer::register_by_ncc(const cv::Mat& rectified, cv::Point2d predicted,
 }
 
 bool Localizer::register_by_features(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e) {
-  const int w = config_.hog.window;
-  const cv::Rect middle((rectified.cols - w) / 2, (rectified.rows - w) / 2, w, w);
+  const cv::Rect middle = middle_window(rectified, config_.hog.window);
   const FeatureResult r = feature_search_->locate(map_.grey(), rectified(middle), predicted, config_.search.coarse_side);
   e.level = SearchLevel::coarse;
   // The score scale of the other matchers (0 best): the share of matches the
