@@ -4,8 +4,20 @@
 // security nor one with a certificate from another CA hears its geo-poses.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <linux/if_ether.h>
+#include <linux/if_packet.h>
+#include <net/if.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <thread>
 
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
@@ -38,9 +50,62 @@ hopnav::dds::SecurityOptions make_credentials(const std::string& dir, const std:
   return s;
 }
 
+// Every frame on the loopback interface, read from a raw packet socket
+// (needs CAP_NET_RAW: root here and in CI), counting RTPS datagrams and
+// those that carry `needle` in the clear.
+class LoopbackSniffer {
+ public:
+  explicit LoopbackSniffer(std::string needle) : needle_(std::move(needle)) {
+    fd_ = ::socket(AF_PACKET, SOCK_RAW, htons(ETH_P_ALL));
+    if (fd_ < 0) return;
+    sockaddr_ll where{};
+    where.sll_family = AF_PACKET;
+    where.sll_protocol = htons(ETH_P_ALL);
+    where.sll_ifindex = static_cast<int>(::if_nametoindex("lo"));
+    if (::bind(fd_, reinterpret_cast<sockaddr*>(&where), sizeof where) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      return;
+    }
+    reader_ = std::thread([this] { read(); });
+  }
+  ~LoopbackSniffer() {
+    running_ = false;
+    if (reader_.joinable()) reader_.join();
+    if (fd_ >= 0) ::close(fd_);
+  }
+  bool available() const { return fd_ >= 0; }
+  int rtps_packets() const { return rtps_; }
+  int packets_with_needle() const { return hits_; }
+
+ private:
+  void read() {
+    std::vector<char> buffer(1 << 17);
+    const std::string rtps = "RTPS";
+    while (running_) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 100) <= 0) continue;  // 100 ms: how often the stop flag is seen
+      const ssize_t n = ::recv(fd_, buffer.data(), buffer.size(), 0);
+      if (n <= 0) continue;
+      const std::string_view data(buffer.data(), static_cast<size_t>(n));
+      rtps_ += data.find(rtps) != std::string_view::npos;
+      hits_ += data.find(needle_) != std::string_view::npos;
+    }
+  }
+
+  std::string needle_;
+  int fd_ = -1;
+  std::atomic<bool> running_{true};
+  std::atomic<int> rtps_{0}, hits_{0};
+  std::thread reader_;
+};
+
+// The default node options on the test's domain with `security`, over UDP
+// only (what goes through shared memory never reaches the loopback sniffer).
 hopnav::NodeOptions node_options(const hopnav::dds::SecurityOptions& security) {
   hopnav::NodeOptions n = hopnav::test::node_config(kDomain).node;
   n.security = security;
+  n.participant_profile = "hopnav_participant_udp";
   return n;
 }
 
@@ -49,7 +114,12 @@ TEST(NodeSecurity, OnlyParticipantsWithTheVehiclesCertificatesHearTheNode) {
   const hopnav::dds::SecurityOptions intruder = make_credentials(temp("intruder"), "uav0");  // same name, other CA
   const std::string config = hopnav::test::write_node_config("node_security", [&](nlohmann::json& j) {
     j["node"]["security"] = vehicle.to_json();
+    j["node"]["participant_profile"] = "hopnav_participant_udp";
   });
+  // Every status the node publishes says "registered" in its payload; in the
+  // clear it would be in the datagrams (it is, 10 of ~3,500, without
+  // security); encrypted, never.
+  LoopbackSniffer wire("registered");
   const std::string domain = std::to_string(kDomain);
 
   const hopnav::NodeOptions secured = node_options(vehicle);
@@ -84,6 +154,20 @@ TEST(NodeSecurity, OnlyParticipantsWithTheVehiclesCertificatesHearTheNode) {
   }
   node.signal(SIGTERM);
   EXPECT_EQ(node.wait(20s), 0);
+  if (wire.available()) {
+    EXPECT_GT(wire.rtps_packets(), 100) << "the sniffer saw no RTPS traffic: it proves nothing";
+    EXPECT_EQ(wire.packets_with_needle(), 0) << "a status went over UDP in the clear";
+    std::printf("loopback: %d RTPS datagrams, %d with 'registered' in the clear\n", wire.rtps_packets(),
+                wire.packets_with_needle());
+  } else {
+    std::printf("loopback sniffer unavailable (needs CAP_NET_RAW): the wire is not inspected\n");
+  }
+  {
+    auto lock = trusted_heard.lock();
+    EXPECT_TRUE(std::any_of(trusted_heard.statuses.begin(), trusted_heard.statuses.end(),
+                            [](const auto& s) { return s.state() == "registered"; }))
+        << "no status said 'registered': the wire check would prove nothing";
+  }
   // Everything the node published went only to the trusted participant.
   EXPECT_FALSE(plain_heard.wait_matched(0ms));
   EXPECT_FALSE(foreign_heard.wait_matched(0ms));
