@@ -50,12 +50,14 @@ hopnav::dds::SecurityOptions make_credentials(const std::string& dir, const std:
   return s;
 }
 
-// Every frame on the loopback interface, read from a raw packet socket
-// (needs CAP_NET_RAW: root here and in CI), counting RTPS datagrams and
-// those that carry `needle` in the clear.
+// UDP datagrams on the loopback interface to one DDS domain's ports, read
+// from a raw packet socket (needs CAP_NET_RAW: root here and in CI),
+// counting RTPS datagrams and those that carry `needle` in the clear. Other
+// tests' domains, running in parallel in the clear, are left out by port.
 class LoopbackSniffer {
  public:
-  explicit LoopbackSniffer(std::string needle) : needle_(std::move(needle)) {
+  LoopbackSniffer(std::string needle, int domain)
+      : needle_(std::move(needle)), first_port_(kPortBase + kDomainGain * domain) {
     fd_ = ::socket(AF_PACKET, SOCK_RAW, htons(ETH_P_ALL));
     if (fd_ < 0) return;
     sockaddr_ll where{};
@@ -88,12 +90,31 @@ class LoopbackSniffer {
       const ssize_t n = ::recv(fd_, buffer.data(), buffer.size(), 0);
       if (n <= 0) continue;
       const std::string_view data(buffer.data(), static_cast<size_t>(n));
+      if (!to_domain(data)) continue;
       rtps_ += data.find(rtps) != std::string_view::npos;
       hits_ += data.find(needle_) != std::string_view::npos;
     }
   }
 
+  // RTPS's well-known ports (DDSI-RTPS 9.6.1.1): 7400 + 250 x domain + an
+  // offset below 250 (discovery, metatraffic and user unicast of each participant).
+  static constexpr int kPortBase = 7400, kDomainGain = 250;
+  static constexpr size_t kEthernetHeader = 14;
+
+  bool to_domain(std::string_view frame) const {
+    if (frame.size() < kEthernetHeader + 20) return false;
+    const auto byte = [&](size_t i) { return static_cast<unsigned char>(frame[i]); };
+    const size_t ip = kEthernetHeader;
+    constexpr unsigned char kUdp = 17;
+    if ((byte(ip) >> 4) != 4 || byte(ip + 9) != kUdp) return false;
+    const size_t udp = ip + 4 * (byte(ip) & 0x0f);
+    if (frame.size() < udp + 8) return false;
+    const int port = byte(udp + 2) << 8 | byte(udp + 3);
+    return port >= first_port_ && port < first_port_ + kDomainGain;
+  }
+
   std::string needle_;
+  int first_port_;
   int fd_ = -1;
   std::atomic<bool> running_{true};
   std::atomic<int> rtps_{0}, hits_{0};
@@ -119,7 +140,7 @@ TEST(NodeSecurity, OnlyParticipantsWithTheVehiclesCertificatesHearTheNode) {
   // Every status the node publishes says "registered" in its payload; in the
   // clear it would be in the datagrams (it is, 10 of ~3,500, without
   // security); encrypted, never.
-  LoopbackSniffer wire("registered");
+  LoopbackSniffer wire("registered", kDomain);
   const std::string domain = std::to_string(kDomain);
 
   const hopnav::NodeOptions secured = node_options(vehicle);
