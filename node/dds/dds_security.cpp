@@ -17,9 +17,12 @@ namespace {
 template <typename Options>
 auto files_of(Options& s) {
   using Path = decltype(&s.identity_ca);
-  return std::vector<std::pair<const char*, Path>>{{"identity_ca", &s.identity_ca},       {"identity_certificate", &s.identity_certificate},
-          {"private_key", &s.private_key},       {"permissions_ca", &s.permissions_ca},
-          {"governance", &s.governance},         {"permissions", &s.permissions}};
+  return std::vector<std::pair<const char*, Path>>{{"identity_ca", &s.identity_ca},
+                                                    {"identity_certificate", &s.identity_certificate},
+                                                    {"private_key", &s.private_key},
+                                                    {"permissions_ca", &s.permissions_ca},
+                                                    {"governance", &s.governance},
+                                                    {"permissions", &s.permissions}};
 }
 
 // Fast DDS takes the files as URIs.
