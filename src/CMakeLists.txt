@@ -8,6 +8,8 @@ add_library(hopnav_core
   hopnav/geo/map_options.cpp
   hopnav/features/hog_options.cpp
   hopnav/features/hog_lookup.cpp
+  hopnav/features/hog_cache_options.cpp
+  hopnav/features/hog_tile_cache.cpp
   hopnav/features/descriptor_distance.cpp
   hopnav/search/particle_search_options.cpp
   hopnav/search/particle_search.cpp

@@ -99,6 +99,9 @@ int run(int argc, char** argv) {
               map.width(), map.height(), map.px_per_m(), map.width() / map.px_per_m(),
               map.height() / map.px_per_m(), map.grid().centre.lat, map.grid().centre.lon, elapsed_ms(t0));
   hopnav::Registrar registrar(map, config);
+  // Tiles are built on demand; build the first now so its cost is reported on
+  // its own (for a map of one tile, that is the whole table).
+  registrar.table().table_for_window(registrar.table().min_x(), registrar.table().min_y());
   std::printf("HOG lookup table: %.2f s, %.1f MiB\n", registrar.table().build_seconds(),
               registrar.table().memory_bytes() / 1048576.0);
 

@@ -70,7 +70,7 @@ BENCHMARK_CAPTURE(BM_DistanceFromTable, hopnav, std::string("hopnav"))->Unit(ben
 
 void BM_ParticleSearch(benchmark::State& state, const std::string& preset) {
   const hopnav::HopConfig c = hopnav::HopConfig::from_preset(preset);
-  const hopnav::HogLookupTable table(demo_map().grey(), c.hog);
+  hopnav::HogTileCache table(demo_map().grey(), c.hog, c.hog_cache);
   hopnav::ParticleSearch search(table, c.search);
   const hopnav::FrameDescriptor frame(hopnav::compute_window_descriptor(demo_map().grey(), {300, 300}, c.hog));
   for (auto _ : state) benchmark::DoNotOptimize(search.search(frame, {307.0, 294.0}));

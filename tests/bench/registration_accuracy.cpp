@@ -54,6 +54,7 @@ int run(int argc, char** argv) {
   const hopnav::Map map = hopnav::build_map(c.map);
   const hopnav::Map world = hopnav::build_map_on_grid(world_options, map.grid());
   hopnav::Registrar registrar(map, c);
+  registrar.table().table_for_window(registrar.table().min_x(), registrar.table().min_y());  // report its cost
   std::printf("map %d x %d at %.3f px/m; HOG table %.2f s, %.0f MiB; hog %s; search %s\n", map.width(),
               map.height(), map.px_per_m(), registrar.table().build_seconds(),
               registrar.table().memory_bytes() / 1048576.0, c.hog.to_json().dump().c_str(),

@@ -68,7 +68,7 @@ TEST(ParticleSearch, CoarseDecidesWhenItsMinimumPassesTau) {
   hopnav::ParticleSearchOptions o;
   o.distance_threshold = 1.0;
   const hopnav::HogOptions hog;
-  const hopnav::HogLookupTable table(demo().map.grey(), hog);
+  hopnav::HogTileCache table(demo().map.grey(), hog, {});
   hopnav::ParticleSearch search(table, o);
   const auto r = search.search(descriptor_at(demo().map, {300, 300}, hog), {305, 297});
   EXPECT_TRUE(r.accepted);
@@ -81,7 +81,7 @@ TEST(ParticleSearch, OutlierKeepsThePredictionAfterBothLevels) {
   hopnav::ParticleSearchOptions o;
   o.distance_threshold = 0.0;  // nothing passes
   const hopnav::HogOptions hog;
-  const hopnav::HogLookupTable table(demo().map.grey(), hog);
+  hopnav::HogTileCache table(demo().map.grey(), hog, {});
   hopnav::ParticleSearch search(table, o);
   const cv::Point2d predicted(305.3, 297.8);
   // A second-date frame: no window matches it exactly (d > 0 everywhere).
@@ -96,7 +96,7 @@ TEST(ParticleSearch, OutlierKeepsThePredictionAfterBothLevels) {
 
 TEST(ParticleSearch, FineLevelRescuesAFailedCoarseLevel) {
   const hopnav::HogOptions hog;
-  const hopnav::HogLookupTable table(demo().map.grey(), hog);
+  hopnav::HogTileCache table(demo().map.grey(), hog, {});
   const auto frame = descriptor_at(demo().map, {300, 300}, hog);
   const cv::Point2d predicted(302, 301);  // truth 2-1 px off: between coarse nodes, on the fine grid
   hopnav::ParticleSearchOptions o;
@@ -112,7 +112,7 @@ TEST(ParticleSearch, FineLevelRescuesAFailedCoarseLevel) {
 
 TEST(ParticleSearch, SameSeedSameResult) {
   const hopnav::HogOptions hog;
-  const hopnav::HogLookupTable table(demo().map.grey(), hog);
+  hopnav::HogTileCache table(demo().map.grey(), hog, {});
   hopnav::ParticleSearch a(table, {}), b(table, {});
   for (int i = 0; i < 5; ++i) {
     const auto frame = descriptor_at(demo().world, {200 + 40 * i, 250}, hog);
@@ -135,7 +135,7 @@ TEST(ParticleSearch, NoiseFrameIsAnOutlier) {
 
 TEST(ParticleSearch, EdgesAndBadPredictionsAreSafe) {
   const hopnav::HogOptions hog;
-  const hopnav::HogLookupTable table(demo().map.grey(), hog);
+  hopnav::HogTileCache table(demo().map.grey(), hog, {});
   hopnav::ParticleSearch search(table, {});
   const auto frame = descriptor_at(demo().map, {0, 0}, hog);
   const auto edge = search.search(frame, {2, 3});  // half the square is off the map

@@ -42,6 +42,9 @@ HopConfig HopConfig::from_json(const nlohmann::json& j, const std::string& base_
   JsonReader hog = in.child("hog");
   c.hog.read(hog);
   hog.finish();
+  JsonReader hog_cache = in.child("hog_cache");
+  c.hog_cache.read(hog_cache);
+  hog_cache.finish();
   JsonReader search = in.child("search");
   c.search.read(search);
   search.finish();
@@ -67,6 +70,7 @@ nlohmann::json HopConfig::to_json() const {
   return {{"preset", preset},
           {"map", map.to_json()},
           {"hog", hog.to_json()},
+          {"hog_cache", hog_cache.to_json()},
           {"search", search.to_json()},
           {"global", global.to_json()},
           {"localizer", localizer.to_json()}};

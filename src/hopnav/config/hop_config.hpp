@@ -2,6 +2,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "hopnav/features/hog_cache_options.hpp"
 #include "hopnav/features/hog_options.hpp"
 #include "hopnav/geo/map_options.hpp"
 #include "hopnav/localizer/localizer_options.hpp"
@@ -18,6 +19,7 @@ struct HopConfig {
   std::string preset = "hopnav";
   MapOptions map;
   HogOptions hog;
+  HogCacheOptions hog_cache;
   ParticleSearchOptions search;
   GlobalSearchOptions global;
   LocalizerOptions localizer;

@@ -28,7 +28,7 @@ std::vector<CropTrial> run_crop_trials(const Map& map, const Map& world, Registr
   if (!(map.grid() == world.grid())) throw Error("trials: world and map must share one grid");
   const int window = registrar.table().window();
   const int side = window + 2 * o.frame_margin;
-  const HogLookupTable& table = registrar.table();
+  const HogTileCache& table = registrar.table();
   // Keep the truth where the whole search square is on the table, so that
   // every trial can succeed.
   const double reach = o.max_shift_px + o.wrong_offset_px + 32.0;

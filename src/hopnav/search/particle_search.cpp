@@ -19,7 +19,7 @@ std::string to_string(SearchLevel level) {
   return "none";
 }
 
-ParticleSearch::ParticleSearch(const HogLookupTable& table, ParticleSearchOptions options)
+ParticleSearch::ParticleSearch(HogTileCache& table, ParticleSearchOptions options)
     : table_(table), options_(std::move(options)), rng_(options_.seed) {}
 
 std::vector<cv::Point> ParticleSearch::grid_nodes(cv::Point centre, int side, int step) const {
@@ -35,10 +35,10 @@ std::vector<cv::Point> ParticleSearch::grid_nodes(cv::Point centre, int side, in
 }
 
 std::vector<Particle> ParticleSearch::evaluate(const std::vector<cv::Point>& nodes,
-                                               const FrameDescriptor& frame) const {
+                                               const FrameDescriptor& frame) {
   std::vector<Particle> out;
   out.reserve(nodes.size());
-  for (const auto& p : nodes) out.push_back({p, hog_distance_at(table_, p.x, p.y, frame)});
+  for (const auto& p : nodes) out.push_back({p, table_.distance_at(p.x, p.y, frame)});
   return out;
 }
 
@@ -47,20 +47,20 @@ constexpr int kDescentMovesPerStep = 4;
 
 cv::Point2d ParticleSearch::refine_subpixel(cv::Point best, int step,
                                             const FrameDescriptor& frame, double* md,
-                                            int* evaluated) const {
+                                            int* evaluated) {
   // 1. Descend on the 1-px grid from the winning node to a local minimum of
   //    d: the true place can be up to a grid diagonal away from the node, and
   //    with coarse HOG cells a node beside it can win.
   const int max_moves = kDescentMovesPerStep * std::max(step, 1);
   cv::Point at = best;
-  double best_d = hog_distance_at(table_, best.x, best.y, frame);
+  double best_d = table_.distance_at(best.x, best.y, frame);
   for (int move = 0; move < max_moves; ++move) {
     cv::Point next = at;
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         const cv::Point p(at.x + dx, at.y + dy);
         if ((dx == 0 && dy == 0) || !table_.contains_window(p.x, p.y)) continue;
-        const double d = hog_distance_at(table_, p.x, p.y, frame);
+        const double d = table_.distance_at(p.x, p.y, frame);
         ++*evaluated;
         if (d < best_d) best_d = d, next = p;
       }
@@ -70,7 +70,7 @@ cv::Point2d ParticleSearch::refine_subpixel(cv::Point best, int step,
   }
   *md = best_d;
   // 2. Sub-pixel vertex along each axis where both neighbours exist.
-  auto d_at = [&](int x, int y) { return hog_distance_at(table_, x, y, frame); };
+  auto d_at = [&](int x, int y) { return table_.distance_at(x, y, frame); };
   cv::Point2d out(at.x, at.y);
   if (table_.contains_window(at.x - 1, at.y) && table_.contains_window(at.x + 1, at.y)) {
     out.x += parabola_vertex_offset(d_at(at.x - 1, at.y), best_d, d_at(at.x + 1, at.y));

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "hopnav/features/descriptor_distance.hpp"
-#include "hopnav/features/hog_lookup.hpp"
+#include "hopnav/features/hog_tile_cache.hpp"
 #include "hopnav/search/particle_search_options.hpp"
 #include "hopnav/search/search_scores.hpp"
 
@@ -33,20 +33,21 @@ struct SearchResult {
 // (the prediction stands). Not thread-safe (it owns the particle RNG).
 class ParticleSearch {
  public:
-  ParticleSearch(const HogLookupTable& table, ParticleSearchOptions options);
+  ParticleSearch(HogTileCache& table, ParticleSearchOptions options);
 
   SearchResult search(const FrameDescriptor& frame_descriptor, cv::Point2d predicted_top_left);
 
   const ParticleSearchOptions& options() const { return options_; }
 
  private:
+  // Not const: evaluating may build a HOG tile.
   std::vector<Particle> evaluate(const std::vector<cv::Point>& nodes,
-                                 const FrameDescriptor& frame) const;
+                                 const FrameDescriptor& frame);
   std::vector<cv::Point> grid_nodes(cv::Point centre, int side, int step) const;
   cv::Point2d refine_subpixel(cv::Point best, int step, const FrameDescriptor& frame,
-                              double* md, int* evaluated) const;
+                              double* md, int* evaluated);
 
-  const HogLookupTable& table_;
+  HogTileCache& table_;
   ParticleSearchOptions options_;
   std::mt19937 rng_;
 };

@@ -10,7 +10,7 @@ namespace hopnav {
 Registrar::Registrar(const Map& map, const HopConfig& config, cv::Rect table_area)
     : map_(map),
       config_(config),
-      table_(map.grey(), config.hog, table_area),
+      table_(map.grey(), config.hog, config.hog_cache, table_area),
       search_(table_, config.search) {}
 
 cv::Point2d Registrar::top_left_of(cv::Point2d centre) const {
@@ -77,7 +77,7 @@ Registration Registrar::locate_global(const cv::Mat& frame, cv::Point2d near, do
   const cv::Point at(static_cast<int>(std::lround(g.top_left.x)),
                      static_cast<int>(std::lround(g.top_left.y)));
   if (table_.contains_window(at.x, at.y)) {
-    out.md = hog_distance_at(table_, at.x, at.y, frame_descriptor(frame));
+    out.md = table_.distance_at(at.x, at.y, frame_descriptor(frame));
   }
   out.fixed = out.md <= config_.search.distance_threshold;
   return out;

@@ -4,7 +4,7 @@
 #include <optional>
 
 #include "hopnav/config/hop_config.hpp"
-#include "hopnav/features/hog_lookup.hpp"
+#include "hopnav/features/hog_tile_cache.hpp"
 #include "hopnav/geo/map.hpp"
 #include "hopnav/search/global_search.hpp"
 #include "hopnav/search/particle_search.hpp"
@@ -35,7 +35,8 @@ class Registrar {
   // Whole map, or (radius_px > 0) only window centres within radius_px of `near`.
   Registration locate_global(const cv::Mat& frame_grey, cv::Point2d near = {}, double radius_px = 0.0);
 
-  const HogLookupTable& table() const { return table_; }
+  HogTileCache& table() { return table_; }
+  const HogTileCache& table() const { return table_; }
   // Top-left of the window whose centre is `centre`, and back.
   cv::Point2d top_left_of(cv::Point2d centre) const;
   cv::Point2d centre_of(cv::Point2d top_left) const;
@@ -46,7 +47,7 @@ class Registrar {
 
   const Map& map_;
   HopConfig config_;
-  HogLookupTable table_;
+  HogTileCache table_;
   ParticleSearch search_;
   std::unique_ptr<GlobalSearch> global_;  // built on first use: it costs the map's FFT
 };

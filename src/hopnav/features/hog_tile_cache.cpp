@@ -1,0 +1,98 @@
+#include "hopnav/features/hog_tile_cache.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "hopnav/core/error.hpp"
+#include "hopnav/features/descriptor_distance.hpp"
+
+namespace hopnav {
+namespace {
+constexpr double kBytesPerMib = 1024.0 * 1024.0;
+// A search square can straddle this many tiles at once.
+constexpr size_t kTilesAtOnce = 4;
+}  // namespace
+
+HogTileCache::HogTileCache(const cv::Mat& grey_map, const HogOptions& hog,
+                           const HogCacheOptions& options, cv::Rect area)
+    : grey_(grey_map),
+      hog_(hog),
+      area_(area.area() > 0 ? area : cv::Rect(0, 0, grey_map.cols, grey_map.rows)),
+      tile_px_(options.tile_px),
+      budget_bytes_(static_cast<size_t>(options.budget_mib * kBytesPerMib)) {
+  hog_.validate();
+  if (grey_map.type() != CV_8UC1) throw Error("hog: the map must be 8-bit grey");
+  if ((area_ & cv::Rect(0, 0, grey_map.cols, grey_map.rows)) != area_) {
+    throw Error("hog: the tabulated area lies outside the map");
+  }
+  if (area_.width < hog_.window || area_.height < hog_.window) {
+    throw Error("hog: the map (or tabulated area) is smaller than one window");
+  }
+  if (tile_px_ < 1) throw Error("hog_cache: tile_px must be positive");
+  const int positions_x = max_x() - min_x() + 1, positions_y = max_y() - min_y() + 1;
+  tiles_x_ = (positions_x + tile_px_ - 1) / tile_px_;
+  tiles_y_ = (positions_y + tile_px_ - 1) / tile_px_;
+  slots_.resize(static_cast<size_t>(tiles_x_) * static_cast<size_t>(tiles_y_));
+  // The largest tile (the first) must fit as often as a search can need it.
+  const size_t largest = tile_bytes(tile_area(0, 0));
+  const size_t needed = std::min(kTilesAtOnce, slots_.size()) * largest;
+  if (needed > budget_bytes_) {
+    throw Error("hog_cache: budget_mib " + std::to_string(options.budget_mib) + " holds fewer than " +
+                std::to_string(std::min(kTilesAtOnce, slots_.size())) + " tiles of tile_px " +
+                std::to_string(tile_px_) + " (" + std::to_string(largest / kBytesPerMib) +
+                " MiB each): raise the budget or lower tile_px");
+  }
+}
+
+cv::Rect HogTileCache::tile_area(int i, int j) const {
+  const int x0 = min_x() + i * tile_px_, y0 = min_y() + j * tile_px_;
+  const int x1 = std::min(x0 + tile_px_, max_x() + 1), y1 = std::min(y0 + tile_px_, max_y() + 1);
+  // Window top-lefts x0..x1-1 need pixels x0 .. x1-1+window-1.
+  return {x0, y0, x1 - x0 + hog_.window - 1, y1 - y0 + hog_.window - 1};
+}
+
+size_t HogTileCache::tile_bytes(cv::Rect area) const {
+  const size_t blocks = static_cast<size_t>(area.width - hog_.block + 1) *
+                        static_cast<size_t>(area.height - hog_.block + 1);
+  return blocks * (static_cast<size_t>(hog_.block_histogram_size()) + 2) * sizeof(float);
+}
+
+size_t HogTileCache::resident_tiles() const {
+  return static_cast<size_t>(std::count_if(slots_.begin(), slots_.end(),
+                                           [](const Slot& s) { return s.table != nullptr; }));
+}
+
+void HogTileCache::make_room(size_t bytes) {
+  while (resident_bytes_ + bytes > budget_bytes_) {
+    Slot* oldest = nullptr;
+    for (Slot& s : slots_) {
+      if (s.table && (!oldest || s.last_used < oldest->last_used)) oldest = &s;
+    }
+    if (!oldest) return;
+    resident_bytes_ -= oldest->table->memory_bytes();
+    oldest->table.reset();
+    ++tiles_evicted_;
+  }
+}
+
+std::shared_ptr<const HogLookupTable> HogTileCache::table_for_window(int x, int y) {
+  if (!contains_window(x, y)) throw Error("hog: window outside the map");
+  const int i = (x - min_x()) / tile_px_, j = (y - min_y()) / tile_px_;
+  Slot& slot = slots_[static_cast<size_t>(j) * static_cast<size_t>(tiles_x_) + static_cast<size_t>(i)];
+  slot.last_used = ++clock_;
+  if (!slot.table) {
+    const cv::Rect area = tile_area(i, j);
+    make_room(tile_bytes(area));
+    slot.table = std::make_shared<const HogLookupTable>(grey_, hog_, area);
+    resident_bytes_ += slot.table->memory_bytes();
+    build_seconds_ += slot.table->build_seconds();
+    ++tiles_built_;
+  }
+  return slot.table;
+}
+
+double HogTileCache::distance_at(int x, int y, const FrameDescriptor& frame) {
+  return hog_distance_at(*table_for_window(x, y), x, y, frame);
+}
+
+}  // namespace hopnav
