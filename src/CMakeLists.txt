@@ -27,6 +27,8 @@ add_library(hopnav_core
   hopnav/telemetry/flight_log.cpp
   hopnav/telemetry/flight_log_options.cpp
   hopnav/geo/tile_renderer.cpp
+  hopnav/geo/map_writer.cpp
+  hopnav/geo/map_cache.cpp
   hopnav/eval/crop_trials.cpp
   hopnav/eval/evaluator.cpp
   hopnav/eval/plots.cpp
@@ -46,6 +48,7 @@ add_library(hopnav_core
   hopnav/sim/placement.cpp
   hopnav/sim/simulator.cpp
   hopnav/sim/dataset_timeline.cpp
+  hopnav/sim/mosaic.cpp
 )
 target_include_directories(hopnav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)
@@ -59,6 +62,9 @@ target_link_libraries(hop-locate PRIVATE hopnav_core)
 
 add_executable(hop-demo apps/hop_demo.cpp apps/cli_args.cpp)
 target_link_libraries(hop-demo PRIVATE hopnav_core)
+
+add_executable(hop-make-large-map apps/hop_make_large_map.cpp apps/cli_args.cpp)
+target_link_libraries(hop-make-large-map PRIVATE hopnav_core)
 
 add_executable(hop-sim apps/hop_sim.cpp apps/cli_args.cpp)
 target_link_libraries(hop-sim PRIVATE hopnav_core)

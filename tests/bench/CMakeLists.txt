@@ -10,3 +10,6 @@ target_link_libraries(hopnav-bench-latency PRIVATE hopnav_node)
 target_include_directories(hopnav-bench-latency PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(hopnav-bench-latency PRIVATE HOPNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(hopnav-bench-latency hopnav-node)
+
+add_executable(hop-bench-scale bench_scale.cpp ${PROJECT_SOURCE_DIR}/src/apps/cli_args.cpp)
+target_link_libraries(hop-bench-scale PRIVATE hopnav_core)

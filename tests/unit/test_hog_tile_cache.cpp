@@ -34,7 +34,7 @@ TEST(HogTileCache, TiledDistancesEqualTheWholeTable) {
   const cv::Mat& grey = hopnav::test::demo_map().grey();
   const hopnav::HogOptions hog = hopnav_hog();
   const hopnav::HogLookupTable whole(grey, hog);
-  HogTileCache tiled(grey, hog, tiles_of(100, 1024));
+  HogTileCache tiled(grey, hog, tiles_of(100, 150));  // the whole table (90 MiB) exceeds half the budget
   ASSERT_GT(tiled.tiles().area(), 4);
   const hopnav::FrameDescriptor frame = second_date_window({300, 300}, hog);
   std::mt19937 rng(3);
@@ -96,8 +96,9 @@ TEST(HogTileCache, ABudgetBelowFourTilesIsAnError) {
 
 TEST(HogTileCache, ParticleSearchOnSmallTilesRegistersAsOnOneTile) {
   hopnav::HopConfig one = hopnav::HopConfig::from_preset("hopnav");
+  one.hog_cache = tiles_of(4096, 1024);  // the whole demo map in one tile
   hopnav::HopConfig small = one;
-  small.hog_cache = tiles_of(96, 200);
+  small.hog_cache = tiles_of(96, 150);
   hopnav::Registrar a(hopnav::test::demo_map(), one), b(hopnav::test::demo_map(), small);
   ASSERT_EQ(a.table().tiles().area(), 1);
   ASSERT_GT(b.table().tiles().area(), 9);

@@ -39,6 +39,7 @@ HopConfig HopConfig::from_json(const nlohmann::json& j, const std::string& base_
   c.map.read(map);
   map.finish();
   for (auto& r : c.map.rasters) r = resolve_path(r, base_dir);
+  if (!c.map.cache_file.empty()) c.map.cache_file = resolve_path(c.map.cache_file, base_dir);
   JsonReader hog = in.child("hog");
   c.hog.read(hog);
   hog.finish();

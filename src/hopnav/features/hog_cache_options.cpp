@@ -12,10 +12,11 @@ constexpr double kMaxBudgetMib = 1 << 20;
 void HogCacheOptions::read(JsonReader& in) {
   tile_px = in.integer("tile_px", tile_px, kMinTile, kMaxTile);
   budget_mib = in.number("budget_mib", budget_mib, 1.0, kMaxBudgetMib);
+  prefetch_px = in.integer("prefetch_px", prefetch_px, 0, kMaxTile);
 }
 
 nlohmann::json HogCacheOptions::to_json() const {
-  return {{"tile_px", tile_px}, {"budget_mib", budget_mib}};
+  return {{"tile_px", tile_px}, {"budget_mib", budget_mib}, {"prefetch_px", prefetch_px}};
 }
 
 }  // namespace hopnav

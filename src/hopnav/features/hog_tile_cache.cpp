@@ -19,7 +19,8 @@ HogTileCache::HogTileCache(const cv::Mat& grey_map, const HogOptions& hog,
       hog_(hog),
       area_(area.area() > 0 ? area : cv::Rect(0, 0, grey_map.cols, grey_map.rows)),
       tile_px_(options.tile_px),
-      budget_bytes_(static_cast<size_t>(options.budget_mib * kBytesPerMib)) {
+      budget_bytes_(static_cast<size_t>(options.budget_mib * kBytesPerMib)),
+      prefetch_px_(options.prefetch_px) {
   hog_.validate();
   if (grey_map.type() != CV_8UC1) throw Error("hog: the map must be 8-bit grey");
   if ((area_ & cv::Rect(0, 0, grey_map.cols, grey_map.rows)) != area_) {
@@ -30,6 +31,9 @@ HogTileCache::HogTileCache(const cv::Mat& grey_map, const HogOptions& hog,
   }
   if (tile_px_ < 1) throw Error("hog_cache: tile_px must be positive");
   const int positions_x = max_x() - min_x() + 1, positions_y = max_y() - min_y() + 1;
+  // A map whose whole table fits in half the budget is one tile: tiling would
+  // only add the overlap between tiles.
+  if (tile_bytes(area_) <= budget_bytes_ / 2) tile_px_ = std::max(positions_x, positions_y);
   tiles_x_ = (positions_x + tile_px_ - 1) / tile_px_;
   tiles_y_ = (positions_y + tile_px_ - 1) / tile_px_;
   slots_.resize(static_cast<size_t>(tiles_x_) * static_cast<size_t>(tiles_y_));
@@ -75,20 +79,126 @@ void HogTileCache::make_room(size_t bytes) {
   }
 }
 
+HogTileCache::~HogTileCache() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void HogTileCache::install(Slot& slot, TablePtr table) {
+  make_room(table->memory_bytes());
+  slot.table = std::move(table);
+  resident_bytes_ += slot.table->memory_bytes();
+  build_seconds_ += slot.table->build_seconds();
+  ++tiles_built_;
+}
+
 std::shared_ptr<const HogLookupTable> HogTileCache::table_for_window(int x, int y) {
   if (!contains_window(x, y)) throw Error("hog: window outside the map");
   const int i = (x - min_x()) / tile_px_, j = (y - min_y()) / tile_px_;
-  Slot& slot = slots_[static_cast<size_t>(j) * static_cast<size_t>(tiles_x_) + static_cast<size_t>(i)];
+  const size_t index = static_cast<size_t>(j) * static_cast<size_t>(tiles_x_) + static_cast<size_t>(i);
+  Slot& slot = slots_[index];
   slot.last_used = ++clock_;
-  if (!slot.table) {
-    const cv::Rect area = tile_area(i, j);
-    make_room(tile_bytes(area));
-    slot.table = std::make_shared<const HogLookupTable>(grey_, hog_, area);
-    resident_bytes_ += slot.table->memory_bytes();
-    build_seconds_ += slot.table->build_seconds();
-    ++tiles_built_;
+  if (slot.table) return slot.table;
+  std::shared_future<TablePtr> prefetched;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (auto it = pending_.find(index); it != pending_.end()) {
+      prefetched = it->second;
+      pending_.erase(it);
+      // Still queued: build it here instead of waiting for the thread.
+      if (auto q = std::find(queue_.begin(), queue_.end(), index); q != queue_.end()) {
+        queue_.erase(q);
+        promises_.erase(index);
+        prefetched = {};
+      }
+    }
+  }
+  if (prefetched.valid()) {
+    if (prefetched.wait_for(std::chrono::seconds(0)) != std::future_status::ready) ++waits_;
+    install(slot, prefetched.get());  // rethrows a failed build
+    ++tiles_prefetched_;
+  } else {
+    install(slot, std::make_shared<const HogLookupTable>(grey_, hog_, tile_area(i, j)));
   }
   return slot.table;
+}
+
+void HogTileCache::harvest_prefetched() {
+  // Finished builds join the resident tiles (and the budget) now, whether or
+  // not the search ends up needing them, so nothing waits outside the budget.
+  std::vector<std::pair<size_t, TablePtr>> ready;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto it = pending_.begin(); it != pending_.end();) {
+      if (it->second.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+        try {
+          ready.emplace_back(it->first, it->second.get());
+        } catch (const std::exception&) {
+          // A failed build is retried in the search's own thread when needed.
+        }
+        it = pending_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  for (auto& [index, table] : ready) {
+    Slot& slot = slots_[index];
+    if (slot.table) continue;
+    slot.last_used = ++clock_;
+    install(slot, std::move(table));
+    ++tiles_prefetched_;
+  }
+}
+
+void HogTileCache::prefetch_near(int x, int y) {
+  if (prefetch_px_ <= 0) return;
+  harvest_prefetched();
+  const int r = prefetch_px_;
+  const int i0 = std::max(0, (x - r - min_x()) / tile_px_), i1 = std::min(tiles_x_ - 1, (x + r - min_x()) / tile_px_);
+  const int j0 = std::max(0, (y - r - min_y()) / tile_px_), j1 = std::min(tiles_y_ - 1, (y + r - min_y()) / tile_px_);
+  if (x + r < min_x() || y + r < min_y() || i1 < i0 || j1 < j0) return;
+  bool queued = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        const size_t index = static_cast<size_t>(j) * static_cast<size_t>(tiles_x_) + static_cast<size_t>(i);
+        if (slots_[index].table || pending_.count(index)) continue;
+        std::promise<TablePtr>& p = promises_[index];
+        pending_[index] = p.get_future().share();
+        queue_.push_back(index);
+        queued = true;
+      }
+    }
+    if (queued && !worker_.joinable()) worker_ = std::thread([this] { prefetch_loop(); });
+  }
+  if (queued) wake_.notify_one();
+}
+
+void HogTileCache::prefetch_loop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+    if (stopping_) return;
+    const size_t index = queue_.front();
+    queue_.pop_front();
+    std::promise<TablePtr> promise = std::move(promises_.at(index));
+    promises_.erase(index);
+    const cv::Rect area = tile_area(static_cast<int>(index % static_cast<size_t>(tiles_x_)),
+                                    static_cast<int>(index / static_cast<size_t>(tiles_x_)));
+    lock.unlock();
+    try {
+      promise.set_value(std::make_shared<const HogLookupTable>(grey_, hog_, area));
+    } catch (...) {
+      promise.set_exception(std::current_exception());
+    }
+    lock.lock();
+  }
 }
 
 double HogTileCache::distance_at(int x, int y, const FrameDescriptor& frame) {

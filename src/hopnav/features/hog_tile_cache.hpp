@@ -1,7 +1,13 @@
 #pragma once
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
+#include <future>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <opencv2/core.hpp>
+#include <thread>
 #include <vector>
 
 #include "hopnav/features/hog_cache_options.hpp"
@@ -15,12 +21,21 @@ struct FrameDescriptor;
 // whole window and the search reads it exactly as the untiled table. Tiles are
 // built when first needed; beyond the budget the least recently used go.
 // Values do not depend on the tiling (a tile's border gradients read the map
-// pixels around it). Not thread-safe: the search that owns it builds tiles.
+// pixels around it), nor on prefetching, which only moves a tile's build onto
+// a second thread ahead of need. Used from one thread (the search's); the
+// prefetch thread is its own.
 class HogTileCache {
  public:
   // `area`: the part of the map windows may cover (default: all of it).
   HogTileCache(const cv::Mat& grey_map, const HogOptions& hog, const HogCacheOptions& options,
                cv::Rect area = cv::Rect());
+  ~HogTileCache();  // stops the prefetch thread
+  HogTileCache(const HogTileCache&) = delete;
+  HogTileCache& operator=(const HogTileCache&) = delete;
+
+  // Windows near top-left (x, y) are about to be searched: start building the
+  // tiles within prefetch_px of it that are not resident (no-op when off).
+  void prefetch_near(int x, int y);
 
   const HogOptions& options() const { return hog_; }
   int window() const { return hog_.window; }
@@ -45,6 +60,8 @@ class HogTileCache {
   size_t budget_bytes() const { return budget_bytes_; }
   std::uint64_t tiles_built() const { return tiles_built_; }
   std::uint64_t tiles_evicted() const { return tiles_evicted_; }
+  std::uint64_t tiles_prefetched() const { return tiles_prefetched_; }  // built on the second thread
+  std::uint64_t waits() const { return waits_; }  // needed a tile whose prefetch had not finished
   double build_seconds() const { return build_seconds_; }  // all tiles built so far
 
  private:
@@ -52,9 +69,13 @@ class HogTileCache {
     std::shared_ptr<const HogLookupTable> table;
     std::uint64_t last_used = 0;
   };
+  using TablePtr = std::shared_ptr<const HogLookupTable>;
   cv::Rect tile_area(int i, int j) const;
   size_t tile_bytes(cv::Rect area) const;
   void make_room(size_t bytes);
+  void install(Slot& slot, TablePtr table);
+  void harvest_prefetched();
+  void prefetch_loop();
 
   const cv::Mat grey_;  // a header sharing the caller's pixels
   HogOptions hog_;
@@ -69,6 +90,18 @@ class HogTileCache {
   std::uint64_t tiles_built_ = 0;
   std::uint64_t tiles_evicted_ = 0;
   double build_seconds_ = 0.0;
+  std::uint64_t tiles_prefetched_ = 0;
+  std::uint64_t waits_ = 0;
+
+  // Prefetching: tile indices queued for the thread, and the builds it owes.
+  int prefetch_px_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<size_t> queue_;
+  std::map<size_t, std::shared_future<TablePtr>> pending_;
+  std::map<size_t, std::promise<TablePtr>> promises_;
+  bool stopping_ = false;
+  std::thread worker_;  // started on the first prefetch
 };
 
 }  // namespace hopnav

@@ -35,7 +35,15 @@ struct Map::Projection {
 };
 
 Map::Map(MapGrid grid, cv::Mat grey, cv::Mat valid, std::vector<std::string> sources)
-    : grid_(grid), grey_(std::move(grey)), valid_(std::move(valid)), sources_(std::move(sources)) {
+    : Map(grid, std::move(grey), std::move(valid), std::move(sources), nullptr) {}
+
+Map::Map(MapGrid grid, cv::Mat grey, cv::Mat valid, std::vector<std::string> sources,
+         std::shared_ptr<const void> storage)
+    : grid_(grid),
+      grey_(std::move(grey)),
+      valid_(std::move(valid)),
+      sources_(std::move(sources)),
+      storage_(std::move(storage)) {
   if (grey_.type() != CV_8UC1 || grey_.cols != grid_.width || grey_.rows != grid_.height ||
       valid_.size() != grey_.size() || valid_.type() != CV_8UC1) {
     throw Error("geo: map image does not match its grid");

@@ -31,6 +31,9 @@ struct MapGrid {
 class Map {
  public:
   Map(MapGrid grid, cv::Mat grey, cv::Mat valid, std::vector<std::string> sources);
+  // The same over pixels that `storage` keeps alive (a memory-mapped cache file).
+  Map(MapGrid grid, cv::Mat grey, cv::Mat valid, std::vector<std::string> sources,
+      std::shared_ptr<const void> storage);
   ~Map();
   Map(Map&&) noexcept;
   Map& operator=(Map&&) noexcept;
@@ -65,6 +68,7 @@ class Map {
   cv::Mat valid_;
   cv::Mat colour_;
   std::vector<std::string> sources_;
+  std::shared_ptr<const void> storage_;  // owns grey_/valid_'s pixels when they are not cv-owned
   std::unique_ptr<Projection> projection_;
 };
 

@@ -1,5 +1,7 @@
 #include "hopnav/geo/map_builder.hpp"
 
+#include "hopnav/geo/map_cache.hpp"
+
 #include <gdal_utils.h>
 
 #include <algorithm>
@@ -245,9 +247,7 @@ std::vector<Located> locate_all(const MapOptions& options) {
   return inputs;
 }
 
-}  // namespace
-
-Map build_map(const MapOptions& options) {
+Map build_map_uncached(const MapOptions& options) {
   const std::vector<Located> inputs = locate_all(options);
   const OGRSpatialReference lonlat = gdal::wgs84_lonlat();
 
@@ -284,9 +284,29 @@ Map build_map(const MapOptions& options) {
   return compose(inputs, grid, options);
 }
 
+}  // namespace
+
+Map build_map(const MapOptions& options) {
+  // A colour map is not cached: the cache holds the grey raster only.
+  const bool cached = !options.cache_file.empty() && !options.colour;
+  if (cached) {
+    if (auto map = load_map_cache(options.cache_file, map_cache_key(options))) return std::move(*map);
+  }
+  Map map = build_map_uncached(options);
+  if (cached) write_map_cache(map, options.cache_file, map_cache_key(options));
+  return map;
+}
+
 Map build_map_on_grid(const MapOptions& options, const MapGrid& grid) {
   check_grid_size(grid.width, grid.height, options);
-  return compose(locate_all(options), grid, options);
+  const bool cached = !options.cache_file.empty() && !options.colour;
+  if (cached) {
+    auto map = load_map_cache(options.cache_file, map_cache_key(options));
+    if (map && map->grid() == grid) return std::move(*map);  // a cache on another grid is stale here
+  }
+  Map map = compose(locate_all(options), grid, options);
+  if (cached) write_map_cache(map, options.cache_file, map_cache_key(options));
+  return map;
 }
 
 }  // namespace hopnav

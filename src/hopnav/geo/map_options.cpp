@@ -10,6 +10,7 @@ void MapOptions::read(JsonReader& in) {
   nodata = in.optional_number("nodata", nodata, -1.0e12, 1.0e12);
   resampling = in.choice("resampling", resampling, {"auto", "nearest", "bilinear", "cubic", "average"});
   max_megapixels = in.number("max_megapixels", max_megapixels, 0.001, 2000.0);
+  cache_file = in.text("cache_file", cache_file);
 }
 
 nlohmann::json MapOptions::to_json() const {
@@ -19,6 +20,7 @@ nlohmann::json MapOptions::to_json() const {
   j["nodata"] = nodata ? nlohmann::json(*nodata) : nlohmann::json(nullptr);
   j["resampling"] = resampling;
   j["max_megapixels"] = max_megapixels;
+  j["cache_file"] = cache_file;
   return j;
 }
 

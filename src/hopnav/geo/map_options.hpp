@@ -24,6 +24,12 @@ struct MapOptions {
   // becomes an allocation of gigabytes. 300 Mpx holds a 5 km x 5 km area at the
   // paper's 3.15 px/m (250 Mpx).
   double max_megapixels = 300.0;
+  // A file that keeps the built map (empty: none). When it exists and was made
+  // from the same rasters (path, size, time) and options, the map is
+  // memory-mapped from it in milliseconds instead of being resampled again
+  // (minutes at 250 Mpx); otherwise the map is built and the file written.
+  // Pages of the map are then read from disk only where something looks.
+  std::string cache_file;
   // Also keep a BGR image (when every input has colour bands): for rendering
   // simulated colour frames. Not a configuration key: the simulator sets it.
   bool colour = false;

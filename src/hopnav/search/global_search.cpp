@@ -14,8 +14,17 @@ namespace {
 constexpr double kMinEnergy = 1e-6;
 // Automatic pyramid: halve while the map exceeds this many pixels...
 constexpr double kAutoMaxCoarsePixels = 2.0e6;
-// ...and while the frame stays at least this wide at the coarse level.
+// ...and while the frame stays at least this wide at the coarse level; below
+// 64 px only for maps too large to correlate otherwise (over 8 Mpx), where
+// several candidates are refined at full resolution.
 constexpr int kAutoMinCoarseFrame = 64;
+constexpr int kAutoMinCoarseFrameLargeMap = 24;
+constexpr double kLargeMapPixels = 8.0e6;
+// Candidate peaks are at least this fraction of the coarse frame apart.
+constexpr double kCandidateSpacing = 0.25;
+// Pixels of map read around a refinement square, so that the blur and
+// derivatives of the signal see the same neighbours as on the whole map.
+int signal_margin(double blur_sigma) { return static_cast<int>(std::ceil(4.0 * blur_sigma)) + 2; }
 
 // Sub-pixel vertex of a peak of `score`, along each axis where both
 // neighbours are searchable.
@@ -34,16 +43,6 @@ cv::Point2d subpixel_peak(const cv::Mat& score, const cv::Mat& searchable, cv::P
   return p;
 }
 
-// Sums over the w x h boxes of an integral image whose top-lefts fill `out`
-// (a rectangle of top-left positions; by default from (0, 0)).
-cv::Mat box_sums(const cv::Mat& integral, cv::Size window, cv::Rect out) {
-  const cv::Rect a(out.x + window.width, out.y + window.height, out.width, out.height);
-  const cv::Rect b(out.x, out.y + window.height, out.width, out.height);
-  const cv::Rect c(out.x + window.width, out.y, out.width, out.height);
-  const cv::Rect d(out.x, out.y, out.width, out.height);
-  return integral(a) - integral(b) - integral(c) + integral(d);
-}
-
 // Halve an image `levels` times (Gaussian pyramid); the mask keeps a pixel
 // only where all the pixels it summarises had data.
 void downsample(const cv::Mat& grey, const cv::Mat& valid, int levels, cv::Mat& grey_out,
@@ -53,8 +52,13 @@ void downsample(const cv::Mat& grey, const cv::Mat& valid, int levels, cv::Mat& 
   for (int i = 0; i < levels; ++i) {
     cv::Mat g, v;
     cv::pyrDown(grey_out, g);
-    cv::erode(valid_out, v, cv::Mat::ones(5, 5, CV_8U));
-    cv::resize(v, v, g.size(), 0, 0, cv::INTER_NEAREST);
+    // Eroding costs a second of a 250 Mpx map; an all-valid mask stays so.
+    if (cv::countNonZero(valid_out) == static_cast<int>(valid_out.total())) {
+      v = cv::Mat(g.size(), CV_8U, cv::Scalar(255));
+    } else {
+      cv::erode(valid_out, v, cv::Mat::ones(5, 5, CV_8U));
+      cv::resize(v, v, g.size(), 0, 0, cv::INTER_NEAREST);
+    }
     grey_out = g;
     valid_out = v;
   }
@@ -63,7 +67,8 @@ void downsample(const cv::Mat& grey, const cv::Mat& valid, int levels, cv::Mat& 
 int auto_levels(cv::Size map, int frame) {
   int levels = 0;
   double pixels = static_cast<double>(map.area());
-  while (pixels > kAutoMaxCoarsePixels && (frame >> (levels + 1)) >= kAutoMinCoarseFrame) {
+  const int min_frame = pixels > kLargeMapPixels ? kAutoMinCoarseFrameLargeMap : kAutoMinCoarseFrame;
+  while (pixels > kAutoMaxCoarsePixels && (frame >> (levels + 1)) >= min_frame) {
     ++levels;
     pixels /= 4.0;
   }
@@ -117,29 +122,47 @@ GlobalSearch::GlobalSearch(const cv::Mat& map_grey, const cv::Mat& map_valid,
   // The automatic level is chosen for a typical 192 px frame; locate() uses
   // fewer halvings when a frame is smaller.
   level_ = options_.pyramid_levels >= 0 ? options_.pyramid_levels : auto_levels(map_grey.size(), 192);
-  prepare(full_, map_grey, map_valid, level_ == 0);
-  if (level_ > 0) {
-    cv::Mat grey, valid;
-    downsample(map_grey, map_valid, level_, grey, valid);
-    prepare(coarse_, grey, valid, true);
-    full_channels_ = channels(map_grey);
-    for (auto& c : full_channels_) c.setTo(0, map_valid == 0);
+  map_grey_ = map_grey;
+  map_valid_ = map_valid;
+  full_.size = map_grey.size();
+  if (level_ == 0) {
+    prepare(full_, map_grey, map_valid, true);
+    return;
   }
+  cv::Mat grey, valid;
+  downsample(map_grey, map_valid, level_, grey, valid);
+  prepare(coarse_, grey, valid, true);
 }
 
 cv::Mat GlobalSearch::inverse_energy_in(const Level& level, cv::Size window, cv::Rect out) {
+  // One pass over the integral images, no whole-size temporaries: on a
+  // 250 Mpx map's coarse level (4 Mpx) the temporaries of matrix expressions
+  // cost more in fresh pages than the arithmetic.
   const double n = static_cast<double>(window.area());
-  cv::Mat energy = cv::Mat::zeros(out.size(), CV_64F);
-  for (size_t c = 0; c < level.sums.size(); ++c) {
-    const cv::Mat s = box_sums(level.sums[c], window, out);
-    energy += box_sums(level.sum_squares[c], window, out) - s.mul(s) / n;
+  const int w = window.width, h = window.height;
+  cv::Mat inverse(out.size(), CV_32F);
+  auto box = [w, h](const cv::Mat& integral, int x, int y) {
+    const double* top = integral.ptr<double>(y);
+    const double* bottom = integral.ptr<double>(y + h);
+    return bottom[x + w] - bottom[x] - top[x + w] + top[x];
+  };
+  for (int row = 0; row < out.height; ++row) {
+    const int y = out.y + row;
+    float* dst = inverse.ptr<float>(row);
+    for (int col = 0; col < out.width; ++col) {
+      const int x = out.x + col;
+      if (box(level.invalid_count, x, y) >= 0.5) {
+        dst[col] = 0.0f;
+        continue;
+      }
+      double energy = 0.0;
+      for (size_t c = 0; c < level.sums.size(); ++c) {
+        const double s = box(level.sums[c], x, y);
+        energy += box(level.sum_squares[c], x, y) - s * s / n;
+      }
+      dst[col] = energy > kMinEnergy ? static_cast<float>(1.0 / std::sqrt(energy)) : 0.0f;
+    }
   }
-  const cv::Mat searchable = (box_sums(level.invalid_count, window, out) < 0.5) & (energy > kMinEnergy);
-  cv::Mat inverse;
-  cv::sqrt(cv::max(energy, kMinEnergy), inverse);
-  inverse = 1.0 / inverse;
-  inverse.setTo(0.0, ~searchable);
-  inverse.convertTo(inverse, CV_32F);
   return inverse;
 }
 
@@ -173,7 +196,21 @@ cv::Mat GlobalSearch::correlate(Level& level, const std::vector<cv::Mat>& frame_
   return correlation;
 }
 
-cv::Point2d GlobalSearch::refine(const cv::Mat& frame_grey, cv::Point2d coarse_top_left, double* score) {
+std::vector<cv::Point> GlobalSearch::candidates(const cv::Mat& confidence, const cv::Mat& searchable,
+                                               cv::Size window) const {
+  cv::Mat open = searchable.clone();
+  const int spacing = std::max(1, static_cast<int>(std::lround(kCandidateSpacing * window.width)));
+  std::vector<cv::Point> out;
+  for (int i = 0; i < options_.candidates && cv::countNonZero(open) > 0; ++i) {
+    cv::Point at;
+    cv::minMaxLoc(confidence, nullptr, nullptr, nullptr, &at, open);
+    out.push_back(at);
+    cv::circle(open, at, spacing, cv::Scalar(0), cv::FILLED);
+  }
+  return out;
+}
+
+cv::Point2d GlobalSearch::refine(const cv::Mat& frame_grey, cv::Point2d coarse_top_left, double* score) const {
   // The same NCC at full resolution, directly, over the square the coarse
   // pixel stands for (plus a pixel of slack each side).
   const int reach = (1 << level_) + 1;
@@ -183,6 +220,27 @@ cv::Point2d GlobalSearch::refine(const cv::Mat& frame_grey, cv::Point2d coarse_t
   const cv::Rect full_area(0, 0, full_.size.width, full_.size.height);
   const cv::Rect region = cv::Rect(centre.x - reach, centre.y - reach, window.width + 2 * reach,
                                     window.height + 2 * reach) & full_area;
+  *score = -1.0;
+  if (region.width < window.width || region.height < window.height) return coarse_top_left * (1 << level_);
+  // The map's signal over the region only, computed with a margin of map
+  // around it so that it equals the whole map's signal there.
+  const int m = signal_margin(options_.blur_sigma);
+  const cv::Rect padded = cv::Rect(region.x - m, region.y - m, region.width + 2 * m, region.height + 2 * m) & full_area;
+  const cv::Rect inner(region.x - padded.x, region.y - padded.y, region.width, region.height);
+  Level local;
+  local.size = region.size();
+  const cv::Mat valid = map_valid_(region);
+  cv::integral((valid == 0) / 255, local.invalid_count, CV_64F);
+  std::vector<cv::Mat> map_channels;
+  for (const cv::Mat& padded_channel : channels(map_grey_(padded))) {
+    cv::Mat c = padded_channel(inner).clone();
+    c.setTo(0, valid == 0);
+    cv::Mat sum, sq;
+    cv::integral(c, sum, sq, CV_64F, CV_64F);
+    local.sums.push_back(sum);
+    local.sum_squares.push_back(sq);
+    map_channels.push_back(c);
+  }
   const std::vector<cv::Mat> f = channels(frame_grey);
   cv::Mat numerator;
   double frame_energy = 0.0;
@@ -190,18 +248,14 @@ cv::Point2d GlobalSearch::refine(const cv::Mat& frame_grey, cv::Point2d coarse_t
     cv::Mat zero_mean = f[c] - cv::mean(f[c])[0];
     frame_energy += zero_mean.dot(zero_mean);
     cv::Mat r;
-    cv::matchTemplate(full_channels_[c](region), zero_mean, r, cv::TM_CCORR);
+    cv::matchTemplate(map_channels[c], zero_mean, r, cv::TM_CCORR);
     if (numerator.empty()) numerator = r;
     else numerator += r;
   }
-  const cv::Rect out_rect(region.x, region.y, numerator.cols, numerator.rows);
-  const cv::Mat inverse = inverse_energy_in(full_, window, out_rect);
+  const cv::Mat inverse = inverse_energy_in(local, window, cv::Rect(0, 0, numerator.cols, numerator.rows));
   cv::Mat ncc = numerator.mul(inverse) / std::sqrt(std::max(frame_energy, kMinEnergy));
   const cv::Mat searchable = inverse > 0.0f;
-  if (cv::countNonZero(searchable) == 0) {
-    *score = -1.0;
-    return coarse_top_left * (1 << level_);
-  }
+  if (cv::countNonZero(searchable) == 0) return coarse_top_left * (1 << level_);
   double best = 0.0;
   cv::Point at;
   cv::minMaxLoc(ncc, nullptr, &best, nullptr, &at, searchable);
@@ -264,7 +318,12 @@ GlobalResult GlobalSearch::locate(const cv::Mat& frame_grey, cv::Rect allowed) {
   }
 
   if (level_ > 0) {
-    result.top_left = refine(frame_grey, cv::Point2d(best), &result.score);
+    result.score = -2.0;
+    for (const cv::Point& c : candidates(result.confidence, searchable, window)) {
+      double score = -1.0;
+      const cv::Point2d at = refine(frame_grey, cv::Point2d(c), &score);
+      if (score > result.score) result.score = score, result.top_left = at;
+    }
     return result;
   }
   // Full resolution: sub-pixel vertex of the peak.

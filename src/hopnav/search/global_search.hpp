@@ -19,8 +19,11 @@ struct GlobalResult {
 // computed once; each frame costs one forward transform per signal channel
 // and one inverse. The correlation is normalised by the map's local energy
 // under the window (integral images), so bright or high-contrast areas do not
-// win by themselves. The peak is then refined at full resolution by the same
-// normalised correlation over a few pixels around it.
+// win by themselves. On a pyramid level, the best few peaks (options.candidates)
+// are each refined at full resolution by the same normalised correlation over
+// the pixels they stand for, and the best refined score wins; only those
+// squares of the full-resolution map are read, so a large map costs the
+// memory of its coarse level.
 class GlobalSearch {
  public:
   GlobalSearch(const cv::Mat& map_grey, const cv::Mat& map_valid, GlobalSearchOptions options);
@@ -53,13 +56,16 @@ class GlobalSearch {
   // The same over a rectangle of window top-lefts, uncached.
   static cv::Mat inverse_energy_in(const Level& level, cv::Size window, cv::Rect out);
   cv::Mat correlate(Level& level, const std::vector<cv::Mat>& frame_channels, double* frame_energy) const;
-  cv::Point2d refine(const cv::Mat& frame_grey, cv::Point2d coarse_top_left, double* score);
+  // The best coarse peaks, strongest first, at least a quarter frame apart.
+  std::vector<cv::Point> candidates(const cv::Mat& confidence, const cv::Mat& searchable, cv::Size window) const;
+  cv::Point2d refine(const cv::Mat& frame_grey, cv::Point2d coarse_top_left, double* score) const;
 
   GlobalSearchOptions options_;
   int level_ = 0;
-  Level full_;                       // full resolution (spectra only when level_ == 0)
-  Level coarse_;                     // the correlation level when level_ > 0
-  std::vector<cv::Mat> full_channels_;  // full-resolution signal, for the refinement
+  cv::Mat map_grey_;   // headers on the caller's map: the refinement reads squares of it
+  cv::Mat map_valid_;
+  Level full_;         // full resolution; prepared only when level_ == 0
+  Level coarse_;       // the correlation level when level_ > 0
 };
 
 }  // namespace hopnav

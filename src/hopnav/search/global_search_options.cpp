@@ -10,13 +10,15 @@ void GlobalSearchOptions::read(JsonReader& in) {
   blur_sigma = in.number("blur_sigma", blur_sigma, 0.0, 50.0);
   psr_exclusion_px = in.number("psr_exclusion_px", psr_exclusion_px, 0.0, 1000.0);
   pyramid_levels = in.integer("pyramid_levels", pyramid_levels, -1, 8);
+  candidates = in.integer("candidates", candidates, 1, 256);
 }
 
 nlohmann::json GlobalSearchOptions::to_json() const {
   return {{"signal", signal},
           {"blur_sigma", blur_sigma},
           {"psr_exclusion_px", psr_exclusion_px},
-          {"pyramid_levels", pyramid_levels}};
+          {"pyramid_levels", pyramid_levels},
+          {"candidates", candidates}};
 }
 
 }  // namespace hopnav

@@ -22,6 +22,11 @@ struct GlobalSearchOptions {
   // small square. -1: as many halvings as bring the map under 2 Mpx while the
   // frame stays at least 64 px wide.
   int pyramid_levels = -1;
+  // On a pyramid level: how many of the best coarse peaks are refined at full
+  // resolution (the best refined score wins). Measured on the 250 Mpx mosaic
+  // (level 3, a 24 px coarse frame; README "Large maps"): 8 candidates found
+  // 9 of 10 second-date frames, 32 found 10 of 10 at 0.25 s a search.
+  int candidates = 32;
 
   void read(JsonReader& in);
   nlohmann::json to_json() const;

@@ -91,6 +91,7 @@ SearchResult ParticleSearch::search(const FrameDescriptor& frame,
   }
   const cv::Point centre(static_cast<int>(std::lround(predicted_top_left.x)),
                          static_cast<int>(std::lround(predicted_top_left.y)));
+  table_.prefetch_near(centre.x, centre.y);  // the tiles the next frames will want
   SearchResult result;
   result.top_left = predicted_top_left;
 

@@ -23,13 +23,16 @@ Scenario Scenario::from_json(const nlohmann::json& j, const std::string& base) {
   map.finish();
   if (s.map.rasters.empty()) throw Error("scenario: 'map.rasters' is required");
   for (auto& r : s.map.rasters) r = resolve_path(r, base);
+  if (!s.map.cache_file.empty()) s.map.cache_file = resolve_path(s.map.cache_file, base);
 
   JsonReader world = in.child("world");
   s.world = s.map;
   s.world.rasters.clear();
   s.world.px_per_m = 0.0;
+  s.world.cache_file.clear();  // the other date's pixels are not the map's
   s.world.read(world);
   world.finish();
+  if (!s.world.cache_file.empty()) s.world.cache_file = resolve_path(s.world.cache_file, base);
   if (s.world.rasters.empty()) s.world.rasters = s.map.rasters;
   else for (auto& r : s.world.rasters) r = resolve_path(r, base);
 
