@@ -115,6 +115,9 @@ int run(int argc, char** argv) {
   const double mpx = map.width() * static_cast<double>(map.height()) / 1e6;
   std::fprintf(stderr, "hop-bench-scale: %d x %d px (%.1f Mpx) loaded in %.3f s\n", map.width(), map.height(), mpx, load_s);
 
+  // The first fix's clock starts here: a small map's registrar builds its
+  // one HOG tile when made, a large map's the tile the search lands in.
+  const auto g0 = std::chrono::steady_clock::now();
   hopnav::Registrar registrar(map, config);
   const int window = config.hog.window, side = window + 2 * kFrameMargin;
   auto frame_at = [&](cv::Point centre) {
@@ -129,7 +132,6 @@ int run(int argc, char** argv) {
   };
 
   // First fix: global search over the whole map (its pyramid is built here).
-  const auto g0 = std::chrono::steady_clock::now();
   const hopnav::Registration first = registrar.locate_global(frame_at(path.front()));
   const double global_s = since(g0);
   const double first_error = cv::norm(first.centre - truth_of(path.front()));

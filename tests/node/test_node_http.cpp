@@ -59,6 +59,7 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   // A live event stream, open before the flight: every fix and state change.
   std::string stream;
   std::atomic<int> stream_fixes{0};
+  const auto stream_deadline = std::chrono::steady_clock::now() + 120s;
   std::thread listener_thread([&] {
     httplib::Client sse("127.0.0.1", port);
     sse.set_read_timeout(60, 0);
@@ -67,7 +68,9 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
       size_t count = 0;
       for (size_t at = stream.find("event: fix"); at != std::string::npos; at = stream.find("event: fix", at + 1)) ++count;
       stream_fixes = static_cast<int>(count);
-      return stream_fixes < kFrames - 1;  // then hang up
+      // Hang up when all fixes are in, or at the deadline: the node's
+      // heartbeats keep the stream alive, so a missing fix must not hang the test.
+      return stream_fixes < kFrames - 1 && std::chrono::steady_clock::now() < stream_deadline;
     });
   });
   // Joined however the test ends: a failed ASSERT must not leave it running.

@@ -46,6 +46,9 @@ HogTileCache::HogTileCache(const cv::Mat& grey_map, const HogOptions& hog,
                 std::to_string(tile_px_) + " (" + std::to_string(largest / kBytesPerMib) +
                 " MiB each): raise the budget or lower tile_px");
   }
+  // One tile is the whole table: build it now, as an untiled table was, so the
+  // first frame does not pay for it (a node would drop frames meanwhile).
+  if (slots_.size() == 1) table_for_window(min_x(), min_y());
 }
 
 cv::Rect HogTileCache::tile_area(int i, int j) const {
