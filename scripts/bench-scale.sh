@@ -1,19 +1,21 @@
 #!/usr/bin/env bash
 # Map size against memory, first fix and per-frame time (README "Large maps").
 # usage: scripts/bench-scale.sh [MEGAPIXELS...]   (default: 1 4 16 64 250)
+#        scripts/bench-scale.sh --table            (only remake the table)
 # Makes each mosaic once in build/large/N/ (hop-make-large-map, from
 # ../shared/data), runs hop-bench-scale on it at 30 frames/s and writes
 # build/large/N/result.json, then build/large/scale.md: a table of every size
 # measured so far.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh >/dev/null
 sizes=("$@")
 [ ${#sizes[@]} -gt 0 ] || sizes=(1 4 16 64 250)
+[ "${sizes[0]}" = "--table" ] && sizes=()
+[ ${#sizes[@]} -eq 0 ] || bash scripts/build.sh >/dev/null
 frames=${HOPNAV_SCALE_FRAMES:-1500}
 out=build/large
 mkdir -p "$out"
-for n in "${sizes[@]}"; do
+for n in "${sizes[@]+"${sizes[@]}"}"; do
   dir="$out/$n"
   if [ ! -f "$dir/map.hopmap" ] || [ ! -f "$dir/world.hopmap" ]; then
     echo "== making the $n Mpx mosaic"

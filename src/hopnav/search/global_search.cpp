@@ -20,6 +20,8 @@ constexpr double kAutoMaxCoarsePixels = 2.0e6;
 constexpr int kAutoMinCoarseFrame = 64;
 constexpr int kAutoMinCoarseFrameLargeMap = 24;
 constexpr double kLargeMapPixels = 8.0e6;
+// Candidates refined on a large map when global.candidates is automatic.
+constexpr int kLargeMapCandidates = 32;
 // Candidate peaks are at least this fraction of the coarse frame apart.
 constexpr double kCandidateSpacing = 0.25;
 // Pixels of map read around a refinement square, so that the blur and
@@ -201,7 +203,9 @@ std::vector<cv::Point> GlobalSearch::candidates(const cv::Mat& confidence, const
   cv::Mat open = searchable.clone();
   const int spacing = std::max(1, static_cast<int>(std::lround(kCandidateSpacing * window.width)));
   std::vector<cv::Point> out;
-  for (int i = 0; i < options_.candidates && cv::countNonZero(open) > 0; ++i) {
+  const int wanted = options_.candidates > 0 ? options_.candidates
+                     : static_cast<double>(full_.size.area()) > kLargeMapPixels ? kLargeMapCandidates : 1;
+  for (int i = 0; i < wanted && cv::countNonZero(open) > 0; ++i) {
     cv::Point at;
     cv::minMaxLoc(confidence, nullptr, nullptr, nullptr, &at, open);
     out.push_back(at);

@@ -1,6 +1,7 @@
 #include "hopnav/search/global_search_options.hpp"
 
 #include "hopnav/config/json_reader.hpp"
+#include "hopnav/core/error.hpp"
 #include "hopnav/search/correlation_signal.hpp"
 
 namespace hopnav {
@@ -10,7 +11,8 @@ void GlobalSearchOptions::read(JsonReader& in) {
   blur_sigma = in.number("blur_sigma", blur_sigma, 0.0, 50.0);
   psr_exclusion_px = in.number("psr_exclusion_px", psr_exclusion_px, 0.0, 1000.0);
   pyramid_levels = in.integer("pyramid_levels", pyramid_levels, -1, 8);
-  candidates = in.integer("candidates", candidates, 1, 256);
+  candidates = in.integer("candidates", candidates, -1, 256);
+  if (candidates == 0) throw Error("config: '" + in.key_path("candidates") + "' must be -1 (automatic) or 1 to 256");
 }
 
 nlohmann::json GlobalSearchOptions::to_json() const {

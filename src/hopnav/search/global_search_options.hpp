@@ -23,10 +23,13 @@ struct GlobalSearchOptions {
   // frame stays at least 64 px wide.
   int pyramid_levels = -1;
   // On a pyramid level: how many of the best coarse peaks are refined at full
-  // resolution (the best refined score wins). Measured on the 250 Mpx mosaic
-  // (level 3, a 24 px coarse frame; README "Large maps"): 8 candidates found
-  // 9 of 10 second-date frames, 32 found 10 of 10 at 0.25 s a search.
-  int candidates = 32;
+  // resolution (the best refined score wins). -1: 32 on maps over 8 Mpx, else
+  // 1. Measured on the 250 Mpx mosaic (level 3, a 24 px coarse frame; README
+  // "Large maps"): 8 candidates found 9 of 10 second-date frames, 32 found 10
+  // of 10 at 0.25 s a search. On the 2 Mpx LEVIR map 32 gave the same accuracy
+  // as 1 but tripled the median frame time there (44 vs 13 ms: it fails often
+  // and re-initialises), hence 1 below 8 Mpx.
+  int candidates = -1;
 
   void read(JsonReader& in);
   nlohmann::json to_json() const;
