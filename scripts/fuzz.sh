@@ -22,7 +22,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 ALL=(fuzz_image_message fuzz_sensor_messages fuzz_config_json fuzz_scenario_json fuzz_dataset
-     fuzz_georeference fuzz_http_requests fuzz_flight_log)
+     fuzz_georeference fuzz_http_requests fuzz_flight_log fuzz_map_cache)
 [ ${#TARGETS[@]} -eq 0 ] && TARGETS=("${ALL[@]}")
 
 bash scripts/setup.sh > /dev/null

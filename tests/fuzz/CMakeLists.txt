@@ -3,7 +3,7 @@
 # build each is linked with replay_main.cpp and CTest runs it on its seed
 # corpus (FuzzCorpus.<target>).
 set(HOPNAV_FUZZ_TARGETS fuzz_image_message fuzz_sensor_messages fuzz_config_json fuzz_scenario_json fuzz_dataset
-    fuzz_georeference fuzz_http_requests fuzz_flight_log)
+    fuzz_georeference fuzz_http_requests fuzz_flight_log fuzz_map_cache)
 
 foreach(target ${HOPNAV_FUZZ_TARGETS})
   if(HOPNAV_FUZZ)
