@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <opencv2/core/utility.hpp>
 #include <sstream>
 
 #include "cli_args.hpp"
@@ -45,6 +46,9 @@ int run(int argc, char** argv) {
   const std::vector<std::string> methods = split(args.one("methods", "hop,hop_no_of,of_only,ncc"));
   for (const auto& m : methods) hopnav::method_options(m, config.localizer);  // validates names
 
+  // One thread, as documented: OpenCV would otherwise split its loops over
+  // both cores, which times the machine rather than the method.
+  cv::setNumThreads(1);
   const hopnav::Dataset d = hopnav::read_dataset(argv[1]);
   const hopnav::Map map = hopnav::dataset_map(d);
   std::fprintf(stderr, "hop-eval: %s, %zu frames, map %d x %d at %.3g px/m\n", d.meta.value("name", "").c_str(),

@@ -2,8 +2,9 @@ add_executable(hop-bench-accuracy registration_accuracy.cpp ${PROJECT_SOURCE_DIR
 target_link_libraries(hop-bench-accuracy PRIVATE hopnav_core)
 
 find_package(benchmark REQUIRED)
-add_executable(hop-bench-core bench_core.cpp bench_tracking.cpp)
+add_executable(hop-bench-core bench_core.cpp bench_tracking.cpp bench_flight.cpp bench_large_map.cpp)
 target_link_libraries(hop-bench-core PRIVATE hopnav_core benchmark::benchmark)
+target_include_directories(hop-bench-core PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 add_executable(hopnav-bench-latency bench_node_latency.cpp ${PROJECT_SOURCE_DIR}/src/apps/cli_args.cpp)
 target_link_libraries(hopnav-bench-latency PRIVATE hopnav_node)

@@ -78,6 +78,19 @@ void BM_ParticleSearch(benchmark::State& state, const std::string& preset) {
 BENCHMARK_CAPTURE(BM_ParticleSearch, paper, std::string("paper"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ParticleSearch, hopnav, std::string("hopnav"))->Unit(benchmark::kMicrosecond);
 
+// An outlier frame: no level accepts (distance threshold 0), so the coarse
+// and then the fine level run; the fine level costs the difference.
+void BM_ParticleSearchBothLevels(benchmark::State& state, const std::string& preset) {
+  hopnav::HopConfig c = hopnav::HopConfig::from_preset(preset);
+  c.search.distance_threshold = 0.0;
+  hopnav::HogTileCache table(demo_map().grey(), c.hog, c.hog_cache);
+  hopnav::ParticleSearch search(table, c.search);
+  const hopnav::FrameDescriptor frame(hopnav::compute_window_descriptor(demo_map().grey(), {300, 300}, c.hog));
+  for (auto _ : state) benchmark::DoNotOptimize(search.search(frame, {307.0, 294.0}));
+}
+BENCHMARK_CAPTURE(BM_ParticleSearchBothLevels, paper, std::string("paper"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ParticleSearchBothLevels, hopnav, std::string("hopnav"))->Unit(benchmark::kMicrosecond);
+
 void BM_GlobalSearch(benchmark::State& state) {
   hopnav::GlobalSearchOptions o;
   o.pyramid_levels = static_cast<int>(state.range(0));

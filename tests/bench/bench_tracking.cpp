@@ -69,9 +69,12 @@ BENCHMARK(BM_RectifyFrame)->Unit(benchmark::kMicrosecond);
 
 // One frame of steady tracking: the previous frame's tracks followed into
 // the next frame (no detection: the tracker re-detects only when tracks thin).
+// Argument: the tracking resolution in percent of the raw frame.
 void BM_TrackFrame(benchmark::State& state) {
   const auto& f = frames();
-  hopnav::FeatureTracker tracker;
+  hopnav::TrackerOptions options;
+  options.track_scale = static_cast<double>(state.range(0)) / 100.0;
+  hopnav::FeatureTracker tracker(options);
   tracker.track(f.image_first);
   bool forward = true;
   size_t tracks = 0;
@@ -81,13 +84,14 @@ void BM_TrackFrame(benchmark::State& state) {
   }
   state.counters["tracks"] = static_cast<double>(tracks);
 }
-BENCHMARK(BM_TrackFrame)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TrackFrame)->Arg(100)->Arg(50)->Unit(benchmark::kMicrosecond);
 
 // Detection plus the first tracking step (what a reset costs).
 void BM_DetectAndTrack(benchmark::State& state) {
   const auto& f = frames();
+  hopnav::FeatureTracker tracker;
   for (auto _ : state) {
-    hopnav::FeatureTracker tracker;
+    tracker.reset();
     tracker.track(f.image_first);
     benchmark::DoNotOptimize(tracker.track(f.image_second));
   }

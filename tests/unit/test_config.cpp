@@ -130,3 +130,19 @@ TEST(Config, MalformedFileIsAnErrorNamingTheFile) {
   EXPECT_NE(e.find("not valid JSON"), std::string::npos) << e;
   EXPECT_NE(error_of([] { HopConfig::load("/nonexistent/hop.json"); }).find("cannot open"), std::string::npos);
 }
+
+TEST(Config, TrackerKeysAreReadEchoedAndBounded) {
+  const HopConfig c = HopConfig::from_json(
+      json{{"localizer", {{"tracker", {{"track_scale", 1.0}, {"lk_window_px", 21}, {"lk_levels", 4}}}}}}, ".");
+  EXPECT_EQ(c.localizer.tracker.track_scale, 1.0);
+  EXPECT_EQ(c.localizer.tracker.lk_window_px, 21);
+  EXPECT_EQ(c.localizer.tracker.lk_levels, 4);
+  EXPECT_EQ(c.to_json()["localizer"]["tracker"]["lk_window_px"], 21);
+  EXPECT_EQ(HopConfig::from_preset("hopnav").localizer.tracker.track_scale, 0.5);
+  EXPECT_NE(error_of([] { HopConfig::from_json(json{{"localizer", {{"tracker", {{"track_scale", 0.05}}}}}}, "."); })
+                .find("'localizer.tracker.track_scale'"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { HopConfig::from_json(json{{"localizer", {{"tracker", {{"lk_window_px", 2}}}}}}, "."); })
+                .find("'localizer.tracker.lk_window_px'"),
+            std::string::npos);
+}

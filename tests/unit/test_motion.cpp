@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "hopnav/geo/map_builder.hpp"
@@ -80,4 +81,58 @@ TEST(Translation, TooFewPointsGiveNothing) {
   EXPECT_FALSE(hopnav::translation_by_motion_field(in).has_value());
   in.pairs = nullptr;
   EXPECT_FALSE(hopnav::translation_by_homography(in).has_value());
+}
+
+namespace {
+// Median image motion (raw frame px) of the pairs between two frames of a
+// level camera 2000 m up, stepped (east, north) metres, tracked at `scale`.
+cv::Point2d median_motion(double scale, cv::Point2d step_en, size_t* tracks = nullptr) {
+  hopnav::CameraOptions cam;
+  const cv::Point2d start = world().pixel_to_local({390.0, 390.0});
+  hopnav::FrameRenderer renderer(world());
+  hopnav::TrackerOptions options;
+  options.track_scale = scale;
+  hopnav::FeatureTracker tracker(options);
+  tracker.track(renderer.render(cam, {start, 2000.0, hopnav::attitude_quaternion(0, 0, 0)}));
+  const auto pairs = tracker.track(renderer.render(cam, {start + step_en, 2000.0, hopnav::attitude_quaternion(0, 0, 0)}));
+  if (tracks) *tracks = pairs.size();
+  std::vector<double> dx, dy;
+  for (const auto& p : pairs) {
+    dx.push_back(p.current.x - p.previous.x);
+    dy.push_back(p.current.y - p.previous.y);
+  }
+  std::sort(dx.begin(), dx.end());
+  std::sort(dy.begin(), dy.end());
+  return dx.empty() ? cv::Point2d() : cv::Point2d(dx[dx.size() / 2], dy[dy.size() / 2]);
+}
+}  // namespace
+
+TEST(Tracker, HalfSizeTrackingGivesPairsInRawFramePixels) {
+  // 120 m east and 60 m south from 2000 m at f = 464.5 px: the ground moves
+  // 27.9 px left and 13.9 px up in a north-up image (camera x = east).
+  const cv::Point2d step(120.0, -60.0);
+  size_t full_tracks = 0, half_tracks = 0;
+  const cv::Point2d full = median_motion(1.0, step, &full_tracks);
+  const cv::Point2d half = median_motion(0.5, step, &half_tracks);
+  const cv::Point2d expected(-120.0 / 2000.0 * 464.528, -60.0 / 2000.0 * 464.039);
+  std::printf("full size %zu tracks (%.2f, %.2f) px, half size %zu tracks (%.2f, %.2f) px, expected (%.2f, %.2f)\n",
+              full_tracks, full.x, full.y, half_tracks, half.x, half.y, expected.x, expected.y);
+  EXPECT_GT(half_tracks, 60u);
+  EXPECT_LT(cv::norm(half - full), 0.5);
+  EXPECT_LT(cv::norm(half - expected), 1.0);
+}
+
+TEST(Tracker, AfterAResetTheNextFrameStartsNewTracks) {
+  hopnav::CameraOptions cam;
+  const cv::Point2d start = world().pixel_to_local({390.0, 390.0});
+  hopnav::FrameRenderer renderer(world());
+  hopnav::FeatureTracker tracker;
+  const auto frame = [&](double east) {
+    return renderer.render(cam, {start + cv::Point2d(east, 0.0), 2000.0, hopnav::attitude_quaternion(0, 0, 0)});
+  };
+  EXPECT_TRUE(tracker.track(frame(0.0)).empty());
+  EXPECT_GT(tracker.track(frame(40.0)).size(), 60u);
+  tracker.reset();
+  EXPECT_TRUE(tracker.track(frame(80.0)).empty());  // nothing to pair with
+  EXPECT_GT(tracker.track(frame(120.0)).size(), 60u);
 }

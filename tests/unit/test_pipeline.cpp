@@ -56,13 +56,16 @@ struct PipelineRun {
 
 // Replays the demo dataset through a pipeline; `reorder` shuffles the inputs
 // within windows of a few seconds, as separate topics may deliver them.
-PipelineRun run_pipeline(const hopnav::Dataset& d, bool threaded, bool reorder, size_t frames) {
+// `motion_thread` (threaded mode): motion and registration on two threads.
+PipelineRun run_pipeline(const hopnav::Dataset& d, bool threaded, bool reorder, size_t frames,
+                         bool motion_thread = true) {
   const hopnav::Map map = hopnav::dataset_map(d);
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   hopnav::Localizer localizer(map, config, config.localizer, hopnav::dataset_camera(d));
   hopnav::PipelineOptions options;
   options.max_queued_images = 1000;  // no drops: outputs are compared frame by frame
   options.max_queued_sensor_samples = 100000;
+  options.motion_thread = motion_thread;
   PipelineRun run;
   hopnav::LocalizerPipeline pipeline(localizer, options,
                                      [&](const hopnav::PipelineOutput& o) { run.estimates.push_back(o.estimate); });
@@ -125,7 +128,8 @@ TEST(LocalizerPipeline, SameAsTheEvaluatorInEveryMode) {
   }
   EXPECT_GT(positions, 30);
   expect_same(in_order, run_pipeline(d, false, true, kFrames));  // images 2 s late
-  expect_same(in_order, run_pipeline(d, true, true, kFrames));   // on its own thread
+  expect_same(in_order, run_pipeline(d, true, true, kFrames, false));  // on its own thread
+  expect_same(in_order, run_pipeline(d, true, true, kFrames, true));   // motion a frame ahead on a second
   EXPECT_EQ(in_order.counters.images_received, kFrames);
   EXPECT_EQ(in_order.counters.images_localised, kFrames);
   EXPECT_EQ(in_order.counters.images_dropped_queue, 0u);

@@ -20,6 +20,48 @@ cv::Point2f distort(double u, double v, const CameraOptions& c, const std::vecto
   const double yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
   return {static_cast<float>(xd * c.fx + c.cx), static_cast<float>(yd * c.fy + c.cy)};
 }
+// Output pixels the raw frame covers: the image of the frame's rectangle, a
+// convex quadrilateral when all its corners are in front of the camera
+// (microseconds, where warping an all-255 frame cost a third of the stage).
+// Otherwise (a horizon in view) each output pixel is mapped back.
+cv::Mat covered_by(const Eigen::Matrix3d& frame_from_out, cv::Size raw, int side) {
+  cv::Mat covered = cv::Mat::zeros(side, side, CV_8U);
+  const Eigen::Matrix3d out_from_frame = frame_from_out.inverse();
+  // The homography's overall sign is arbitrary: the nadir point, always in
+  // view, says which sign "in front of the camera" has.
+  const double c = (side - 1) / 2.0;
+  const double front = (frame_from_out * Eigen::Vector3d(c, c, 1.0)).z() > 0.0 ? 1.0 : -1.0;
+  // Sub-pixel vertices: fillConvexPoly takes fixed-point coordinates; far
+  // corners are clipped by it, but must not overflow them.
+  constexpr int kShiftBits = 4;
+  constexpr double kOne = 1 << kShiftBits;
+  constexpr double kFarPx = 1e6;
+  // Pixel centres are integers, so the frame's edge is half a pixel out.
+  const double w = raw.width - 0.5, h = raw.height - 0.5;
+  std::vector<cv::Point> quad;
+  for (const auto& [u, v] : {std::pair{-0.5, -0.5}, {w, -0.5}, {w, h}, {-0.5, h}}) {
+    const Eigen::Vector3d p = out_from_frame * Eigen::Vector3d(u, v, 1.0);
+    const double x = p.x() / p.z(), y = p.y() / p.z();
+    if (p.z() * front <= 0.0 || std::abs(x) > kFarPx || std::abs(y) > kFarPx) {
+      quad.clear();
+      break;
+    }
+    quad.emplace_back(static_cast<int>(std::lround(x * kOne)), static_cast<int>(std::lround(y * kOne)));
+  }
+  if (!quad.empty()) {
+    cv::fillConvexPoly(covered, quad, cv::Scalar(255), cv::LINE_8, kShiftBits);
+    return covered;
+  }
+  for (int b = 0; b < side; ++b) {
+    for (int a = 0; a < side; ++a) {
+      const Eigen::Vector3d q = frame_from_out * Eigen::Vector3d(a, b, 1.0);
+      const double u = q.x() / q.z(), v = q.y() / q.z();
+      if (q.z() * front > 0.0 && u >= -0.5 && v >= -0.5 && u < w && v < h) covered.at<uchar>(b, a) = 255;
+    }
+  }
+  return covered;
+}
+
 }  // namespace
 
 RectifiedFrame rectify_frame(const cv::Mat& raw, const CameraOptions& camera, const Eigen::Quaterniond& attitude,
@@ -54,8 +96,7 @@ RectifiedFrame rectify_frame(const cv::Mat& raw, const CameraOptions& camera, co
       for (int k = 0; k < 3; ++k) hm(r, k) = h(r, k);
     cv::warpPerspective(source, out.image, hm, cv::Size(side, side), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
                         cv::BORDER_CONSTANT, cv::Scalar(0));
-    cv::warpPerspective(cv::Mat(source.size(), CV_8U, cv::Scalar(255)), out.covered, hm, cv::Size(side, side),
-                        cv::INTER_NEAREST | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, cv::Scalar(0));
+    out.covered = covered_by(frame_from_out, raw.size(), side);
     return out;
   }
   // With lens distortion: a per-pixel map through the distortion model.

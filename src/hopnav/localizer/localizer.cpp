@@ -64,11 +64,11 @@ Localizer::Localizer(const Map& map, const HopConfig& config, const LocalizerOpt
 bool Localizer::feed_attitude(std::int64_t t_ns, const Eigen::Quaterniond& q, const Eigen::Vector3d& rates) {
   const double norm = q.norm();
   if (!q.coeffs().allFinite() || !rates.allFinite() || std::abs(norm - 1.0) > 0.1) {
-    ++rejected_["attitude_invalid"];
+    count("attitude_invalid");
     return false;
   }
   if (!attitude_.push({t_ns, q.normalized(), rates})) {
-    ++rejected_["attitude_out_of_order"];
+    count("attitude_out_of_order");
     return false;
   }
   return true;
@@ -76,18 +76,28 @@ bool Localizer::feed_attitude(std::int64_t t_ns, const Eigen::Quaterniond& q, co
 
 bool Localizer::feed_altitude(std::int64_t t_ns, double altitude_m) {
   if (!std::isfinite(altitude_m) || altitude_m <= 0.0) {
-    ++rejected_["altitude_invalid"];
+    count("altitude_invalid");
     return false;
   }
   if (!altitude_.push(t_ns, altitude_m)) {
-    ++rejected_["altitude_out_of_order"];
+    count("altitude_out_of_order");
     return false;
   }
   return true;
 }
 
-Estimate Localizer::reject(Estimate e, const std::string& reason) {
+void Localizer::count(const std::string& reason) {
+  const std::lock_guard<std::mutex> lock(rejected_mutex_);
   ++rejected_[reason];
+}
+
+std::map<std::string, int> Localizer::rejected() const {
+  const std::lock_guard<std::mutex> lock(rejected_mutex_);
+  return rejected_;
+}
+
+Estimate Localizer::reject(Estimate e, const std::string& reason) {
+  count(reason);
   e.accepted = false;
   e.reject_reason = reason;
   describe_state(e);
@@ -167,14 +177,14 @@ bool Localizer::register_near(const cv::Mat& rectified, cv::Point2d predicted, E
   e.evaluated = r.evaluated;
   if (!r.fixed) return false;
   if (md_rose(r.md)) {
-    ++rejected_["registration_md_rise"];
+    count("registration_md_rise");
     return false;
   }
   if (options_.gate_sigmas > 0.0 && options_.motion != "none") {
     const double fix_sigma = options_.fix_sigma_px / map_.px_per_m();
     const double limit = options_.gate_sigmas * std::sqrt(sigma_m_ * sigma_m_ + fix_sigma * fix_sigma);
     if (cv::norm(r.centre - predicted) / map_.px_per_m() > limit) {
-      ++rejected_["registration_inconsistent_with_prediction"];
+      count("registration_inconsistent_with_prediction");
       return false;
     }
   }
@@ -192,7 +202,7 @@ bool Localizer::register_global(const cv::Mat& rectified, Estimate& e, double ra
   e.psr = r.psr;
   if (!r.fixed) return false;
   if (r.psr < options_.global_min_psr) {
-    ++rejected_["global_fix_weak_psr"];
+    count("global_fix_weak_psr");
     return false;
   }
   remember_md(r.md);
@@ -200,54 +210,57 @@ bool Localizer::register_global(const cv::Mat& rectified, Estimate& e, double ra
   return true;
 }
 
-Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
+Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) { return register_motion(motion(t_ns, grey)); }
+
+FrameMotion Localizer::reject_motion(FrameMotion m, const std::string& reason) const {
+  m.reject_reason = reason;
+  return m;
+}
+
+FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   const auto start = Clock::now();
-  Estimate e;
-  e.t_ns = t_ns;
+  FrameMotion m;
+  m.t_ns = t_ns;
   if (grey.empty() || grey.type() != CV_8UC1 || grey.cols != camera_.width || grey.rows != camera_.height) {
-    return reject(e, "frame_wrong_format");
+    return reject_motion(m, "frame_wrong_format");
   }
-  if (t_ns <= last_frame_ns_) return reject(e, "frame_out_of_order");
+  if (t_ns <= last_frame_ns_) return reject_motion(m, "frame_out_of_order");
   cv::Scalar mean, sd;
   cv::meanStdDev(grey, mean, sd);
   const double dark = cv::countNonZero(grey <= 5) / static_cast<double>(grey.total());
   const double bright = cv::countNonZero(grey >= 250) / static_cast<double>(grey.total());
   if (sd[0] < options_.min_contrast || dark > kSaturatedFraction || bright > kSaturatedFraction) {
-    return reject(e, "frame_blank_or_saturated");
+    return reject_motion(m, "frame_blank_or_saturated");
   }
   const auto gap = static_cast<std::int64_t>(options_.max_sensor_gap_s * 1e9);
   const auto attitude = attitude_.at(t_ns, gap);
-  if (!attitude) return reject(e, "no_attitude_at_frame_time");
+  if (!attitude) return reject_motion(m, "no_attitude_at_frame_time");
   const auto altitude = altitude_.at(t_ns, gap);
-  if (!altitude) return reject(e, "no_altitude_at_frame_time");
+  if (!altitude) return reject_motion(m, "no_altitude_at_frame_time");
 
   const double since_last_s = static_cast<double>(t_ns - last_frame_ns_) * 1e-9;
-  if (have_previous_ && state_ != TrackState::initialising && since_last_s > options_.max_frame_gap_s) {
-    // The vehicle may be anywhere it could fly in the gap.
+  if (have_previous_ && since_last_s > options_.max_frame_gap_s) {
+    // No flow across the gap; what it means for the track is the second
+    // stage's to decide.
     tracker_.reset();
     have_previous_ = false;
-    tentative_ = false;
-    sigma_m_ = grown_sigma(sigma_m_, options_.max_speed_mps * since_last_s);
-    state_ = TrackState::lost;
-    ++rejected_["frame_gap_track_lost"];
+    m.gap = true;
+    m.gap_s = since_last_s;
   }
 
   auto t = Clock::now();
   const int side = config_.hog.window + 2 * options_.frame_margin_px;
-  const RectifiedFrame rect =
-      rectify_frame(grey, camera_, attitude->attitude, *altitude, map_.px_per_m(), side, options_.distortion);
-  e.times.rectify_ms = ms_since(t);
+  m.rectified = rectify_frame(grey, camera_, attitude->attitude, *altitude, map_.px_per_m(), side, options_.distortion);
+  m.times.rectify_ms = ms_since(t);
   // A frame too small for the window (low altitude, steep tilt) still
   // carries the optical flow; it is only not registered.
-  const bool can_register = rect.coverage(config_.hog.window) >= options_.min_coverage;
-  if (!can_register) ++rejected_["registration_frame_does_not_cover_the_window"];
+  m.can_register = m.rectified.coverage(config_.hog.window) >= options_.min_coverage;
+  if (!m.can_register) m.notes.push_back("registration_frame_does_not_cover_the_window");
 
-  // Prediction: the last position plus the optical-flow translation.
+  // The optical-flow translation since the previous frame.
   t = Clock::now();
   const std::vector<PointPair> pairs = options_.motion == "none" ? std::vector<PointPair>{} : tracker_.track(grey);
-  e.tracks = static_cast<int>(pairs.size());
-  cv::Point2d step_px(0, 0);
-  double step_sigma = 0.0;
+  m.tracks = static_cast<int>(pairs.size());
   if (options_.motion != "none" && have_previous_) {
     TranslationInput in;
     in.pairs = &pairs;
@@ -259,22 +272,47 @@ Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
     in.dt_s = static_cast<double>(t_ns - last_frame_ns_) * 1e-9;
     auto d = options_.motion == "homography" ? translation_by_homography(in) : translation_by_motion_field(in);
     if (d && std::hypot(d->x(), d->y()) > options_.max_speed_mps * in.dt_s) {
-      ++rejected_["flow_implausible_speed"];
+      m.notes.push_back("flow_implausible_speed");
       d.reset();
     }
+    m.has_step = true;
     if (d) {
-      step_px = {d->y() * map_.px_per_m(), -d->x() * map_.px_per_m()};  // (east, -north) in px
-      step_sigma = options_.flow_sigma_fraction * std::hypot(d->x(), d->y());
+      m.step_px = {d->y() * map_.px_per_m(), -d->x() * map_.px_per_m()};  // (east, -north) in px
+      m.step_sigma_m = options_.flow_sigma_fraction * std::hypot(d->x(), d->y());
     } else {
-      step_sigma = kNoFlowSigmaM;
+      m.step_sigma_m = kNoFlowSigmaM;
     }
   }
-  e.times.flow_ms = ms_since(t);
+  m.times.flow_ms = ms_since(t);
   last_frame_ns_ = t_ns;
   previous_attitude_ = *attitude;
   previous_altitude_ = *altitude;
   have_previous_ = true;
+  m.times.total_ms = ms_since(start);
+  return m;
+}
+
+Estimate Localizer::register_motion(const FrameMotion& m) {
+  const auto start = Clock::now();
+  Estimate e;
+  e.t_ns = m.t_ns;
+  e.times = m.times;
+  if (!m.reject_reason.empty()) return reject(e, m.reject_reason);
+  for (const auto& note : m.notes) count(note);
+  if (m.gap && state_ != TrackState::initialising) {
+    // The vehicle may be anywhere it could fly in the gap.
+    tentative_ = false;
+    sigma_m_ = grown_sigma(sigma_m_, options_.max_speed_mps * m.gap_s);
+    state_ = TrackState::lost;
+    count("frame_gap_track_lost");
+  }
+  e.tracks = m.tracks;
   e.accepted = true;
+  const bool can_register = m.can_register;
+  const cv::Mat& rectified = m.rectified.image;
+  const cv::Point2d step_px = m.step_px;
+  const double step_sigma = m.step_sigma_m;
+  auto t = Clock::now();
 
   if (!can_register) {
     if (state_ != TrackState::initialising) {
@@ -285,7 +323,7 @@ Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
   } else if (state_ == TrackState::initialising) {
     // The first fix comes from global search for every method, so that all
     // start from the same place (optical flow alone needs one too).
-    if (register_global(rect.image, e)) {
+    if (register_global(rectified, e)) {
       mark_fixed();
     }
   } else {
@@ -296,7 +334,7 @@ Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
     if (options_.register_frames) {
       t = Clock::now();
       const bool lost = state_ == TrackState::lost;
-      if (!lost) fixed = register_near(rect.image, predicted, e);
+      if (!lost) fixed = register_near(rectified, predicted, e);
       e.times.search_ms = ms_since(t);
       cv::Point2d track = predicted;
       if (tentative_ && !fixed) {
@@ -304,7 +342,7 @@ Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
         track = fallback_px_ + step_px;
         sigma_m_ = grown_sigma(fallback_sigma_m_, step_sigma);
         failures_ = fallback_failures_;
-        ++rejected_["reinit_not_confirmed"];
+        count("reinit_not_confirmed");
       }
       tentative_ = false;
       if (!fixed) {
@@ -317,7 +355,7 @@ Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
           constexpr double kRadiusSigmas = 3.0;
           const double radius =
               options_.reinit_radius_m > 0.0 ? std::max(options_.reinit_radius_m, kRadiusSigmas * sigma_m_) : 0.0;
-          fixed = register_global(rect.image, e, radius);
+          fixed = register_global(rectified, e, radius);
           if (fixed && options_.confirm_reinit && !lost) {
             tentative_ = true;
             fallback_px_ = track;
@@ -338,7 +376,7 @@ Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) {
     }
   }
   describe_state(e);
-  e.times.total_ms = ms_since(start);
+  e.times.total_ms = m.times.total_ms + ms_since(start);
   return e;
 }
 

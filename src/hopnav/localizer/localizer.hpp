@@ -3,12 +3,15 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <mutex>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hopnav/config/hop_config.hpp"
 #include "hopnav/frame/camera_model.hpp"
+#include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/geo/map.hpp"
 #include "hopnav/localizer/localizer_options.hpp"
 #include "hopnav/localizer/sensor_buffer.hpp"
@@ -41,12 +44,36 @@ struct Estimate {
   StageTimes times;
 };
 
+// What the first stage makes of a frame, for the second: the frame made to
+// look like the map and the optical-flow step since the previous frame. It
+// depends only on the frames and sensors, never on where the track is, so
+// the next frame's motion can be found while this one is registered.
+struct FrameMotion {
+  std::int64_t t_ns = 0;
+  std::string reject_reason;  // not empty: the frame is rejected
+  std::vector<std::string> notes;  // counted reasons that do not reject it
+  RectifiedFrame rectified;
+  bool can_register = false;  // the rectified frame covers the window
+  bool gap = false;           // the previous frame is more than max_frame_gap_s old
+  double gap_s = 0.0;
+  bool has_step = false;      // a flow step was estimated (from the previous frame)
+  cv::Point2d step_px;        // map pixels
+  double step_sigma_m = 0.0;  // its 1-sigma (kNoFlowSigmaM when the flow failed)
+  int tracks = 0;
+  StageTimes times;
+};
+
 // HOP as one object: raw frame + attitude + altitude in, geo-position out.
 // Feed sensors in time order through feed_attitude/feed_altitude and frames
 // through feed_image; attitude and altitude are interpolated to the frame's
 // time. Single-threaded and deterministic: the same inputs give the same
 // outputs. Bad input is rejected with a reason and counted; it never changes
 // the state.
+// feed_image is two stages: motion() (validation, rectification, optical
+// flow; owns the tracker and the sensor buffers) then register_motion() (the
+// search and the track's state). A pipeline may run them on two threads, one
+// frame apart: motion() of frame k+1 alongside register_motion() of frame k,
+// with the same results as in turn. Sensors are fed on motion()'s thread.
 class Localizer {
  public:
   Localizer(const Map& map, const HopConfig& config, const LocalizerOptions& options, const CameraOptions& camera);
@@ -54,12 +81,17 @@ class Localizer {
   bool feed_attitude(std::int64_t t_ns, const Eigen::Quaterniond& attitude, const Eigen::Vector3d& body_rates);
   bool feed_altitude(std::int64_t t_ns, double altitude_m);
   Estimate feed_image(std::int64_t t_ns, const cv::Mat& grey);
+  FrameMotion motion(std::int64_t t_ns, const cv::Mat& grey);
+  Estimate register_motion(const FrameMotion& m);
 
-  const std::map<std::string, int>& rejected() const { return rejected_; }
+  // Counts by reason, so far (a copy: the stages count from their threads).
+  std::map<std::string, int> rejected() const;
   TrackState state() const { return state_; }
 
  private:
   Estimate reject(Estimate e, const std::string& reason);
+  void count(const std::string& reason);
+  FrameMotion reject_motion(FrameMotion m, const std::string& reason) const;
   bool register_near(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
   bool register_by_ncc(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
   bool register_by_features(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
@@ -82,10 +114,17 @@ class Localizer {
   FeatureTracker tracker_;
   AttitudeBuffer attitude_;
   ScalarBuffer altitude_;
+  mutable std::mutex rejected_mutex_;
   std::map<std::string, int> rejected_;
 
-  TrackState state_ = TrackState::initialising;
+  // The motion stage's own state.
   std::int64_t last_frame_ns_ = -1;
+  bool have_previous_ = false;
+  AttitudeReading previous_attitude_;
+  double previous_altitude_ = 0.0;
+
+  // The registration stage's: the track.
+  TrackState state_ = TrackState::initialising;
   cv::Point2d position_px_;
   double sigma_m_ = 0.0;
   int failures_ = 0;
@@ -95,9 +134,6 @@ class Localizer {
   cv::Point2d fallback_px_;
   double fallback_sigma_m_ = 0.0;
   int fallback_failures_ = 0;
-  bool have_previous_ = false;
-  AttitudeReading previous_attitude_;
-  double previous_altitude_ = 0.0;
 };
 
 }  // namespace hopnav

@@ -40,6 +40,9 @@ void LocalizerOptions::read(JsonReader& in) {
   tracker.max_corners = t.integer("max_corners", tracker.max_corners, 8, 10000);
   tracker.detect_scale = t.number("detect_scale", tracker.detect_scale, 0.1, 1.0);
   tracker.min_tracks = t.integer("min_tracks", tracker.min_tracks, 8, 10000);
+  tracker.track_scale = t.number("track_scale", tracker.track_scale, 0.1, 1.0);
+  tracker.lk_window_px = t.integer("lk_window_px", tracker.lk_window_px, 5, 101);
+  tracker.lk_levels = t.integer("lk_levels", tracker.lk_levels, 0, 8);
   t.finish();
 }
 
@@ -74,7 +77,8 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"max_frame_gap_s", max_frame_gap_s},
           {"tracker",
            {{"max_corners", tracker.max_corners}, {"detect_scale", tracker.detect_scale},
-            {"min_tracks", tracker.min_tracks}}}};
+            {"min_tracks", tracker.min_tracks}, {"track_scale", tracker.track_scale},
+            {"lk_window_px", tracker.lk_window_px}, {"lk_levels", tracker.lk_levels}}}};
 }
 
 }  // namespace hopnav

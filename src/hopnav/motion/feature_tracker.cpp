@@ -1,5 +1,6 @@
 #include "hopnav/motion/feature_tracker.hpp"
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -7,10 +8,13 @@
 
 namespace hopnav {
 namespace {
-// Forward-backward disagreement (px) above which a track is dropped.
+// Forward-backward disagreement (raw frame px) above which a track is dropped.
 constexpr float kMaxForwardBackwardPx = 1.0f;
 // Resolution of the whole-frame shift estimate (a quarter keeps it ~1 ms).
 constexpr double kGlobalShiftScale = 0.25;
+// LK stops after this many iterations or a step below this (tracking image px).
+constexpr int kLkIterations = 30;
+constexpr double kLkEpsilonPx = 0.01;
 
 cv::Point2f median_shift(const std::vector<PointPair>& pairs) {
   if (pairs.empty()) return {0.0f, 0.0f};
@@ -21,79 +25,111 @@ cv::Point2f median_shift(const std::vector<PointPair>& pairs) {
   }
   return {static_cast<float>(median(dx)), static_cast<float>(median(dy))};
 }
+
+// A pixel of an image resized by `scale` in the image it was resized from
+// (pixel centres line up).
+cv::Point2f unscaled(cv::Point2f p, double scale) {
+  const auto s = static_cast<float>(scale);
+  return {(p.x + 0.5f) / s - 0.5f, (p.y + 0.5f) / s - 0.5f};
+}
+
+cv::Mat resized(const cv::Mat& image, double scale) {
+  if (scale == 1.0) return image;
+  cv::Mat small;
+  cv::resize(image, small, cv::Size(), scale, scale, cv::INTER_AREA);
+  return small;
+}
 }  // namespace
 
 FeatureTracker::FeatureTracker(TrackerOptions options) : options_(options) {}
 
 void FeatureTracker::reset() {
-  previous_.release();
+  previous_.release();  // the pyramids' buffers are kept: allocating them anew costs more than building
   points_.clear();
   last_shift_ = {0.0f, 0.0f};
 }
 
-void FeatureTracker::detect(const cv::Mat& grey) {
-  cv::Mat small;
-  cv::resize(grey, small, cv::Size(), options_.detect_scale, options_.detect_scale, cv::INTER_AREA);
+void FeatureTracker::detect(const cv::Mat& work) {
+  // Corners are found at detect_scale of the raw frame, tracked at track_scale.
+  const double scale = std::min(1.0, options_.detect_scale / options_.track_scale);
+  const cv::Mat small = resized(work, scale);
   std::vector<cv::Point2f> corners;
   cv::goodFeaturesToTrack(small, corners, options_.max_corners, options_.quality_level,
                           options_.min_distance_px * options_.detect_scale);
   points_.clear();
-  for (const auto& p : corners) {
-    points_.emplace_back((p.x + 0.5f) / static_cast<float>(options_.detect_scale) - 0.5f,
-                         (p.y + 0.5f) / static_cast<float>(options_.detect_scale) - 0.5f);
-  }
+  for (const auto& p : corners) points_.push_back(unscaled(p, scale));
 }
 
-std::vector<PointPair> FeatureTracker::track_from(const cv::Mat& grey, cv::Point2f guess) {
+std::vector<PointPair> FeatureTracker::track_from(const std::vector<cv::Mat>& pyramid, cv::Size size,
+                                                  cv::Point2f guess) {
   std::vector<cv::Point2f> forward, backward;
   std::vector<uchar> ok_f, ok_b;
   std::vector<float> err;
   const cv::Size win(options_.lk_window_px, options_.lk_window_px);
   for (const auto& p : points_) forward.push_back(p + guess);
-  const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
-  cv::calcOpticalFlowPyrLK(previous_, grey, points_, forward, ok_f, err, win, options_.lk_levels, stop,
+  const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, kLkIterations, kLkEpsilonPx);
+  cv::calcOpticalFlowPyrLK(previous_pyramid_, pyramid, points_, forward, ok_f, err, win, options_.lk_levels, stop,
                            cv::OPTFLOW_USE_INITIAL_FLOW);
-  cv::calcOpticalFlowPyrLK(grey, previous_, forward, backward, ok_b, err, win, options_.lk_levels);
+  // Backward from the common motion, not from where each track began: a
+  // wrong track started at its own origin would find its way back there and
+  // pass the check; started from the median motion it lands where its wrong
+  // match really comes from. The guess lets LK use fewer pyramid levels.
+  std::vector<PointPair> forward_pairs;
+  for (size_t i = 0; i < points_.size(); ++i) {
+    if (ok_f[i]) forward_pairs.push_back({points_[i], forward[i]});
+  }
+  const cv::Point2f motion = median_shift(forward_pairs);
+  for (const auto& q : forward) backward.push_back(q - motion);
+  cv::calcOpticalFlowPyrLK(pyramid, previous_pyramid_, forward, backward, ok_b, err, win, options_.lk_levels, stop,
+                           cv::OPTFLOW_USE_INITIAL_FLOW);
+  const auto max_disagreement = static_cast<float>(kMaxForwardBackwardPx * options_.track_scale);
   std::vector<PointPair> pairs;
   for (size_t i = 0; i < points_.size(); ++i) {
     if (!ok_f[i] || !ok_b[i]) continue;
-    if (cv::norm(backward[i] - points_[i]) > kMaxForwardBackwardPx) continue;
+    if (cv::norm(backward[i] - points_[i]) > max_disagreement) continue;
     const cv::Point2f& q = forward[i];
-    if (q.x < 0 || q.y < 0 || q.x > grey.cols - 1 || q.y > grey.rows - 1) continue;
+    if (q.x < 0 || q.y < 0 || q.x > size.width - 1 || q.y > size.height - 1) continue;
     pairs.push_back({points_[i], q});
   }
   return pairs;
 }
 
-cv::Point2f FeatureTracker::global_shift(const cv::Mat& grey) const {
+cv::Point2f FeatureTracker::global_shift(const cv::Mat& work) const {
+  const double scale = std::min(1.0, kGlobalShiftScale / options_.track_scale);
   cv::Mat a, b;
-  cv::resize(previous_, a, cv::Size(), kGlobalShiftScale, kGlobalShiftScale, cv::INTER_AREA);
-  cv::resize(grey, b, cv::Size(), kGlobalShiftScale, kGlobalShiftScale, cv::INTER_AREA);
-  a.convertTo(a, CV_32F);
-  b.convertTo(b, CV_32F);
+  resized(previous_, scale).convertTo(a, CV_32F);
+  resized(work, scale).convertTo(b, CV_32F);
   cv::Mat window;
   cv::createHanningWindow(window, a.size(), CV_32F);
   const cv::Point2d shift = cv::phaseCorrelate(a, b, window);
-  return {static_cast<float>(shift.x / kGlobalShiftScale), static_cast<float>(shift.y / kGlobalShiftScale)};
+  return {static_cast<float>(shift.x / scale), static_cast<float>(shift.y / scale)};
 }
 
 std::vector<PointPair> FeatureTracker::track(const cv::Mat& grey) {
+  const cv::Mat work = resized(grey, options_.track_scale);
   std::vector<PointPair> pairs;
-  if (!previous_.empty() && previous_.size() == grey.size() && !points_.empty()) {
+  const cv::Size win(options_.lk_window_px, options_.lk_window_px);
+  cv::buildOpticalFlowPyramid(work, pyramid_, win, options_.lk_levels, true);
+  if (!previous_.empty() && previous_.size() == work.size() && !points_.empty()) {
     // Constant image velocity as the starting guess; when too few tracks
     // survive from it (a long gap between frames, a gust), the whole-frame
     // shift by phase correlation gives LK a start it converges from.
-    pairs = track_from(grey, last_shift_);
+    pairs = track_from(pyramid_, work.size(), last_shift_);
     if (static_cast<int>(pairs.size()) < options_.min_tracks / 2) {
-      std::vector<PointPair> retried = track_from(grey, global_shift(grey));
+      std::vector<PointPair> retried = track_from(pyramid_, work.size(), global_shift(work));
       if (retried.size() > pairs.size()) pairs = std::move(retried);
     }
     points_.clear();
     for (const auto& p : pairs) points_.push_back(p.current);
     last_shift_ = median_shift(pairs);
   }
-  grey.copyTo(previous_);
-  if (static_cast<int>(points_.size()) < options_.min_tracks) detect(grey);
+  work.copyTo(previous_);
+  std::swap(previous_pyramid_, pyramid_);
+  if (static_cast<int>(points_.size()) < options_.min_tracks) detect(work);
+  // Pairs in raw frame pixels, whatever the tracking resolution.
+  if (options_.track_scale != 1.0) {
+    for (auto& p : pairs) p = {unscaled(p.previous, options_.track_scale), unscaled(p.current, options_.track_scale)};
+  }
   return pairs;
 }
 

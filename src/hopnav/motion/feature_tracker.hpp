@@ -4,13 +4,19 @@
 
 namespace hopnav {
 
+// Tracking at half size with a 13-px LK window halved the flow stage (3.5 to
+// 1.6 ms a frame, one thread) with equal or smaller errors on the four
+// standard flights (README, Speed): LK's cost is per point and window pixel.
+// An 11-px window was faster still but doubled the step-direction error on
+// the real Caliterra frames (10.8 vs 6.2 degrees median).
 struct TrackerOptions {
   int max_corners = 150;
-  double detect_scale = 0.5;   // corners are found on a reduced image (cost), tracked at full size
+  double detect_scale = 0.5;   // corners are found on a reduced image (cost)
+  double track_scale = 0.5;    // and tracked on the frame resized by this (1: full size)
   int min_tracks = 60;         // re-detect when fewer survive
   double quality_level = 0.01;
   int min_distance_px = 12;
-  int lk_window_px = 21;
+  int lk_window_px = 13;
   int lk_levels = 3;
 };
 
@@ -31,12 +37,19 @@ class FeatureTracker {
   void reset();
 
  private:
-  void detect(const cv::Mat& grey);
-  std::vector<PointPair> track_from(const cv::Mat& grey, cv::Point2f guess);
-  cv::Point2f global_shift(const cv::Mat& grey) const;
+  // work: the frame at track_scale; points_ and previous_ are at that scale too.
+  void detect(const cv::Mat& work);
+  std::vector<PointPair> track_from(const std::vector<cv::Mat>& pyramid, cv::Size size, cv::Point2f guess);
+  cv::Point2f global_shift(const cv::Mat& work) const;
 
   TrackerOptions options_;
   cv::Mat previous_;
+  // The previous frame's LK pyramid with its derivatives: each frame's is
+  // built once and serves the forward pass, the backward pass and the next
+  // frame (calcOpticalFlowPyrLK on images builds both of its pyramids and the
+  // derivatives of the first on every call: four builds a frame instead of one).
+  std::vector<cv::Mat> previous_pyramid_;
+  std::vector<cv::Mat> pyramid_;  // this frame's; swapped with the previous to keep both buffers
   std::vector<cv::Point2f> points_;
   cv::Point2f last_shift_{0.0f, 0.0f};  // median image motion of the last pair
 };

@@ -6,13 +6,17 @@ namespace hopnav {
 namespace {
 // How long the worker sleeps on an empty queue before looking at the stop flag.
 constexpr std::chrono::milliseconds kPollInterval(50);
+// Frames whose motion is done ahead of registration: one is enough to keep
+// both threads busy; more would only make published positions staler.
+constexpr size_t kMovedAhead = 1;
 }  // namespace
 
 LocalizerPipeline::LocalizerPipeline(Localizer& localizer, const PipelineOptions& options, Sink sink)
     : localizer_(localizer),
       options_(options),
       sink_(std::move(sink)),
-      queue_(static_cast<size_t>(options.max_queued_images), static_cast<size_t>(options.max_queued_sensor_samples)) {}
+      queue_(static_cast<size_t>(options.max_queued_images), static_cast<size_t>(options.max_queued_sensor_samples)),
+      moved_(kMovedAhead) {}
 
 LocalizerPipeline::~LocalizerPipeline() { stop(); }
 
@@ -64,16 +68,33 @@ void LocalizerPipeline::release_stale() {
 }
 
 void LocalizerPipeline::localise(ImageInput image) {
+  Moved moved;
+  moved.motion = localizer_.motion(image.t_ns, image.grey);
+  moved.arrived = image.arrived;
+  moved.attitude = newest_attitude_;
+  moved.has_attitude = newest_attitude_ns_ != INT64_MIN;
+  if (registration_.joinable()) {
+    moved_.push(std::move(moved));
+  } else {
+    finish(std::move(moved));
+  }
+}
+
+void LocalizerPipeline::finish(Moved moved) {
   PipelineOutput out;
-  out.estimate = localizer_.feed_image(image.t_ns, image.grey);
-  out.attitude = newest_attitude_;
-  out.has_attitude = newest_attitude_ns_ != INT64_MIN;
+  out.estimate = localizer_.register_motion(moved.motion);
+  out.attitude = moved.attitude;
+  out.has_attitude = moved.has_attitude;
   ++images_localised_;
   out.latency_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - image.arrived).count();
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - moved.arrived).count();
   out.counters = counters();
   out.rejected = localizer_.rejected();
   if (sink_) sink_(out);
+}
+
+void LocalizerPipeline::run_registration() {
+  while (auto moved = moved_.pop()) finish(std::move(*moved));
 }
 
 void LocalizerPipeline::drain() {
@@ -95,12 +116,19 @@ void LocalizerPipeline::run() {
 
 void LocalizerPipeline::start() {
   if (running_.exchange(true)) return;
+  if (options_.motion_thread) {
+    moved_.reopen();
+    registration_ = std::thread([this] { run_registration(); });
+  }
   worker_ = std::thread([this] { run(); });
 }
 
 void LocalizerPipeline::stop() {
   running_ = false;
   if (worker_.joinable()) worker_.join();
+  // The worker has handed over its last frame: registration finishes them.
+  moved_.close();
+  if (registration_.joinable()) registration_.join();
 }
 
 PipelineCounters LocalizerPipeline::counters() const {

@@ -7,8 +7,10 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <chrono>
 
 #include "hopnav/localizer/localizer.hpp"
+#include "hopnav/pipeline/handoff_queue.hpp"
 #include "hopnav/pipeline/input_queue.hpp"
 #include "hopnav/pipeline/pipeline_options.hpp"
 
@@ -31,8 +33,10 @@ struct PipelineOutput {
 };
 
 // Queue -> association -> localiser, in one of two modes:
-// - threaded: start() runs the localiser on its own thread; push() from any
-//   thread (DDS callbacks); stop() lets it finish what is queued and joins.
+// - threaded: start() runs the localiser on its own thread (two with
+//   motion_thread: motion of a frame on one, registration of the frame
+//   before it on the other); push() from any thread (DDS callbacks); stop()
+//   lets it finish what is queued and joins.
 // - deterministic: push() then drain()/flush() on the caller's thread, for
 //   tests and replay; the same inputs give the same outputs.
 // Sensors go to the localiser as they come; an image is held until attitude
@@ -62,8 +66,18 @@ class LocalizerPipeline {
   void process(PipelineInput input);
   void release_ready(bool all);
   void release_stale();
+  // A frame's motion stage done, waiting for registration.
+  struct Moved {
+    FrameMotion motion;
+    std::chrono::steady_clock::time_point arrived;
+    AttitudeInput attitude;
+    bool has_attitude = false;
+  };
+
   void localise(ImageInput image);
+  void finish(Moved moved);  // registration and the sink
   void run();
+  void run_registration();
 
   Localizer& localizer_;
   PipelineOptions options_;
@@ -76,7 +90,9 @@ class LocalizerPipeline {
   std::atomic<std::uint64_t> images_received_{0}, attitude_received_{0}, altitude_received_{0};
   std::atomic<std::uint64_t> images_localised_{0};
   std::atomic<bool> running_{false};
+  HandoffQueue<Moved> moved_;
   std::thread worker_;
+  std::thread registration_;  // only with motion_thread, in threaded mode
 };
 
 }  // namespace hopnav

@@ -25,6 +25,11 @@ struct PipelineOptions {
   // deterministic mode never looks at the clock). The last frame of a flight
   // has no newer image to push it out.
   double max_hold_s = 1.0;
+  // Threaded mode: a frame's rectification and optical flow run on a second
+  // thread while the previous frame is registered (Localizer::motion and
+  // register_motion, one frame apart; the same results as in turn). Pays
+  // when frames come faster than one core localises them.
+  bool motion_thread = true;
 
   void read(JsonReader& in);
   nlohmann::json to_json() const;

@@ -15,11 +15,15 @@ constexpr double kMinEnergy = 1e-6;
 // Automatic pyramid: halve while the map exceeds this many pixels...
 constexpr double kAutoMaxCoarsePixels = 2.0e6;
 // ...and while the frame stays at least this wide at the coarse level; below
-// 64 px only for maps too large to correlate otherwise (over 8 Mpx), where
-// several candidates are refined at full resolution.
+// 64 px only for maps too large to correlate otherwise (the 64-px floor
+// leaves more than 3 Mpx to correlate: over ~12 Mpx), where several
+// candidates are refined at full resolution. An 8.2 Mpx map (Sentinel-2)
+// correlated at a 48-px frame lost 7 % more fixes than at 96 px.
 constexpr int kAutoMinCoarseFrame = 64;
+// The frame side the automatic choices assume (the default window).
+constexpr int kAutoFrame = 192;
 constexpr int kAutoMinCoarseFrameLargeMap = 24;
-constexpr double kLargeMapPixels = 8.0e6;
+constexpr double kLargeCoarsePixels = 3.0e6;
 // Candidates refined on a large map when global.candidates is automatic.
 constexpr int kLargeMapCandidates = 32;
 // Candidate peaks are at least this fraction of the coarse frame apart.
@@ -66,15 +70,23 @@ void downsample(const cv::Mat& grey, const cv::Mat& valid, int levels, cv::Mat& 
   }
 }
 
-int auto_levels(cv::Size map, int frame) {
+int levels_above_floor(cv::Size map, int frame, int min_frame) {
   int levels = 0;
   double pixels = static_cast<double>(map.area());
-  const int min_frame = pixels > kLargeMapPixels ? kAutoMinCoarseFrameLargeMap : kAutoMinCoarseFrame;
   while (pixels > kAutoMaxCoarsePixels && (frame >> (levels + 1)) >= min_frame) {
     ++levels;
     pixels /= 4.0;
   }
   return levels;
+}
+
+bool is_large_map(cv::Size map, int frame) {
+  const int levels = levels_above_floor(map, frame, kAutoMinCoarseFrame);
+  return static_cast<double>(map.area()) / std::pow(4.0, levels) > kLargeCoarsePixels;
+}
+
+int auto_levels(cv::Size map, int frame) {
+  return levels_above_floor(map, frame, is_large_map(map, frame) ? kAutoMinCoarseFrameLargeMap : kAutoMinCoarseFrame);
 }
 
 // Where the frame has data after downsampling: an uneven size loses a pixel.
@@ -123,7 +135,7 @@ GlobalSearch::GlobalSearch(const cv::Mat& map_grey, const cv::Mat& map_valid,
   }
   // The automatic level is chosen for a typical 192 px frame; locate() uses
   // fewer halvings when a frame is smaller.
-  level_ = options_.pyramid_levels >= 0 ? options_.pyramid_levels : auto_levels(map_grey.size(), 192);
+  level_ = options_.pyramid_levels >= 0 ? options_.pyramid_levels : auto_levels(map_grey.size(), kAutoFrame);
   map_grey_ = map_grey;
   map_valid_ = map_valid;
   full_.size = map_grey.size();
@@ -204,7 +216,7 @@ std::vector<cv::Point> GlobalSearch::candidates(const cv::Mat& confidence, const
   const int spacing = std::max(1, static_cast<int>(std::lround(kCandidateSpacing * window.width)));
   std::vector<cv::Point> out;
   const int wanted = options_.candidates > 0 ? options_.candidates
-                     : static_cast<double>(full_.size.area()) > kLargeMapPixels ? kLargeMapCandidates : 1;
+                     : is_large_map(full_.size, kAutoFrame) ? kLargeMapCandidates : 1;
   for (int i = 0; i < wanted && cv::countNonZero(open) > 0; ++i) {
     cv::Point at;
     cv::minMaxLoc(confidence, nullptr, nullptr, nullptr, &at, open);
