@@ -70,23 +70,25 @@ std::vector<PointPair> FeatureTracker::track_from(const std::vector<cv::Mat>& py
   const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, kLkIterations, kLkEpsilonPx);
   cv::calcOpticalFlowPyrLK(previous_pyramid_, pyramid, points_, forward, ok_f, err, win, options_.lk_levels, stop,
                            cv::OPTFLOW_USE_INITIAL_FLOW);
-  // Backward from the common motion, not from where each track began: a
-  // wrong track started at its own origin would find its way back there and
-  // pass the check; started from the median motion it lands where its wrong
-  // match really comes from. The guess lets LK use fewer pyramid levels.
-  std::vector<PointPair> forward_pairs;
-  for (size_t i = 0; i < points_.size(); ++i) {
-    if (ok_f[i]) forward_pairs.push_back({points_[i], forward[i]});
+  if (options_.forward_backward) {
+    // Backward from the common motion, not from where each track began: a
+    // wrong track started at its own origin would find its way back there and
+    // pass the check; started from the median motion it lands where its wrong
+    // match really comes from. The guess lets LK use fewer pyramid levels.
+    std::vector<PointPair> forward_pairs;
+    for (size_t i = 0; i < points_.size(); ++i) {
+      if (ok_f[i]) forward_pairs.push_back({points_[i], forward[i]});
+    }
+    const cv::Point2f motion = median_shift(forward_pairs);
+    for (const auto& q : forward) backward.push_back(q - motion);
+    cv::calcOpticalFlowPyrLK(pyramid, previous_pyramid_, forward, backward, ok_b, err, win, options_.lk_levels, stop,
+                             cv::OPTFLOW_USE_INITIAL_FLOW);
   }
-  const cv::Point2f motion = median_shift(forward_pairs);
-  for (const auto& q : forward) backward.push_back(q - motion);
-  cv::calcOpticalFlowPyrLK(pyramid, previous_pyramid_, forward, backward, ok_b, err, win, options_.lk_levels, stop,
-                           cv::OPTFLOW_USE_INITIAL_FLOW);
   const auto max_disagreement = static_cast<float>(kMaxForwardBackwardPx * options_.track_scale);
   std::vector<PointPair> pairs;
   for (size_t i = 0; i < points_.size(); ++i) {
-    if (!ok_f[i] || !ok_b[i]) continue;
-    if (cv::norm(backward[i] - points_[i]) > max_disagreement) continue;
+    if (!ok_f[i]) continue;
+    if (options_.forward_backward && (!ok_b[i] || cv::norm(backward[i] - points_[i]) > max_disagreement)) continue;
     const cv::Point2f& q = forward[i];
     if (q.x < 0 || q.y < 0 || q.x > size.width - 1 || q.y > size.height - 1) continue;
     pairs.push_back({points_[i], q});

@@ -18,6 +18,9 @@ struct TrackerOptions {
   int min_distance_px = 12;
   int lk_window_px = 13;
   int lk_levels = 3;
+  // Track back from the current frame and drop tracks that do not return
+  // within kMaxForwardBackwardPx (half the LK cost); off: RANSAC alone.
+  bool forward_backward = true;
 };
 
 struct PointPair {

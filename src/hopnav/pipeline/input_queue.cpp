@@ -43,14 +43,24 @@ void InputQueue::push(PipelineInput input) {
 std::optional<PipelineInput> InputQueue::pop(std::chrono::milliseconds timeout) {
   std::unique_lock<std::mutex> lock(mutex_);
   ready_.wait_for(lock, timeout, [this] { return closed_ || !items_.empty(); });
+  return take_front();
+}
+
+// Never waits: a zero-timeout wait still sleeps in the kernel until the
+// deadline plus the timer slack (~60 us here), which the deterministic mode,
+// trying after every input, paid 16,000 times on the demo flight (1 s of 1.9).
+std::optional<PipelineInput> InputQueue::try_pop() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return take_front();
+}
+
+std::optional<PipelineInput> InputQueue::take_front() {
   if (items_.empty()) return std::nullopt;
   PipelineInput front = std::move(items_.front());
   items_.pop_front();
   images_ -= is_image(front);
   return front;
 }
-
-std::optional<PipelineInput> InputQueue::try_pop() { return pop(std::chrono::milliseconds(0)); }
 
 void InputQueue::close() {
   {

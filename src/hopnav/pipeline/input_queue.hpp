@@ -26,7 +26,7 @@ class InputQueue {
   void push(PipelineInput input);
   // Waits up to `timeout` for an input; empty on timeout or after close().
   std::optional<PipelineInput> pop(std::chrono::milliseconds timeout);
-  std::optional<PipelineInput> try_pop();
+  std::optional<PipelineInput> try_pop();  // never waits
   void close();  // wakes every waiting pop
 
   InputQueueCounters counters() const;
@@ -34,6 +34,7 @@ class InputQueue {
 
  private:
   void drop_oldest(bool image);
+  std::optional<PipelineInput> take_front();  // the mutex held
 
   size_t max_images_, max_sensors_;
   mutable std::mutex mutex_;
