@@ -44,17 +44,21 @@ void normalise_l2hys(float* hist, size_t n, float threshold) {
 
 }  // namespace
 
-HogLookupTable::HogLookupTable(const cv::Mat& grey_map, const HogOptions& options, cv::Rect area)
-    : options_(options), area_(area.area() > 0 ? area : cv::Rect(0, 0, grey_map.cols, grey_map.rows)) {
-  const auto start = std::chrono::steady_clock::now();
-  options_.validate();
+cv::Rect validated_hog_area(const cv::Mat& grey_map, const HogOptions& options, cv::Rect area) {
+  options.validate();
   if (grey_map.type() != CV_8UC1) throw Error("hog: the map must be 8-bit grey");
-  if ((area_ & cv::Rect(0, 0, grey_map.cols, grey_map.rows)) != area_) {
-    throw Error("hog: the tabulated area lies outside the map");
-  }
-  if (area_.width < options_.window || area_.height < options_.window) {
+  const cv::Rect whole(0, 0, grey_map.cols, grey_map.rows);
+  const cv::Rect resolved = area.area() > 0 ? area : whole;
+  if ((resolved & whole) != resolved) throw Error("hog: the tabulated area lies outside the map");
+  if (resolved.width < options.window || resolved.height < options.window) {
     throw Error("hog: the map (or tabulated area) is smaller than one window");
   }
+  return resolved;
+}
+
+HogLookupTable::HogLookupTable(const cv::Mat& grey_map, const HogOptions& options, cv::Rect area)
+    : options_(options), area_(validated_hog_area(grey_map, options, area)) {
+  const auto start = std::chrono::steady_clock::now();
   const cv::Mat region = grey_map(area_);  // a view: borders read the pixels around it
   const int block = options_.block, cell = options_.cell, bins = options_.bins;
   const int cells = options_.cells_per_block_side();

@@ -6,6 +6,11 @@
 
 namespace hopnav {
 
+// The area windows may cover (`area`, or the whole map when empty), after
+// checking the options, the map's type and that the area lies inside the map
+// and holds at least one window; throws naming what is wrong.
+cv::Rect validated_hog_area(const cv::Mat& grey_map, const HogOptions& options, cv::Rect area);
+
 // The paper's "HOG lookup table at every pixel" of the map.
 //
 // Design: a HOG window descriptor is the concatenation of its normalised

@@ -17,18 +17,10 @@ HogTileCache::HogTileCache(const cv::Mat& grey_map, const HogOptions& hog,
                            const HogCacheOptions& options, cv::Rect area)
     : grey_(grey_map),
       hog_(hog),
-      area_(area.area() > 0 ? area : cv::Rect(0, 0, grey_map.cols, grey_map.rows)),
+      area_(validated_hog_area(grey_map, hog, area)),
       tile_px_(options.tile_px),
       budget_bytes_(static_cast<size_t>(options.budget_mib * kBytesPerMib)),
       prefetch_px_(options.prefetch_px) {
-  hog_.validate();
-  if (grey_map.type() != CV_8UC1) throw Error("hog: the map must be 8-bit grey");
-  if ((area_ & cv::Rect(0, 0, grey_map.cols, grey_map.rows)) != area_) {
-    throw Error("hog: the tabulated area lies outside the map");
-  }
-  if (area_.width < hog_.window || area_.height < hog_.window) {
-    throw Error("hog: the map (or tabulated area) is smaller than one window");
-  }
   if (tile_px_ < 1) throw Error("hog_cache: tile_px must be positive");
   const int positions_x = max_x() - min_x() + 1, positions_y = max_y() - min_y() + 1;
   // A map whose whole table fits in half the budget is one tile: tiling would
@@ -102,7 +94,7 @@ void HogTileCache::install(Slot& slot, TablePtr table) {
 std::shared_ptr<const HogLookupTable> HogTileCache::table_for_window(int x, int y) {
   if (!contains_window(x, y)) throw Error("hog: window outside the map");
   const int i = (x - min_x()) / tile_px_, j = (y - min_y()) / tile_px_;
-  const size_t index = static_cast<size_t>(j) * static_cast<size_t>(tiles_x_) + static_cast<size_t>(i);
+  const size_t index = slot_index(i, j);
   Slot& slot = slots_[index];
   slot.last_used = ++clock_;
   if (slot.table) return slot.table;
@@ -170,7 +162,7 @@ void HogTileCache::prefetch_near(int x, int y) {
     std::lock_guard<std::mutex> lock(mutex_);
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) {
-        const size_t index = static_cast<size_t>(j) * static_cast<size_t>(tiles_x_) + static_cast<size_t>(i);
+        const size_t index = slot_index(i, j);
         if (slots_[index].table || pending_.count(index)) continue;
         std::promise<TablePtr>& p = promises_[index];
         pending_[index] = p.get_future().share();
@@ -192,8 +184,8 @@ void HogTileCache::prefetch_loop() {
     queue_.pop_front();
     std::promise<TablePtr> promise = std::move(promises_.at(index));
     promises_.erase(index);
-    const cv::Rect area = tile_area(static_cast<int>(index % static_cast<size_t>(tiles_x_)),
-                                    static_cast<int>(index / static_cast<size_t>(tiles_x_)));
+    const cv::Point tile = tile_of_slot(index);
+    const cv::Rect area = tile_area(tile.x, tile.y);
     lock.unlock();
     try {
       promise.set_value(std::make_shared<const HogLookupTable>(grey_, hog_, area));

@@ -65,6 +65,13 @@ class HogTileCache {
   double build_seconds() const { return build_seconds_; }  // all tiles built so far
 
  private:
+  // Slots are row-major over tiles: (i, j) is column i, row j.
+  size_t slot_index(int i, int j) const {
+    return static_cast<size_t>(j) * static_cast<size_t>(tiles_x_) + static_cast<size_t>(i);
+  }
+  cv::Point tile_of_slot(size_t index) const {
+    return {static_cast<int>(index % static_cast<size_t>(tiles_x_)), static_cast<int>(index / static_cast<size_t>(tiles_x_))};
+  }
   struct Slot {
     std::shared_ptr<const HogLookupTable> table;
     std::uint64_t last_used = 0;

@@ -5,6 +5,7 @@
 #include <gdal_utils.h>
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <opencv2/core.hpp>
@@ -284,29 +285,28 @@ Map build_map_uncached(const MapOptions& options) {
   return compose(inputs, grid, options);
 }
 
+// The map from options.cache_file when it was made from the same inputs and
+// options (and, when `grid` is given, on that grid), else built and cached.
+// A colour map is not cached: the cache holds the grey raster only.
+Map cached_map(const MapOptions& options, const MapGrid* grid, const std::function<Map()>& build) {
+  const bool cached = !options.cache_file.empty() && !options.colour;
+  if (cached) {
+    auto map = load_map_cache(options.cache_file, map_cache_key(options));
+    if (map && (!grid || map->grid() == *grid)) return std::move(*map);  // a cache on another grid is stale here
+  }
+  Map map = build();
+  if (cached) write_map_cache(map, options.cache_file, map_cache_key(options));
+  return map;
+}
 }  // namespace
 
 Map build_map(const MapOptions& options) {
-  // A colour map is not cached: the cache holds the grey raster only.
-  const bool cached = !options.cache_file.empty() && !options.colour;
-  if (cached) {
-    if (auto map = load_map_cache(options.cache_file, map_cache_key(options))) return std::move(*map);
-  }
-  Map map = build_map_uncached(options);
-  if (cached) write_map_cache(map, options.cache_file, map_cache_key(options));
-  return map;
+  return cached_map(options, nullptr, [&] { return build_map_uncached(options); });
 }
 
 Map build_map_on_grid(const MapOptions& options, const MapGrid& grid) {
   check_grid_size(grid.width, grid.height, options);
-  const bool cached = !options.cache_file.empty() && !options.colour;
-  if (cached) {
-    auto map = load_map_cache(options.cache_file, map_cache_key(options));
-    if (map && map->grid() == grid) return std::move(*map);  // a cache on another grid is stale here
-  }
-  Map map = compose(locate_all(options), grid, options);
-  if (cached) write_map_cache(map, options.cache_file, map_cache_key(options));
-  return map;
+  return cached_map(options, &grid, [&] { return compose(locate_all(options), grid, options); });
 }
 
 }  // namespace hopnav
