@@ -68,28 +68,20 @@ void BM_DistanceFromTable(benchmark::State& state, const std::string& preset) {
 BENCHMARK_CAPTURE(BM_DistanceFromTable, paper, std::string("paper"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_DistanceFromTable, hopnav, std::string("hopnav"))->Unit(benchmark::kMicrosecond);
 
-void BM_ParticleSearch(benchmark::State& state, const std::string& preset) {
-  const hopnav::HopConfig c = hopnav::HopConfig::from_preset(preset);
-  hopnav::HogTileCache table(demo_map().grey(), c.hog, c.hog_cache);
-  hopnav::ParticleSearch search(table, c.search);
-  const hopnav::FrameDescriptor frame(hopnav::compute_window_descriptor(demo_map().grey(), {300, 300}, c.hog));
-  for (auto _ : state) benchmark::DoNotOptimize(search.search(frame, {307.0, 294.0}));
-}
-BENCHMARK_CAPTURE(BM_ParticleSearch, paper, std::string("paper"))->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_ParticleSearch, hopnav, std::string("hopnav"))->Unit(benchmark::kMicrosecond);
-
-// An outlier frame: no level accepts (distance threshold 0), so the coarse
-// and then the fine level run; the fine level costs the difference.
-void BM_ParticleSearchBothLevels(benchmark::State& state, const std::string& preset) {
+// `outlier`: no level accepts (distance threshold 0), so the coarse and then
+// the fine level run; the fine level costs the difference.
+void BM_ParticleSearch(benchmark::State& state, const std::string& preset, bool outlier) {
   hopnav::HopConfig c = hopnav::HopConfig::from_preset(preset);
-  c.search.distance_threshold = 0.0;
+  if (outlier) c.search.distance_threshold = 0.0;
   hopnav::HogTileCache table(demo_map().grey(), c.hog, c.hog_cache);
   hopnav::ParticleSearch search(table, c.search);
   const hopnav::FrameDescriptor frame(hopnav::compute_window_descriptor(demo_map().grey(), {300, 300}, c.hog));
   for (auto _ : state) benchmark::DoNotOptimize(search.search(frame, {307.0, 294.0}));
 }
-BENCHMARK_CAPTURE(BM_ParticleSearchBothLevels, paper, std::string("paper"))->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_ParticleSearchBothLevels, hopnav, std::string("hopnav"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ParticleSearch, paper, std::string("paper"), false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ParticleSearch, hopnav, std::string("hopnav"), false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ParticleSearch, paper_outlier, std::string("paper"), true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ParticleSearch, hopnav_outlier, std::string("hopnav"), true)->Unit(benchmark::kMicrosecond);
 
 void BM_GlobalSearch(benchmark::State& state) {
   hopnav::GlobalSearchOptions o;

@@ -48,6 +48,18 @@ const LargeMap& large_map() {
   return m;
 }
 
+// The mosaic, or nothing after marking the benchmark skipped with the reason.
+const LargeMap* large_map_or_skip(benchmark::State& state) {
+  const LargeMap& m = large_map();
+  if (!m.map) {
+    state.SkipWithError(m.error.c_str());
+    return nullptr;
+  }
+  return &m;
+}
+
+double megapixels(const hopnav::Map& map) { return map.width() * static_cast<double>(map.height()) / 1e6; }
+
 // A second-date frame centred on `centre` (map px).
 cv::Mat frame_at(const hopnav::Registrar& r, const hopnav::Map& world, int window, cv::Point2d centre) {
   const cv::Point2d tl = r.top_left_of(centre);
@@ -60,11 +72,9 @@ cv::Mat frame_at(const hopnav::Registrar& r, const hopnav::Map& world, int windo
 // Argument 1: an outlier frame (distance threshold 0: no level accepts), so
 // the coarse and then the fine level run: the fine level costs the difference.
 void BM_LargeMapLocalSearch(benchmark::State& state) {
-  const LargeMap& m = large_map();
-  if (!m.map) {
-    state.SkipWithError(m.error.c_str());
-    return;
-  }
+  const LargeMap* found = large_map_or_skip(state);
+  if (!found) return;
+  const LargeMap& m = *found;
   cv::setNumThreads(1);
   hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   if (state.range(0) == 1) config.search.distance_threshold = 0.0;
@@ -73,18 +83,16 @@ void BM_LargeMapLocalSearch(benchmark::State& state) {
   const cv::Mat frame = frame_at(registrar, *m.world, config.hog.window, centre);
   registrar.locate_near(frame, centre + cv::Point2d(5, -5));  // its HOG tile is built here, not timed
   for (auto _ : state) benchmark::DoNotOptimize(registrar.locate_near(frame, centre + cv::Point2d(5, -5)));
-  state.counters["map_mpx"] = m.map->width() * static_cast<double>(m.map->height()) / 1e6;
+  state.counters["map_mpx"] = megapixels(*m.map);
 }
 BENCHMARK(BM_LargeMapLocalSearch)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // A global search over the whole map from a place on it (its pyramid and
 // spectra are built before the clock starts).
 void BM_LargeMapGlobalSearch(benchmark::State& state) {
-  const LargeMap& m = large_map();
-  if (!m.map) {
-    state.SkipWithError(m.error.c_str());
-    return;
-  }
+  const LargeMap* found = large_map_or_skip(state);
+  if (!found) return;
+  const LargeMap& m = *found;
   cv::setNumThreads(1);
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   hopnav::Registrar registrar(*m.map, config);
@@ -96,7 +104,7 @@ void BM_LargeMapGlobalSearch(benchmark::State& state) {
     const hopnav::Registration r = registrar.locate_global(frame);
     error_px = cv::norm(r.centre - centre);
   }
-  state.counters["map_mpx"] = m.map->width() * static_cast<double>(m.map->height()) / 1e6;
+  state.counters["map_mpx"] = megapixels(*m.map);
   state.counters["error_px"] = error_px;
 }
 BENCHMARK(BM_LargeMapGlobalSearch)->Unit(benchmark::kMillisecond);

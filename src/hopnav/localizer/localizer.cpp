@@ -275,7 +275,6 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
       m.notes.push_back("flow_implausible_speed");
       d.reset();
     }
-    m.has_step = true;
     if (d) {
       m.step_px = {d->y() * map_.px_per_m(), -d->x() * map_.px_per_m()};  // (east, -north) in px
       m.step_sigma_m = options_.flow_sigma_fraction * std::hypot(d->x(), d->y());
@@ -312,7 +311,6 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
   const cv::Mat& rectified = m.rectified.image;
   const cv::Point2d step_px = m.step_px;
   const double step_sigma = m.step_sigma_m;
-  auto t = Clock::now();
 
   if (!can_register) {
     if (state_ != TrackState::initialising) {
@@ -332,7 +330,7 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
     sigma_m_ = grown_sigma(sigma_m_, step_sigma);
     bool fixed = false;
     if (options_.register_frames) {
-      t = Clock::now();
+      const auto t = Clock::now();
       const bool lost = state_ == TrackState::lost;
       if (!lost) fixed = register_near(rectified, predicted, e);
       e.times.search_ms = ms_since(t);

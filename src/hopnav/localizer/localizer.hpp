@@ -56,8 +56,7 @@ struct FrameMotion {
   bool can_register = false;  // the rectified frame covers the window
   bool gap = false;           // the previous frame is more than max_frame_gap_s old
   double gap_s = 0.0;
-  bool has_step = false;      // a flow step was estimated (from the previous frame)
-  cv::Point2d step_px;        // map pixels
+  cv::Point2d step_px;        // map pixels (0 without a previous frame)
   double step_sigma_m = 0.0;  // its 1-sigma (kNoFlowSigmaM when the flow failed)
   int tracks = 0;
   StageTimes times;
