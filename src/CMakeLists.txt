@@ -7,7 +7,9 @@ add_library(hopnav_core
   hopnav/geo/map_builder.cpp
   hopnav/geo/map_options.cpp
   hopnav/features/hog_options.cpp
+  hopnav/features/hog_weights.cpp
   hopnav/features/hog_lookup.cpp
+  hopnav/features/window_descriptor.cpp
   hopnav/features/hog_cache_options.cpp
   hopnav/features/hog_tile_cache.cpp
   hopnav/features/descriptor_distance.cpp

@@ -4,6 +4,7 @@
 
 #include "hopnav/config/hop_config.hpp"
 #include "hopnav/features/descriptor_distance.hpp"
+#include "hopnav/features/window_descriptor.hpp"
 #include "hopnav/geo/map_builder.hpp"
 #include "hopnav/search/global_search.hpp"
 #include "hopnav/search/particle_search.hpp"
@@ -47,9 +48,9 @@ BENCHMARK_CAPTURE(BM_HogTableBuild, paper, std::string("paper"))->Unit(benchmark
 BENCHMARK_CAPTURE(BM_HogTableBuild, hopnav, std::string("hopnav"))->Unit(benchmark::kMillisecond);
 
 void BM_FrameDescriptor(benchmark::State& state, const std::string& preset) {
-  const hopnav::HogOptions hog = hog_of(preset);
+  const hopnav::WindowDescriptor descriptor(hog_of(preset));  // as the registrar holds it
   for (auto _ : state) {
-    benchmark::DoNotOptimize(hopnav::compute_window_descriptor(demo_map().grey(), {300, 300}, hog));
+    benchmark::DoNotOptimize(descriptor.compute(demo_map().grey(), {300, 300}));
   }
 }
 BENCHMARK_CAPTURE(BM_FrameDescriptor, paper, std::string("paper"))->Unit(benchmark::kMicrosecond);

@@ -6,6 +6,7 @@
 #include "hopnav/core/error.hpp"
 #include "hopnav/features/descriptor_distance.hpp"
 #include "hopnav/features/hog_lookup.hpp"
+#include "hopnav/features/window_descriptor.hpp"
 #include "hopnav/geo/map_builder.hpp"
 #include "support/test_data.hpp"
 
@@ -103,6 +104,61 @@ TEST(HogTable, RejectsWindowsOffTheMapAndBadInput) {
                hopnav::Error);
   EXPECT_THROW(hopnav::compute_window_descriptor(demo_grey(), {demo_grey().cols - 100, 0}, layout(32, 192)),
                hopnav::Error);
+}
+
+// The frame's descriptor is computed by our own accumulation, not by
+// cv::HOGDescriptor (for speed); it must still be OpenCV's, at the image's
+// corners (border gradients) and anywhere inside, for every layout.
+double worst_window_difference(const hopnav::HogOptions& o, const cv::Mat& grey, unsigned seed) {
+  const cv::HOGDescriptor hog = o.make_descriptor();
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> px(0, grey.cols - o.window), py(0, grey.rows - o.window);
+  std::vector<cv::Point> origins = {{0, 0}, {grey.cols - o.window, 0}, {0, grey.rows - o.window},
+                                    {grey.cols - o.window, grey.rows - o.window}};
+  for (int i = 0; i < 40; ++i) origins.emplace_back(px(rng), py(rng));
+  double worst = 0.0;
+  for (const auto& p : origins) {
+    std::vector<float> expected;
+    hog.compute(grey(cv::Rect(p, cv::Size(o.window, o.window))), expected);
+    const std::vector<float> got = hopnav::compute_window_descriptor(grey, p, o);
+    EXPECT_EQ(got.size(), expected.size());
+    for (size_t i = 0; i < got.size() && i < expected.size(); ++i) {
+      worst = std::max(worst, static_cast<double>(std::abs(got[i] - expected[i])));
+    }
+  }
+  return worst;
+}
+
+TEST_P(HogLayouts, FrameWindowDescriptorEqualsOpenCv) {
+  const auto [cell, window] = GetParam();
+  const double worst = worst_window_difference(layout(cell, window), demo_grey(), 13);
+  std::printf("cell %d, window %d: frame descriptor's largest difference from OpenCV %.3g\n", cell, window, worst);
+  EXPECT_LT(worst, 2e-5);
+}
+
+TEST(HogWindowDescriptor, MatchesOpenCvWithGammaAndAStrideOfTwoCells) {
+  hopnav::HogOptions gamma = layout(32, 192);
+  gamma.gamma_correction = true;
+  EXPECT_LT(worst_window_difference(gamma, demo_grey(), 17), 2e-5);
+  hopnav::HogOptions wide = layout(16, 192);
+  wide.block = 64;  // four cells a side, blocks overlapping by two
+  wide.stride = 32;
+  EXPECT_LT(worst_window_difference(wide, demo_grey(), 19), 2e-5);
+  // A window-sized image: no pixels around it at all.
+  const cv::Mat exact = demo_grey()(cv::Rect(250, 200, 192, 192)).clone();
+  EXPECT_LT(worst_window_difference(layout(32, 192), exact, 23), 2e-5);
+}
+
+TEST(HogWindowDescriptor, RejectsBadInput) {
+  const hopnav::HogOptions o = layout(32, 192);
+  EXPECT_THROW(hopnav::compute_window_descriptor(demo_grey(), {-1, 0}, o), hopnav::Error);
+  EXPECT_THROW(hopnav::compute_window_descriptor(cv::Mat(191, 300, CV_8UC1, cv::Scalar(9)), {0, 0}, o),
+               hopnav::Error);
+  EXPECT_THROW(hopnav::compute_window_descriptor(cv::Mat(300, 300, CV_32FC1, cv::Scalar(0)), {0, 0}, o),
+               hopnav::Error);
+  hopnav::HogOptions bad = o;
+  bad.stride = 48;  // (window - block) not a multiple of it
+  EXPECT_THROW(hopnav::compute_window_descriptor(demo_grey(), {0, 0}, bad), hopnav::Error);
 }
 
 TEST(HogDistance, IsZeroForTheSameWindowAndBounded) {

@@ -7,6 +7,7 @@
 #include "hopnav/eval/crop_trials.hpp"
 #include "hopnav/features/descriptor_distance.hpp"
 #include "hopnav/features/hog_tile_cache.hpp"
+#include "hopnav/features/window_descriptor.hpp"
 #include "hopnav/search/registrar.hpp"
 #include "support/demo_maps.hpp"
 

@@ -12,6 +12,7 @@
 #include "hopnav/core/error.hpp"
 #include "hopnav/features/descriptor_distance.hpp"
 #include "hopnav/features/hog_tile_cache.hpp"
+#include "hopnav/features/window_descriptor.hpp"
 #include "hopnav/geo/map_builder.hpp"
 #include "hopnav/geo/map_cache.hpp"
 #include "hopnav/search/global_search.hpp"

@@ -4,6 +4,7 @@
 
 #include "hopnav/core/error.hpp"
 #include "hopnav/eval/crop_trials.hpp"
+#include "hopnav/features/window_descriptor.hpp"
 #include "hopnav/geo/map_builder.hpp"
 #include "hopnav/search/global_search.hpp"
 #include "hopnav/search/particle_search.hpp"

@@ -5,44 +5,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hopnav/core/error.hpp"
+#include "hopnav/features/hog_weights.hpp"
 
 namespace hopnav {
-namespace {
-
-// Weight of pixel offset j (0..block-1) within a block into cell c along one
-// axis: OpenCV's bilinear interpolation between cell centres; offsets beyond
-// the outermost cell centres keep only their share of the nearest cell.
-float cell_weight(int c, int j, int cell, int cells) {
-  float t = (static_cast<float>(j) + 0.5f) / static_cast<float>(cell) - 0.5f;
-  const int i0 = static_cast<int>(std::floor(t));
-  const float f = t - static_cast<float>(i0);
-  float w = 0.0f;
-  if (c == i0 && i0 >= 0 && i0 < cells) w += 1.0f - f;
-  if (c == i0 + 1 && i0 + 1 < cells) w += f;
-  return w;
-}
-
-// The separable factor of OpenCV's per-block Gaussian, exp(-(j - block/2)^2 * scale).
-float gaussian_weight(int j, int block, float scale) {
-  const float d = static_cast<float>(j) - static_cast<float>(block) * 0.5f;
-  return std::exp(-(d * d) * scale);
-}
-
-// cv::HOGDescriptor's normalizeBlockHistogram: L2, clip, L2 again.
-void normalise_l2hys(float* hist, size_t n, float threshold) {
-  float sum = 0.0f;
-  for (size_t i = 0; i < n; ++i) sum += hist[i] * hist[i];
-  float scale = 1.0f / (std::sqrt(sum) + static_cast<float>(n) * 0.1f);
-  sum = 0.0f;
-  for (size_t i = 0; i < n; ++i) {
-    hist[i] = std::min(hist[i] * scale, threshold);
-    sum += hist[i] * hist[i];
-  }
-  scale = 1.0f / (std::sqrt(sum) + 1e-3f);
-  for (size_t i = 0; i < n; ++i) hist[i] *= scale;
-}
-
-}  // namespace
 
 cv::Rect validated_hog_area(const cv::Mat& grey_map, const HogOptions& options, cv::Rect area) {
   options.validate();
@@ -60,7 +25,7 @@ HogLookupTable::HogLookupTable(const cv::Mat& grey_map, const HogOptions& option
     : options_(options), area_(validated_hog_area(grey_map, options, area)) {
   const auto start = std::chrono::steady_clock::now();
   const cv::Mat region = grey_map(area_);  // a view: borders read the pixels around it
-  const int block = options_.block, cell = options_.cell, bins = options_.bins;
+  const int block = options_.block, bins = options_.bins;
   const int cells = options_.cells_per_block_side();
   block_cols_ = region.cols - block + 1;
   block_rows_ = region.rows - block + 1;
@@ -82,16 +47,9 @@ HogLookupTable::HogLookupTable(const cv::Mat& grey_map, const HogOptions& option
     }
   }
 
-  const double sigma = hog.getWinSigma();
-  const float scale = static_cast<float>(1.0 / (sigma * sigma * 2.0));
-  std::vector<cv::Mat> kernels(static_cast<size_t>(cells));  // kernel of cell c, both axes
-  for (int c = 0; c < cells; ++c) {
-    kernels[static_cast<size_t>(c)].create(block, 1, CV_32F);
-    for (int j = 0; j < block; ++j) {
-      kernels[static_cast<size_t>(c)].at<float>(j) =
-          gaussian_weight(j, block, scale) * cell_weight(c, j, cell, cells);
-    }
-  }
+  const std::vector<std::vector<float>> weights = hog_axis_weights(options_);
+  std::vector<cv::Mat> kernels;  // kernel of cell c, both axes
+  for (const auto& w : weights) kernels.push_back(cv::Mat(w, true));
   const cv::Mat one = cv::Mat::ones(1, 1, CV_32F);
 
   blocks_.assign(static_cast<size_t>(block_cols_) * block_rows_ * block_size_, 0.0f);
@@ -115,10 +73,9 @@ HogLookupTable::HogLookupTable(const cv::Mat& grey_map, const HogOptions& option
       }
     }
   }
-  const float threshold = static_cast<float>(hog.L2HysThreshold);
   block_sums_.resize(2 * blocks_.size() / block_size_);
   for (size_t i = 0, k = 0; i < blocks_.size(); i += block_size_, k += 2) {
-    normalise_l2hys(&blocks_[i], block_size_, threshold);
+    normalise_l2hys(&blocks_[i], block_size_);
     float sum = 0.0f, sum2 = 0.0f;
     for (size_t j = 0; j < block_size_; ++j) sum += blocks_[i + j], sum2 += blocks_[i + j] * blocks_[i + j];
     block_sums_[k] = sum;
@@ -138,19 +95,6 @@ std::vector<float> HogLookupTable::descriptor(int x, int y) const {
       out.insert(out.end(), h, h + block_size_);
     }
   }
-  return out;
-}
-
-std::vector<float> compute_window_descriptor(const cv::Mat& grey, cv::Point origin,
-                                             const HogOptions& options) {
-  const cv::Rect window(origin, cv::Size(options.window, options.window));
-  if ((window & cv::Rect(0, 0, grey.cols, grey.rows)) != window) {
-    throw Error("hog: the frame window lies outside the image");
-  }
-  if (grey.type() != CV_8UC1) throw Error("hog: the frame must be 8-bit grey");
-  std::vector<float> out;
-  // A ROI view: HOGDescriptor reads the pixels around it for border gradients.
-  options.make_descriptor().compute(grey(window), out);
   return out;
 }
 

@@ -71,10 +71,4 @@ class HogLookupTable {
   double build_seconds_ = 0.0;
 };
 
-// The descriptor of a frame's window (top-left `origin`, options.window wide)
-// by cv::HOGDescriptor itself; pixels around the window, where the image has
-// them, feed the border gradients just as the map's neighbours do in the table.
-std::vector<float> compute_window_descriptor(const cv::Mat& grey, cv::Point origin,
-                                             const HogOptions& options);
-
 }  // namespace hopnav

@@ -6,10 +6,9 @@
 namespace hopnav {
 namespace {
 // cv::HOGDescriptor defaults we keep fixed: 1-px derivative aperture, the
-// block Gaussian from the block size, L2-Hys normalisation clipped at 0.2.
+// block Gaussian from the block size, L2-Hys normalisation (kL2HysThreshold).
 constexpr int kDerivAperture = 1;
 constexpr double kWinSigmaFromBlock = -1.0;
-constexpr double kL2HysThreshold = 0.2;
 constexpr int kPyramidLevels = cv::HOGDescriptor::DEFAULT_NLEVELS;
 constexpr int kMaxSide = 4096;
 }  // namespace
@@ -45,7 +44,7 @@ nlohmann::json HogOptions::to_json() const {
 cv::HOGDescriptor HogOptions::make_descriptor() const {
   return cv::HOGDescriptor(cv::Size(window, window), cv::Size(block, block),
                            cv::Size(stride, stride), cv::Size(cell, cell), bins, kDerivAperture,
-                           kWinSigmaFromBlock, cv::HOGDescriptor::L2Hys, kL2HysThreshold,
+                           kWinSigmaFromBlock, cv::HOGDescriptor::L2Hys, HogOptions::kL2HysThreshold,
                            gamma_correction, kPyramidLevels, false);
 }
 

@@ -18,6 +18,8 @@ struct HogOptions {
   int window = 192;
   // OpenCV's square-root gamma; off, as in HOGDescriptor's explicit constructor.
   bool gamma_correction = false;
+  // L2-Hys clips normalised block entries here (OpenCV's default, fixed).
+  static constexpr double kL2HysThreshold = 0.2;
 
   void read(JsonReader& in);  // validates the layout too
   nlohmann::json to_json() const;

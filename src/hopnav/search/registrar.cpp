@@ -11,6 +11,7 @@ Registrar::Registrar(const Map& map, const HopConfig& config, cv::Rect table_are
     : map_(map),
       config_(config),
       table_(map.grey(), config.hog, config.hog_cache, table_area),
+      frame_hog_(config.hog),
       search_(table_, config.search) {}
 
 cv::Point2d Registrar::top_left_of(cv::Point2d centre) const {
@@ -36,8 +37,7 @@ cv::Mat Registrar::frame_window(const cv::Mat& frame) const {
 
 FrameDescriptor Registrar::frame_descriptor(const cv::Mat& frame) const {
   const int w = config_.hog.window;
-  return FrameDescriptor(compute_window_descriptor(
-      frame, {(frame.cols - w) / 2, (frame.rows - w) / 2}, config_.hog));
+  return FrameDescriptor(frame_hog_.compute(frame, {(frame.cols - w) / 2, (frame.rows - w) / 2}));
 }
 
 Registration Registrar::locate_near(const cv::Mat& frame, cv::Point2d predicted_centre) {

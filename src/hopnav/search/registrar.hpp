@@ -5,6 +5,7 @@
 
 #include "hopnav/config/hop_config.hpp"
 #include "hopnav/features/hog_tile_cache.hpp"
+#include "hopnav/features/window_descriptor.hpp"
 #include "hopnav/geo/map.hpp"
 #include "hopnav/search/global_search.hpp"
 #include "hopnav/search/particle_search.hpp"
@@ -48,6 +49,7 @@ class Registrar {
   const Map& map_;
   HopConfig config_;
   HogTileCache table_;
+  WindowDescriptor frame_hog_;  // the frame side of every distance
   ParticleSearch search_;
   std::unique_ptr<GlobalSearch> global_;  // built on first use: it costs the map's FFT
 };
