@@ -69,15 +69,20 @@ void BM_DistanceFromTable(benchmark::State& state, const std::string& preset) {
 BENCHMARK_CAPTURE(BM_DistanceFromTable, paper, std::string("paper"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_DistanceFromTable, hopnav, std::string("hopnav"))->Unit(benchmark::kMicrosecond);
 
-// `outlier`: no level accepts (distance threshold 0), so the coarse and then
-// the fine level run; the fine level costs the difference.
+// `outlier`: no level accepts (distance threshold 0, and the prediction
+// 100 px from where the frame is, so that no node matches it exactly), so the
+// coarse and then the fine level run; the fine level costs the difference.
 void BM_ParticleSearch(benchmark::State& state, const std::string& preset, bool outlier) {
   hopnav::HopConfig c = hopnav::HopConfig::from_preset(preset);
   if (outlier) c.search.distance_threshold = 0.0;
   hopnav::HogTileCache table(demo_map().grey(), c.hog, c.hog_cache);
   hopnav::ParticleSearch search(table, c.search);
   const hopnav::FrameDescriptor frame(hopnav::compute_window_descriptor(demo_map().grey(), {300, 300}, c.hog));
-  for (auto _ : state) benchmark::DoNotOptimize(search.search(frame, {307.0, 294.0}));
+  hopnav::SearchResult r;
+  const cv::Point2d predicted(outlier ? 407.0 : 307.0, 294.0);
+  for (auto _ : state) benchmark::DoNotOptimize(r = search.search(frame, predicted));
+  state.counters["distances"] = r.evaluated;
+  state.counters["fine"] = r.level == hopnav::SearchLevel::fine ? 1 : 0;
 }
 BENCHMARK_CAPTURE(BM_ParticleSearch, paper, std::string("paper"), false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ParticleSearch, hopnav, std::string("hopnav"), false)->Unit(benchmark::kMicrosecond);

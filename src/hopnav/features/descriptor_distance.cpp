@@ -8,9 +8,21 @@
 namespace hopnav {
 namespace {
 
+// Eight independent partial sums: a single running sum is one long chain of
+// dependent adds the compiler may not reorder (no -ffast-math), so it runs at
+// the adder's latency; eight lanes become SIMD multiply-adds (the distance
+// is most of a particle search's time).
+constexpr size_t kDotLanes = 8;
+
 float dot(const float* a, const float* b, size_t n) {
+  float lanes[kDotLanes] = {};
+  size_t i = 0;
+  for (; i + kDotLanes <= n; i += kDotLanes) {
+    for (size_t k = 0; k < kDotLanes; ++k) lanes[k] += a[i + k] * b[i + k];
+  }
   float s = 0.0f;
-  for (size_t i = 0; i < n; ++i) s += a[i] * b[i];
+  for (; i < n; ++i) s += a[i] * b[i];
+  for (size_t k = 0; k < kDotLanes; ++k) s += lanes[k];
   return s;
 }
 
