@@ -134,11 +134,14 @@ TEST(Config, MalformedFileIsAnErrorNamingTheFile) {
 TEST(Config, TrackerKeysAreReadEchoedAndBounded) {
   const HopConfig c = HopConfig::from_json(
       json{{"localizer",
-            {{"tracker", {{"track_scale", 1.0}, {"lk_window_px", 21}, {"lk_levels", 4}, {"forward_backward", false}}}}}},
+            {{"tracker", {{"track_scale", 1.0}, {"lk_window_px", 21}, {"lk_levels", 4}, {"lk_backward_levels", 2},
+                           {"forward_backward", false}}}}}},
       ".");
   EXPECT_EQ(c.localizer.tracker.track_scale, 1.0);
   EXPECT_EQ(c.localizer.tracker.lk_window_px, 21);
   EXPECT_EQ(c.localizer.tracker.lk_levels, 4);
+  EXPECT_EQ(c.localizer.tracker.lk_backward_levels, 2);
+  EXPECT_EQ(c.to_json()["localizer"]["tracker"]["lk_backward_levels"], 2);
   EXPECT_FALSE(c.localizer.tracker.forward_backward);
   EXPECT_EQ(c.to_json()["localizer"]["tracker"]["lk_window_px"], 21);
   EXPECT_EQ(HopConfig::from_preset("hopnav").localizer.tracker.track_scale, 0.5);

@@ -136,3 +136,31 @@ TEST(Tracker, AfterAResetTheNextFrameStartsNewTracks) {
   EXPECT_TRUE(tracker.track(frame(80.0)).empty());  // nothing to pair with
   EXPECT_GT(tracker.track(frame(120.0)).size(), 60u);
 }
+
+// The backward check runs on the finest level only (lk_backward_levels 0),
+// starting from the common motion. A yawing vehicle moves the frame's corners
+// far from the median shift (17 px at a corner for 4 degrees, half size):
+// started from the fitted rotation, tracks survive a turn as they do with the
+// full pyramid (from the median shift alone 4 degrees kept 101 of 139).
+TEST(Tracker, SingleLevelBackwardCheckKeepsTracksThroughAYaw) {
+  hopnav::CameraOptions cam;
+  const cv::Point2d start = world().pixel_to_local({390.0, 390.0});
+  hopnav::FrameRenderer renderer(world());
+  constexpr double kPi = 3.14159265358979;
+  for (const double yaw_deg : {2.0, 4.0, 8.0}) {
+    size_t kept[2] = {0, 0};
+    for (const int levels : {0, 3}) {
+      hopnav::TrackerOptions options;
+      options.lk_backward_levels = levels;
+      hopnav::FeatureTracker tracker(options);
+      tracker.track(renderer.render(cam, {start, 2000.0, hopnav::attitude_quaternion(0, 0, 0)}));
+      const auto pairs = tracker.track(renderer.render(
+          cam, {start + cv::Point2d(60.0, 30.0), 2000.0, hopnav::attitude_quaternion(0, 0, yaw_deg * kPi / 180.0)}));
+      kept[levels == 0 ? 0 : 1] = pairs.size();
+    }
+    std::printf("yaw %.0f deg: %zu tracks with a one-level backward check, %zu with four\n", yaw_deg, kept[0],
+                kept[1]);
+    EXPECT_GT(kept[0], 60u);
+    EXPECT_GT(static_cast<double>(kept[0]), 0.8 * static_cast<double>(kept[1]));
+  }
+}

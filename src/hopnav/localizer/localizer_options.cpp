@@ -43,6 +43,7 @@ void LocalizerOptions::read(JsonReader& in) {
   tracker.track_scale = t.number("track_scale", tracker.track_scale, 0.1, 1.0);
   tracker.lk_window_px = t.integer("lk_window_px", tracker.lk_window_px, 5, 101);
   tracker.lk_levels = t.integer("lk_levels", tracker.lk_levels, 0, 8);
+  tracker.lk_backward_levels = t.integer("lk_backward_levels", tracker.lk_backward_levels, 0, 8);
   tracker.forward_backward = t.boolean("forward_backward", tracker.forward_backward);
   t.finish();
 }
@@ -80,6 +81,7 @@ nlohmann::json LocalizerOptions::to_json() const {
            {{"max_corners", tracker.max_corners}, {"detect_scale", tracker.detect_scale},
             {"min_tracks", tracker.min_tracks}, {"track_scale", tracker.track_scale},
             {"lk_window_px", tracker.lk_window_px}, {"lk_levels", tracker.lk_levels},
+            {"lk_backward_levels", tracker.lk_backward_levels},
             {"forward_backward", tracker.forward_backward}}}};
 }
 

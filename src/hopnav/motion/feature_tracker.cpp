@@ -1,6 +1,7 @@
 #include "hopnav/motion/feature_tracker.hpp"
 
 #include <algorithm>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -15,6 +16,10 @@ constexpr double kGlobalShiftScale = 0.25;
 // LK stops after this many iterations or a step below this (tracking image px).
 constexpr int kLkIterations = 30;
 constexpr double kLkEpsilonPx = 0.01;
+// The backward check's starting motion: a similarity fitted by RANSAC to at
+// least this many forward tracks, inliers within this (tracking image px).
+constexpr size_t kMinSimilarityTracks = 8;
+constexpr double kSimilarityInlierPx = 2.0;
 
 cv::Point2f median_shift(const std::vector<PointPair>& pairs) {
   if (pairs.empty()) return {0.0f, 0.0f};
@@ -73,15 +78,12 @@ std::vector<PointPair> FeatureTracker::track_from(const std::vector<cv::Mat>& py
   if (options_.forward_backward) {
     // Backward from the common motion, not from where each track began: a
     // wrong track started at its own origin would find its way back there and
-    // pass the check; started from the median motion it lands where its wrong
-    // match really comes from. The guess lets LK use fewer pyramid levels.
-    std::vector<PointPair> forward_pairs;
-    for (size_t i = 0; i < points_.size(); ++i) {
-      if (ok_f[i]) forward_pairs.push_back({points_[i], forward[i]});
-    }
-    const cv::Point2f motion = median_shift(forward_pairs);
-    for (const auto& q : forward) backward.push_back(q - motion);
-    cv::calcOpticalFlowPyrLK(pyramid, previous_pyramid_, forward, backward, ok_b, err, win, options_.lk_levels, stop,
+    // pass the check; started from the common motion it lands where its wrong
+    // match really comes from. The start is close for a right track, so LK
+    // needs fewer pyramid levels (lk_backward_levels).
+    backward = backward_starts(forward, ok_f);
+    cv::calcOpticalFlowPyrLK(pyramid, previous_pyramid_, forward, backward, ok_b, err, win,
+                             std::min(options_.lk_backward_levels, options_.lk_levels), stop,
                              cv::OPTFLOW_USE_INITIAL_FLOW);
   }
   const auto max_disagreement = static_cast<float>(kMaxForwardBackwardPx * options_.track_scale);
@@ -94,6 +96,30 @@ std::vector<PointPair> FeatureTracker::track_from(const std::vector<cv::Mat>& py
     pairs.push_back({points_[i], q});
   }
   return pairs;
+}
+
+std::vector<cv::Point2f> FeatureTracker::backward_starts(const std::vector<cv::Point2f>& forward,
+                                                         const std::vector<uchar>& ok) const {
+  std::vector<cv::Point2f> from, to;
+  for (size_t i = 0; i < points_.size(); ++i) {
+    if (ok[i]) from.push_back(forward[i]), to.push_back(points_[i]);
+  }
+  std::vector<cv::Point2f> starts;
+  // The common motion back: rotation, scale and shift (a yawing or climbing
+  // vehicle moves the frame's corners away from its median motion).
+  cv::Mat back;
+  if (from.size() >= kMinSimilarityTracks) {
+    back = cv::estimateAffinePartial2D(from, to, cv::noArray(), cv::RANSAC, kSimilarityInlierPx);
+  }
+  if (!back.empty()) {
+    cv::transform(forward, starts, back);
+    return starts;
+  }
+  std::vector<PointPair> pairs;  // too few tracks for a fit: the median shift
+  for (size_t i = 0; i < to.size(); ++i) pairs.push_back({to[i], from[i]});
+  const cv::Point2f motion = median_shift(pairs);
+  for (const auto& q : forward) starts.push_back(q - motion);
+  return starts;
 }
 
 cv::Point2f FeatureTracker::global_shift(const cv::Mat& work) const {

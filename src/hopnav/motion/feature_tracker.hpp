@@ -19,8 +19,16 @@ struct TrackerOptions {
   int lk_window_px = 13;
   int lk_levels = 3;
   // Track back from the current frame and drop tracks that do not return
-  // within kMaxForwardBackwardPx (half the LK cost); off: RANSAC alone.
+  // within kMaxForwardBackwardPx; off: RANSAC alone.
   bool forward_backward = true;
+  // Pyramid levels above the finest for the backward check. It starts where
+  // the common motion (a similarity fitted to the forward tracks, so turns and
+  // climbs included) says each track came from: a right track is a residual
+  // away and converges on the finest level alone; levels only help a search
+  // over large motion, which the check is not. 0 cut a tracking step from
+  // 1.13 to 0.90 ms (BM_TrackFrame/50) with flow-alone errors equal or lower
+  // on the four standard flights (README, Speed).
+  int lk_backward_levels = 0;
 };
 
 struct PointPair {
@@ -44,6 +52,9 @@ class FeatureTracker {
   void detect(const cv::Mat& work);
   std::vector<PointPair> track_from(const std::vector<cv::Mat>& pyramid, cv::Size size, cv::Point2f guess);
   cv::Point2f global_shift(const cv::Mat& work) const;
+  // Where the common motion of the tracks says each forward point came from.
+  std::vector<cv::Point2f> backward_starts(const std::vector<cv::Point2f>& forward,
+                                           const std::vector<uchar>& ok) const;
 
   TrackerOptions options_;
   cv::Mat previous_;
