@@ -34,8 +34,25 @@ class WindowDescriptor {
     float weight;
   };
 
+  // A pixel's two orientation votes, as cv::HOGDescriptor::computeGradient
+  // gives them: magnitude shares into bins `bin` and `bin` + 1 (wrapped).
+  struct Votes {
+    float share[2];
+    uchar bin[2];
+  };
+  // Without gamma correction a gradient is a pair of integer differences in
+  // -255..255, so its votes are looked up: computed once for every pair by
+  // OpenCV's own arithmetic (cv::cartToPolar and computeGradient's binning),
+  // hence the same values, without a magnitude and arctangent per pixel.
+  static constexpr int kDifferences = 511;
+  std::vector<Votes> votes_by_difference_;  // [(dy + 255) * 511 + dx + 255]; empty with gamma
+  void tabulate_votes();
+  void accumulate_looked_up(const cv::Mat& window, float* rows) const;
+  void accumulate_from_opencv(const cv::Mat& window, float* rows) const;
+  void add_votes(const Votes& v, int x, float* row) const;
+
   HogOptions options_;
-  cv::HOGDescriptor gradient_;  // only its computeGradient is used
+  cv::HOGDescriptor gradient_;  // only its computeGradient is used (gamma correction)
   std::vector<Share> shares_;   // for every offset along an axis, its shares...
   std::vector<int> first_share_;  // ...from first_share_[j] to first_share_[j + 1]
 };
