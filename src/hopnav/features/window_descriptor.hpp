@@ -57,7 +57,9 @@ class WindowDescriptor {
   std::vector<int> first_share_;  // ...from first_share_[j] to first_share_[j + 1]
 };
 
-// One-off form of WindowDescriptor(options).compute(grey, origin).
+// One-off form of WindowDescriptor(options).compute(grey, origin); it builds
+// the layout's tables (~3 MB, milliseconds) on every call, so per-frame code
+// holds a WindowDescriptor instead.
 std::vector<float> compute_window_descriptor(const cv::Mat& grey, cv::Point origin, const HogOptions& options);
 
 }  // namespace hopnav
