@@ -180,8 +180,10 @@ TEST(HogTileCache, PrefetchedTilesAreBuiltAheadWithTheSameValues) {
   hopnav::HogTileCache on_demand(grey, hog, o);
   const hopnav::FrameDescriptor frame(hopnav::compute_window_descriptor(hopnav::test::demo_world().grey(), {300, 300}, hog));
   ahead.prefetch_near(120, 120);  // near the corner of four tiles: all four are queued
-  // Wait (bounded) for the thread to finish them; they join on the next call.
-  for (int i = 0; i < 200 && ahead.tiles_prefetched() < 4; ++i) {
+  // Wait for the thread to finish them; they join on the next call. The
+  // bound only keeps a broken prefetch from hanging the test: 30 s, since
+  // under ThreadSanitizer the four builds took longer than 4 s.
+  for (int i = 0; i < 1500 && ahead.tiles_prefetched() < 4; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     ahead.prefetch_near(120, 120);
   }
