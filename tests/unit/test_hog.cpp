@@ -31,26 +31,44 @@ hopnav::HogOptions layout(int cell, int window) {
   return o;
 }
 
-// Largest difference between the table's descriptor and OpenCV's own, over
-// random offsets and the four extreme ones.
-double worst_difference(const hopnav::HogLookupTable& table, const cv::Mat& grey, unsigned seed) {
-  const cv::HOGDescriptor hog = table.options().make_descriptor();
+// Largest difference between `descriptor_at`'s descriptors and OpenCV's own
+// of the same windows of `grey`, for window top-lefts from `first` to `last`
+// (inclusive): the four extreme ones and `random` others.
+template <typename Descriptor>
+double worst_difference_from_opencv(const hopnav::HogOptions& o, const cv::Mat& grey, cv::Point first, cv::Point last,
+                                    int random, unsigned seed, const Descriptor& descriptor_at) {
+  const cv::HOGDescriptor hog = o.make_descriptor();
   std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> px(table.min_x(), table.max_x()), py(table.min_y(), table.max_y());
-  std::vector<cv::Point> offsets = {{table.min_x(), table.min_y()}, {table.max_x(), table.min_y()},
-                                    {table.min_x(), table.max_y()}, {table.max_x(), table.max_y()}};
-  for (int i = 0; i < 300; ++i) offsets.emplace_back(px(rng), py(rng));
+  std::uniform_int_distribution<int> px(first.x, last.x), py(first.y, last.y);
+  std::vector<cv::Point> offsets = {first, {last.x, first.y}, {first.x, last.y}, last};
+  for (int i = 0; i < random; ++i) offsets.emplace_back(px(rng), py(rng));
   double worst = 0.0;
   for (const auto& p : offsets) {
     std::vector<float> expected;
-    hog.compute(grey(cv::Rect(p, cv::Size(table.window(), table.window()))), expected);
-    const std::vector<float> got = table.descriptor(p.x, p.y);
+    hog.compute(grey(cv::Rect(p, cv::Size(o.window, o.window))), expected);
+    const std::vector<float> got = descriptor_at(p);
     EXPECT_EQ(got.size(), expected.size());
     for (size_t i = 0; i < got.size() && i < expected.size(); ++i) {
       worst = std::max(worst, static_cast<double>(std::abs(got[i] - expected[i])));
     }
   }
   return worst;
+}
+
+// The table's descriptors, anywhere on it.
+double worst_difference(const hopnav::HogLookupTable& table, const cv::Mat& grey, unsigned seed) {
+  return worst_difference_from_opencv(table.options(), grey, {table.min_x(), table.min_y()},
+                                      {table.max_x(), table.max_y()}, 300, seed,
+                                      [&](cv::Point p) { return table.descriptor(p.x, p.y); });
+}
+
+// The frame's descriptor is computed by our own accumulation, not by
+// cv::HOGDescriptor (for speed); it must still be OpenCV's, at the image's
+// corners (border gradients) and anywhere inside, for every layout.
+double worst_window_difference(const hopnav::HogOptions& o, const cv::Mat& grey, unsigned seed) {
+  const hopnav::WindowDescriptor descriptor(o);  // its tables once, as the registrar holds it
+  return worst_difference_from_opencv(o, grey, {0, 0}, {grey.cols - o.window, grey.rows - o.window}, 40, seed,
+                                      [&](cv::Point p) { return descriptor.compute(grey, p); });
 }
 
 }  // namespace
@@ -104,29 +122,6 @@ TEST(HogTable, RejectsWindowsOffTheMapAndBadInput) {
                hopnav::Error);
   EXPECT_THROW(hopnav::compute_window_descriptor(demo_grey(), {demo_grey().cols - 100, 0}, layout(32, 192)),
                hopnav::Error);
-}
-
-// The frame's descriptor is computed by our own accumulation, not by
-// cv::HOGDescriptor (for speed); it must still be OpenCV's, at the image's
-// corners (border gradients) and anywhere inside, for every layout.
-double worst_window_difference(const hopnav::HogOptions& o, const cv::Mat& grey, unsigned seed) {
-  const cv::HOGDescriptor hog = o.make_descriptor();
-  std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> px(0, grey.cols - o.window), py(0, grey.rows - o.window);
-  std::vector<cv::Point> origins = {{0, 0}, {grey.cols - o.window, 0}, {0, grey.rows - o.window},
-                                    {grey.cols - o.window, grey.rows - o.window}};
-  for (int i = 0; i < 40; ++i) origins.emplace_back(px(rng), py(rng));
-  double worst = 0.0;
-  for (const auto& p : origins) {
-    std::vector<float> expected;
-    hog.compute(grey(cv::Rect(p, cv::Size(o.window, o.window))), expected);
-    const std::vector<float> got = hopnav::compute_window_descriptor(grey, p, o);
-    EXPECT_EQ(got.size(), expected.size());
-    for (size_t i = 0; i < got.size() && i < expected.size(); ++i) {
-      worst = std::max(worst, static_cast<double>(std::abs(got[i] - expected[i])));
-    }
-  }
-  return worst;
 }
 
 TEST_P(HogLayouts, FrameWindowDescriptorEqualsOpenCv) {

@@ -146,7 +146,6 @@ TEST(Tracker, SingleLevelBackwardCheckKeepsTracksThroughAYaw) {
   hopnav::CameraOptions cam;
   const cv::Point2d start = world().pixel_to_local({390.0, 390.0});
   hopnav::FrameRenderer renderer(world());
-  constexpr double kPi = 3.14159265358979;
   for (const double yaw_deg : {2.0, 4.0, 8.0}) {
     size_t kept[2] = {0, 0};
     for (const int levels : {0, 3}) {
@@ -155,7 +154,7 @@ TEST(Tracker, SingleLevelBackwardCheckKeepsTracksThroughAYaw) {
       hopnav::FeatureTracker tracker(options);
       tracker.track(renderer.render(cam, {start, 2000.0, hopnav::attitude_quaternion(0, 0, 0)}));
       const auto pairs = tracker.track(renderer.render(
-          cam, {start + cv::Point2d(60.0, 30.0), 2000.0, hopnav::attitude_quaternion(0, 0, yaw_deg * kPi / 180.0)}));
+          cam, {start + cv::Point2d(60.0, 30.0), 2000.0, hopnav::attitude_quaternion(0, 0, yaw_deg * kDeg)}));
       kept[levels == 0 ? 0 : 1] = pairs.size();
     }
     std::printf("yaw %.0f deg: %zu tracks with a one-level backward check, %zu with four\n", yaw_deg, kept[0],

@@ -84,7 +84,7 @@ void WindowDescriptor::accumulate_looked_up(const cv::Mat& window, float* rows) 
     ymap[static_cast<size_t>(i + 1)] = cv::borderInterpolate(i + offset.y, whole.height, cv::BORDER_REFLECT_101) - offset.y;
   }
   constexpr int kMaxDifference = (kDifferences - 1) / 2;
-  const auto row_size = static_cast<size_t>(options_.blocks_per_side() * options_.cells_per_block_side() * options_.bins);
+  const size_t row_size = row_floats();
   const auto step = static_cast<std::ptrdiff_t>(window.step[0]);
   for (int y = 0; y < w; ++y) {
     // Pointer arithmetic, not ptr(): rows outside the ROI are the parent's.
@@ -106,7 +106,7 @@ void WindowDescriptor::accumulate_from_opencv(const cv::Mat& window, float* rows
   cv::Mat grad, qangle;  // per pixel two (magnitude share, bin) votes
   gradient_.computeGradient(window, grad, qangle);
   const int w = options_.window;
-  const auto row_size = static_cast<size_t>(options_.blocks_per_side() * options_.cells_per_block_side() * options_.bins);
+  const size_t row_size = row_floats();
   for (int y = 0; y < w; ++y) {
     const float* g = grad.ptr<float>(y);
     const uchar* q = qangle.ptr<uchar>(y);
@@ -127,7 +127,7 @@ std::vector<float> WindowDescriptor::compute(const cv::Mat& grey, cv::Point orig
 
   const int n = options_.blocks_per_side(), cells = options_.cells_per_block_side(), bins = options_.bins;
   const int slots = n * cells;  // cell columns of all block columns
-  const auto row_size = static_cast<size_t>(slots * bins);
+  const size_t row_size = row_floats();
 
   // rows[y][slot][bin]: the window's row y voted into each cell column, x
   // weights applied. A ROI view: border gradients read the pixels around it.

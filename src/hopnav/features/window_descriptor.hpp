@@ -50,6 +50,10 @@ class WindowDescriptor {
   void accumulate_looked_up(const cv::Mat& window, float* rows) const;
   void accumulate_from_opencv(const cv::Mat& window, float* rows) const;
   void add_votes(const Votes& v, int x, float* row) const;
+  // One window row's sums: every cell column of every block column, all bins.
+  size_t row_floats() const {
+    return static_cast<size_t>(options_.blocks_per_side() * options_.cells_per_block_side() * options_.bins);
+  }
 
   HogOptions options_;
   cv::HOGDescriptor gradient_;  // only its computeGradient is used (gamma correction)

@@ -5,8 +5,8 @@
 #include <gdal_utils.h>
 
 #include <algorithm>
-#include <functional>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <iomanip>
