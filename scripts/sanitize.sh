@@ -11,8 +11,8 @@ cd "$(dirname "$0")/.."
 KIND="${1:-}"
 shift || true
 case "$KIND" in
-  address) FLAGS=address,undefined; OUT=build-asan; SUBSET=() ;;
-  thread) FLAGS=thread; OUT=build-tsan; SUBSET=(-R "LocalizerPipeline|InputQueue|Node|Dashboard|FlightLog") ;;
+  address) FLAGS=address,undefined; OUT=build-asan; SUBSET=(); SCALE=3 ;;
+  thread) FLAGS=thread; OUT=build-tsan; SUBSET=(-R "LocalizerPipeline|InputQueue|Node|Dashboard|FlightLog"); SCALE=10 ;;
   *) echo "usage: sanitize.sh address|thread [ctest args]" >&2; exit 2 ;;
 esac
 bash scripts/setup.sh > /dev/null
@@ -30,5 +30,10 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export TSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/tsan.supp:halt_on_error=1:second_deadlock_stack=1"
 cd "$OUT"
 if [ $# -gt 0 ]; then SUBSET=("$@"); fi
-# Sanitized programs run 2-10x slower: one test at a time per core, longer timeouts.
-ctest --output-on-failure -j"$(nproc)" --timeout 600 "${SUBSET[@]}"
+# Sanitized programs run 3-15x slower (ASan ~3x, TSan 5-15x): the real-time
+# tests stretch their waits and slow their replays by HOPNAV_TEST_TIME_SCALE
+# (tests/support/time_scale.hpp), so they test the node and not the slowdown;
+# ctest's per-test limit grows with it. One test at a time per core.
+export HOPNAV_TEST_TIME_SCALE="${HOPNAV_TEST_TIME_SCALE:-$SCALE}"
+echo "sanitize: real-time tests slowed ${HOPNAV_TEST_TIME_SCALE}x (HOPNAV_TEST_TIME_SCALE)"
+ctest --output-on-failure -j"$(nproc)" --timeout "$(( 600 * ${HOPNAV_TEST_TIME_SCALE%.*} ))" "${SUBSET[@]}"

@@ -57,7 +57,7 @@ inline NodeConfig node_config(int domain, const std::string& ns = "uav0") {
 
 // The port a node chose (--http-port 0), from the line it logs; -1 if it
 // did not say within `timeout`.
-inline int port_from_log(const std::string& log, std::chrono::seconds timeout) {
+inline int port_from_log(const std::string& log, std::chrono::milliseconds timeout) {
   const std::regex line("HTTP on http://127\\.0\\.0\\.1:([0-9]+)/");
   const auto until = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < until) {

@@ -22,6 +22,7 @@
 #include "sensor_msgs/msg/ImuPubSubTypes.h"
 #include "support/child_process.hpp"
 #include "support/demo_dataset.hpp"
+#include "support/time_scale.hpp"
 
 namespace {
 
@@ -32,6 +33,7 @@ using hopnav::dds::AltitudeWriter;
 using namespace std::chrono_literals;
 using hopnav::test::ChildProcess;
 using hopnav::test::program;
+using hopnav::test::scaled;
 
 constexpr int kDomain = 62;
 
@@ -82,9 +84,9 @@ TEST(NodeBadInput, MalformedSamplesAreDroppedAndCountedAndTheNodeKeepsWorking) {
 
   ChildProcess node(hopnav::test::node_command({"--no-http", "--domain", std::to_string(kDomain), "--quiet"}),
                     testing::TempDir() + "node_bad_input.log");
-  ASSERT_TRUE(heard.wait_matched(30s));
-  ASSERT_TRUE(images.matched().wait_for(1, 30s) && imu.matched().wait_for(1, 30s) &&
-              altitude.matched().wait_for(1, 30s));
+  ASSERT_TRUE(heard.wait_matched(scaled(30s)));
+  ASSERT_TRUE(images.matched().wait_for(1, scaled(30s)) && imu.matched().wait_for(1, scaled(30s)) &&
+              altitude.matched().wait_for(1, scaled(30s)));
 
   const cv::Mat frame = cv::imread(d.frame_path(d.frames[5]), cv::IMREAD_GRAYSCALE);
   const std::int64_t t = d.frames[5].t_ns;
@@ -109,7 +111,7 @@ TEST(NodeBadInput, MalformedSamplesAreDroppedAndCountedAndTheNodeKeepsWorking) {
   for (int attempt = 0; attempt < 15 && !answered; ++attempt) {
     publish_sensors_near(t_probe);
     images.write(hopnav::messages::to_image_message(t_probe + attempt, probe_frame, "camera"));
-    answered = heard.wait_statuses(1, 2s);
+    answered = heard.wait_statuses(1, scaled(2s));
   }
   ASSERT_TRUE(answered) << "the node never answered";
   const std::uint64_t frames_before = [&] {
@@ -171,10 +173,10 @@ TEST(NodeBadInput, MalformedSamplesAreDroppedAndCountedAndTheNodeKeepsWorking) {
   // Then good sensors around the frame and the frame: it is localised.
   publish_sensors_near(t);
   images.write(good_image);
-  ASSERT_TRUE(heard.wait_for_stamp(t, 30s));
+  ASSERT_TRUE(heard.wait_for_stamp(t, scaled(30s)));
   // A frame older than the last: rejected by the localiser, counted.
   images.write(hopnav::messages::to_image_message(t - 500000000, frame, "camera"));
-  ASSERT_TRUE(heard.wait_for_stamp(t - 500000000, 30s));
+  ASSERT_TRUE(heard.wait_for_stamp(t - 500000000, scaled(30s)));
 
   {
     auto lock = heard.lock();
@@ -195,7 +197,7 @@ TEST(NodeBadInput, MalformedSamplesAreDroppedAndCountedAndTheNodeKeepsWorking) {
   }
   EXPECT_FALSE(node.wait(0ms).has_value()) << "the node must still run";
   node.signal(SIGTERM);
-  EXPECT_EQ(node.wait(20s), 0);
+  EXPECT_EQ(node.wait(scaled(20s)), 0);
 }
 
 }  // namespace

@@ -12,12 +12,15 @@
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
 #include "support/demo_dataset.hpp"
+#include "support/time_scale.hpp"
 
 namespace {
 
 using namespace std::chrono_literals;
 using hopnav::test::ChildProcess;
 using hopnav::test::program;
+using hopnav::test::scaled;
+using hopnav::test::scaled_rate;
 
 constexpr int kDomain = 68;
 constexpr int kFrames = 20;
@@ -48,21 +51,21 @@ TEST(NodeInterop, CycloneDdsPeerFeedsTheNodeAndReadsItsOutputs) {
   std::remove(heard_file.c_str());
   ChildProcess node(hopnav::test::node_command({"--no-http", "--domain", domain, "--quiet"}), testing::TempDir() + "cyclone_node.log");
   ChildProcess listener({program("hopnav-cyclone-peer"), "listen", domain, "uav0", std::to_string(expected.size()),
-                         heard_file, "90"},
+                         heard_file, hopnav::test::scaled_seconds(90)},
                         testing::TempDir() + "cyclone_listener.log");
   // The listener writes "matched" once its readers matched the node's writers.
-  const auto until = std::chrono::steady_clock::now() + 30s;
+  const auto until = std::chrono::steady_clock::now() + scaled(30s);
   while (!file_has_line(heard_file, "matched") && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(50ms);  // polling a file another process writes
   }
   ASSERT_TRUE(file_has_line(heard_file, "matched")) << "the Cyclone listener never matched the node";
   ChildProcess publisher({program("hopnav-cyclone-peer"), "publish", domain, "uav0", d.folder,
-                          std::to_string(kFrames), "20"},
+                          std::to_string(kFrames), scaled_rate(20)},
                          testing::TempDir() + "cyclone_publisher.log");
-  ASSERT_EQ(publisher.wait(60s), 0) << "the Cyclone publisher failed";
-  ASSERT_EQ(listener.wait(60s), 0) << "the Cyclone listener did not get every pose and fix";
+  ASSERT_EQ(publisher.wait(scaled(60s)), 0) << "the Cyclone publisher failed";
+  ASSERT_EQ(listener.wait(scaled(60s)), 0) << "the Cyclone listener did not get every pose and fix";
   node.signal(SIGTERM);
-  EXPECT_EQ(node.wait(20s), 0);
+  EXPECT_EQ(node.wait(scaled(20s)), 0);
 
   std::ifstream in(heard_file);
   int poses = 0, fixes = 0;

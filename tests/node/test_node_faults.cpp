@@ -17,6 +17,7 @@
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
 #include "support/demo_dataset.hpp"
+#include "support/time_scale.hpp"
 // Last: it pulls in <resolv.h>, whose _res macro breaks Eigen headers after it.
 #include <httplib.h>
 
@@ -25,6 +26,8 @@ namespace {
 using namespace std::chrono_literals;
 using hopnav::test::ChildProcess;
 using hopnav::test::program;
+using hopnav::test::scaled;
+using hopnav::test::scaled_rate;
 using nlohmann::json;
 namespace fs = std::filesystem;
 
@@ -68,7 +71,7 @@ size_t geoposes_heard(hopnav::test::OutputRecorder& heard) {
   return heard.geoposes.size();
 }
 
-bool wait_for_poses(hopnav::test::OutputRecorder& heard, size_t count, std::chrono::seconds timeout) {
+bool wait_for_poses(hopnav::test::OutputRecorder& heard, size_t count, std::chrono::milliseconds timeout) {
   const auto until = std::chrono::steady_clock::now() + timeout;
   while (geoposes_heard(heard) < count) {
     if (std::chrono::steady_clock::now() > until) return false;
@@ -96,11 +99,11 @@ TEST_F(NodeFaults, EveryFixPublishedBeforeASigkillIsInTheFlightLog) {
   hopnav::test::OutputRecorder heard(participant, config.node);
   ChildProcess node(hopnav::test::node_command({"--no-http", "--domain", std::to_string(kKillDomain), "--quiet"}),
                     log_of("kill_node"));
-  ASSERT_TRUE(heard.wait_matched(30s));
-  ChildProcess replay(replay_command(d, kKillDomain, {"--rate", "10"}), log_of("kill_replay"));
-  ASSERT_TRUE(wait_for_poses(heard, 20, 60s)) << "poses heard: " << geoposes_heard(heard);
+  ASSERT_TRUE(heard.wait_matched(scaled(30s)));
+  ChildProcess replay(replay_command(d, kKillDomain, {"--rate", scaled_rate(10)}), log_of("kill_replay"));
+  ASSERT_TRUE(wait_for_poses(heard, 20, scaled(60s))) << "poses heard: " << geoposes_heard(heard);
   node.signal(SIGKILL);
-  ASSERT_EQ(node.wait(10s), 128 + SIGKILL);
+  ASSERT_EQ(node.wait(scaled(10s)), 128 + SIGKILL);
   std::this_thread::sleep_for(200ms);  // the last samples in flight reach the subscriber
   const auto log = the_flight_log();
   expect_every_pose_logged(heard, log);
@@ -108,7 +111,7 @@ TEST_F(NodeFaults, EveryFixPublishedBeforeASigkillIsInTheFlightLog) {
   EXPECT_EQ(log.bad_lines, 0u) << "a line cut by the kill";
   std::printf("SIGKILL after %zu poses heard: %zu fixes in the log\n", geoposes_heard(heard), log.points.size());
   replay.signal(SIGINT);
-  replay.wait(20s);
+  replay.wait(scaled(20s));
 }
 
 TEST_F(NodeFaults, SigtermMidFlightLeavesTheTrajectoryOnDiskAndExitsZero) {
@@ -118,11 +121,11 @@ TEST_F(NodeFaults, SigtermMidFlightLeavesTheTrajectoryOnDiskAndExitsZero) {
   hopnav::test::OutputRecorder heard(participant, config.node);
   ChildProcess node(hopnav::test::node_command({"--no-http", "--domain", std::to_string(kTermDomain), "--quiet"}),
                     log_of("term_node"));
-  ASSERT_TRUE(heard.wait_matched(30s));
-  ChildProcess replay(replay_command(d, kTermDomain, {"--rate", "10"}), log_of("term_replay"));
-  ASSERT_TRUE(wait_for_poses(heard, 15, 60s));
+  ASSERT_TRUE(heard.wait_matched(scaled(30s)));
+  ChildProcess replay(replay_command(d, kTermDomain, {"--rate", scaled_rate(10)}), log_of("term_replay"));
+  ASSERT_TRUE(wait_for_poses(heard, 15, scaled(60s)));
   node.signal(SIGTERM);
-  EXPECT_EQ(node.wait(20s), 0) << text_of(log_of("term_node"));
+  EXPECT_EQ(node.wait(scaled(20s)), 0) << text_of(log_of("term_node"));
   const auto log = the_flight_log();
   expect_every_pose_logged(heard, log);
   // Stopping cleanly publishes what was queued: the log and the wire agree.
@@ -130,7 +133,7 @@ TEST_F(NodeFaults, SigtermMidFlightLeavesTheTrajectoryOnDiskAndExitsZero) {
   EXPECT_NE(text_of(log_of("term_node")).find("flight log " + hopnav::test::flight_log_dir()), std::string::npos)
       << "the node's log names the flight log";
   replay.signal(SIGINT);
-  replay.wait(20s);
+  replay.wait(scaled(20s));
 }
 
 TEST_F(NodeFaults, AMissingOrCorruptMapIsAClearErrorAndANonZeroExit) {
@@ -149,7 +152,7 @@ TEST_F(NodeFaults, AMissingOrCorruptMapIsAClearErrorAndANonZeroExit) {
     ChildProcess node(hopnav::test::node_command({"--no-http", "--config", config, "--domain",
                                                   std::to_string(kMapDomain), "--quiet"}),
                       log_of(name));
-    const auto rc = node.wait(30s);
+    const auto rc = node.wait(scaled(30s));
     ASSERT_TRUE(rc) << "the node ran on without a map";
     EXPECT_NE(*rc, 0);
     EXPECT_LT(*rc, 128) << "it crashed instead of exiting";
@@ -168,7 +171,7 @@ TEST_F(NodeFaults, ThirtySecondsWithoutImagesGoLostThenGlobalSearchFindsTheTrack
   const std::string node_log = log_of("gap_node");
   ChildProcess node(hopnav::test::node_command({"--domain", std::to_string(kGapDomain), "--http-port", "0", "--quiet"}),
                     node_log);
-  const int port = hopnav::test::port_from_log(node_log, 30s);
+  const int port = hopnav::test::port_from_log(node_log, scaled(30s));
   ASSERT_GT(port, 0);
   httplib::Client http("127.0.0.1", port);
   http.set_read_timeout(10, 0);
@@ -177,14 +180,14 @@ TEST_F(NodeFaults, ThirtySecondsWithoutImagesGoLostThenGlobalSearchFindsTheTrack
     *status = r ? r->status : -1;
     return r ? json::parse(r->body) : json();
   };
-  ASSERT_TRUE(heard.wait_matched(30s));
+  ASSERT_TRUE(heard.wait_matched(scaled(30s)));
 
   // The camera's publisher flies 15 frames, then dies (SIGKILL: no goodbye).
   {
-    ChildProcess replay(replay_command(d, kGapDomain, {"--rate", "10"}), log_of("gap_replay1"));
-    ASSERT_TRUE(wait_for_poses(heard, 14, 60s));
+    ChildProcess replay(replay_command(d, kGapDomain, {"--rate", scaled_rate(10)}), log_of("gap_replay1"));
+    ASSERT_TRUE(wait_for_poses(heard, 14, scaled(60s)));
     replay.signal(SIGKILL);
-    replay.wait(10s);
+    replay.wait(scaled(10s));
   }
   const auto died = std::chrono::steady_clock::now();
   int status = 0;
@@ -208,11 +211,11 @@ TEST_F(NodeFaults, ThirtySecondsWithoutImagesGoLostThenGlobalSearchFindsTheTrack
   // The publisher comes back, 40 frames (80 s of flight) further on.
   const size_t resume = 40, frames = 10;
   const size_t before = [&] { auto l = heard.lock(); return heard.statuses.size(); }();
-  ChildProcess replay(replay_command(d, kGapDomain, {"--rate", "10", "--start", std::to_string(resume), "--frames",
+  ChildProcess replay(replay_command(d, kGapDomain, {"--rate", scaled_rate(10), "--start", std::to_string(resume), "--frames",
                                                      std::to_string(frames)}),
                       log_of("gap_replay2"));
-  ASSERT_EQ(replay.wait(60s), 0) << text_of(log_of("gap_replay2"));
-  ASSERT_TRUE(heard.wait_for_stamp(d.frames[resume + frames - 1].t_ns, 30s));
+  ASSERT_EQ(replay.wait(scaled(60s)), 0) << text_of(log_of("gap_replay2"));
+  ASSERT_TRUE(heard.wait_for_stamp(d.frames[resume + frames - 1].t_ns, scaled(30s)));
   auto lock = heard.lock();
   int registered = 0;
   bool global_first = false;
@@ -231,7 +234,7 @@ TEST_F(NodeFaults, ThirtySecondsWithoutImagesGoLostThenGlobalSearchFindsTheTrack
   EXPECT_EQ(get("/readyz", &status).at("ready"), true);
   EXPECT_EQ(status, 200);
   node.signal(SIGTERM);
-  EXPECT_EQ(node.wait(20s), 0);
+  EXPECT_EQ(node.wait(scaled(20s)), 0);
 }
 
 TEST_F(NodeFaults, WithoutAttitudeOrAltitudeFramesAreRejectedWithTheReasonAndNoFixIsPublished) {
@@ -241,7 +244,7 @@ TEST_F(NodeFaults, WithoutAttitudeOrAltitudeFramesAreRejectedWithTheReasonAndNoF
   hopnav::test::OutputRecorder heard(participant, config.node);
   ChildProcess node(hopnav::test::node_command({"--no-http", "--domain", std::to_string(kSensorDomain), "--quiet"}),
                     log_of("sensors_node"));
-  ASSERT_TRUE(heard.wait_matched(30s));
+  ASSERT_TRUE(heard.wait_matched(scaled(30s)));
   // Four legs of 8 frames: all inputs; no IMU; no altitude; all again.
   struct Leg {
     const char* topics;
@@ -253,12 +256,12 @@ TEST_F(NodeFaults, WithoutAttitudeOrAltitudeFramesAreRejectedWithTheReasonAndNoF
                                  {"image,imu,altitude", ""}};
   constexpr size_t kLeg = 8;
   for (size_t leg = 0; leg < legs.size(); ++leg) {
-    ChildProcess replay(replay_command(d, kSensorDomain, {"--rate", "10", "--start", std::to_string(leg * kLeg),
+    ChildProcess replay(replay_command(d, kSensorDomain, {"--rate", scaled_rate(10), "--start", std::to_string(leg * kLeg),
                                                           "--frames", std::to_string(kLeg), "--topics",
                                                           legs[leg].topics}),
                         log_of("sensors_replay" + std::to_string(leg)));
-    ASSERT_EQ(replay.wait(60s), 0) << text_of(log_of("sensors_replay" + std::to_string(leg)));
-    ASSERT_TRUE(heard.wait_for_stamp(d.frames[(leg + 1) * kLeg - 1].t_ns, 30s)) << "leg " << leg;
+    ASSERT_EQ(replay.wait(scaled(60s)), 0) << text_of(log_of("sensors_replay" + std::to_string(leg)));
+    ASSERT_TRUE(heard.wait_for_stamp(d.frames[(leg + 1) * kLeg - 1].t_ns, scaled(30s))) << "leg " << leg;
   }
   auto lock = heard.lock();
   std::map<std::int64_t, size_t> leg_of;
@@ -281,7 +284,7 @@ TEST_F(NodeFaults, WithoutAttitudeOrAltitudeFramesAreRejectedWithTheReasonAndNoF
   EXPECT_GE(registered[3], static_cast<int>(kLeg) - 2) << "tracking did not come back with the sensors";
   lock.unlock();
   node.signal(SIGTERM);
-  EXPECT_EQ(node.wait(20s), 0);
+  EXPECT_EQ(node.wait(scaled(20s)), 0);
 }
 
 }  // namespace

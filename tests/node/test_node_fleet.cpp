@@ -11,12 +11,15 @@
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
 #include "support/demo_dataset.hpp"
+#include "support/time_scale.hpp"
 
 namespace {
 
 using namespace std::chrono_literals;
 using hopnav::test::ChildProcess;
 using hopnav::test::program;
+using hopnav::test::scaled;
+using hopnav::test::scaled_rate;
 
 constexpr int kFleetDomain = 64;
 constexpr int kServerDomain = 65;
@@ -24,7 +27,7 @@ constexpr int kFramesPerVehicle = 20;
 // Two nodes make their first fixes (whole-map searches) at once while other
 // tests run: at a frame per 200 ms the bounded queue (4 frames) never has to
 // drop one, and every status is expected.
-constexpr const char* kRate = "10";
+constexpr double kRate = 10;
 
 std::string log_of(const std::string& name) { return testing::TempDir() + "node_fleet_" + name + ".log"; }
 
@@ -42,30 +45,30 @@ TEST(NodeFleet, TwoVehiclesOnOneDomainDoNotInterfere) {
   ChildProcess node0(hopnav::test::node_command({"--no-http", "--config", fleet_config, "--domain", domain, "--ns", "uav0", "--quiet"}),
                      log_of("node0"));
   ChildProcess node1(hopnav::test::node_command({"--no-http", "--domain", domain, "--ns", "uav1", "--quiet"}), log_of("node1"));
-  ASSERT_TRUE(uav0.wait_matched(30s) && uav1.wait_matched(30s));
+  ASSERT_TRUE(uav0.wait_matched(scaled(30s)) && uav1.wait_matched(scaled(30s)));
 
   const std::string frames = std::to_string(kFramesPerVehicle);
   // uav1 flies only half as many frames: a mix-up would show in the counts.
-  ChildProcess replay0({program("hopnav-replay"), d.folder, "--ns", "uav0", "--domain", domain, "--rate", kRate,
+  ChildProcess replay0({program("hopnav-replay"), d.folder, "--ns", "uav0", "--domain", domain, "--rate", scaled_rate(kRate),
                         "--frames", frames, "--linger", "0.2"},
                        log_of("replay0"));
-  ChildProcess replay1({program("hopnav-replay"), d.folder, "--ns", "uav1", "--domain", domain, "--rate", kRate,
+  ChildProcess replay1({program("hopnav-replay"), d.folder, "--ns", "uav1", "--domain", domain, "--rate", scaled_rate(kRate),
                         "--frames", std::to_string(kFramesPerVehicle / 2), "--linger", "0.2"},
                        log_of("replay1"));
-  ASSERT_EQ(replay0.wait(60s), 0);
-  ASSERT_EQ(replay1.wait(60s), 0);
+  ASSERT_EQ(replay0.wait(scaled(60s)), 0);
+  ASSERT_EQ(replay1.wait(scaled(60s)), 0);
   auto dropped = [](hopnav::test::OutputRecorder& r) {
     auto lock = r.lock();
     return r.statuses.empty() ? std::string("no status")
                               : "dropped by the queue: " + std::to_string(r.statuses.back().frames_dropped_queue()) +
                                     ", received: " + std::to_string(r.statuses.back().frames_received());
   };
-  ASSERT_TRUE(uav0.wait_statuses(kFramesPerVehicle, 30s)) << dropped(uav0);
-  ASSERT_TRUE(uav1.wait_statuses(kFramesPerVehicle / 2, 30s)) << dropped(uav1);
+  ASSERT_TRUE(uav0.wait_statuses(kFramesPerVehicle, scaled(30s))) << dropped(uav0);
+  ASSERT_TRUE(uav1.wait_statuses(kFramesPerVehicle / 2, scaled(30s))) << dropped(uav1);
   node0.signal(SIGTERM);
   node1.signal(SIGTERM);
-  EXPECT_EQ(node0.wait(20s), 0);
-  EXPECT_EQ(node1.wait(20s), 0);
+  EXPECT_EQ(node0.wait(scaled(20s)), 0);
+  EXPECT_EQ(node1.wait(scaled(20s)), 0);
 
   auto l0 = uav0.lock();
   auto l1 = uav1.lock();
@@ -94,16 +97,16 @@ TEST(NodeDiscoveryServer, NodeAndReplayMeetThroughTheServer) {
   hopnav::dds::Participant participant(hopnav::test::node_config(kServerDomain).node.participant("hopnav_test_ds"));
   hopnav::test::OutputRecorder heard(participant, hopnav::test::node_config(kServerDomain).node);
   ChildProcess node(hopnav::test::node_command({"--no-http", "--domain", domain, "--quiet"}), log_of("ds_node"));
-  EXPECT_FALSE(heard.wait_matched(3s)) << "matched without the discovery server: multicast is still on";
+  EXPECT_FALSE(heard.wait_matched(scaled(3s))) << "matched without the discovery server: multicast is still on";
   ChildProcess server({"/usr/bin/fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", port}, log_of("server"));
-  ASSERT_TRUE(heard.wait_matched(30s)) << "no match through the discovery server";
-  ChildProcess replay({program("hopnav-replay"), d.folder, "--domain", domain, "--rate", kRate, "--frames",
+  ASSERT_TRUE(heard.wait_matched(scaled(30s))) << "no match through the discovery server";
+  ChildProcess replay({program("hopnav-replay"), d.folder, "--domain", domain, "--rate", scaled_rate(kRate), "--frames",
                        std::to_string(kFramesPerVehicle), "--linger", "0.2"},
                       log_of("ds_replay"));
-  ASSERT_EQ(replay.wait(60s), 0);
-  EXPECT_TRUE(heard.wait_statuses(kFramesPerVehicle, 30s));
+  ASSERT_EQ(replay.wait(scaled(60s)), 0);
+  EXPECT_TRUE(heard.wait_statuses(kFramesPerVehicle, scaled(30s)));
   node.signal(SIGTERM);
-  EXPECT_EQ(node.wait(20s), 0);
+  EXPECT_EQ(node.wait(scaled(20s)), 0);
   ::unsetenv("ROS_DISCOVERY_SERVER");
 }
 

@@ -16,6 +16,7 @@
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
 #include "support/demo_dataset.hpp"
+#include "support/time_scale.hpp"
 // Last: it pulls in <resolv.h>, whose _res macro breaks Eigen headers after it.
 #include <httplib.h>
 
@@ -24,6 +25,8 @@ namespace {
 using namespace std::chrono_literals;
 using hopnav::test::ChildProcess;
 using hopnav::test::program;
+using hopnav::test::scaled;
+using hopnav::test::scaled_rate;
 using nlohmann::json;
 
 constexpr int kDomain = 69;
@@ -42,7 +45,7 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   const std::string log = testing::TempDir() + "node_http.log";
   std::filesystem::remove_all(hopnav::test::flight_log_dir());
   ChildProcess node(hopnav::test::node_command({"--domain", std::to_string(kDomain), "--http-port", "0", "--quiet"}), log);
-  const int port = hopnav::test::port_from_log(log, 30s);
+  const int port = hopnav::test::port_from_log(log, scaled(30s));
   ASSERT_GT(port, 0) << "the node never said where it listens";
   httplib::Client c("127.0.0.1", port);
   c.set_read_timeout(10, 0);
@@ -59,7 +62,7 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   // A live event stream, open before the flight: every fix and state change.
   std::string stream;
   std::atomic<int> stream_fixes{0};
-  const auto stream_deadline = std::chrono::steady_clock::now() + 120s;
+  const auto stream_deadline = std::chrono::steady_clock::now() + scaled(120s);
   std::thread listener_thread([&] {
     httplib::Client sse("127.0.0.1", port);
     sse.set_read_timeout(60, 0);
@@ -81,13 +84,13 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
     }
   } listener{listener_thread};
 
-  ChildProcess replay({program("hopnav-replay"), d.folder, "--domain", std::to_string(kDomain), "--rate", "20",
+  ChildProcess replay({program("hopnav-replay"), d.folder, "--domain", std::to_string(kDomain), "--rate", scaled_rate(20),
                        "--frames", std::to_string(kFrames), "--gps", "--linger", "0.2"},
                       testing::TempDir() + "node_http_replay.log");
-  ASSERT_EQ(replay.wait(60s), 0);
+  ASSERT_EQ(replay.wait(scaled(60s)), 0);
   // The status counts what the node localised; poll until all frames are in.
   json status;
-  const auto until = std::chrono::steady_clock::now() + 30s;
+  const auto until = std::chrono::steady_clock::now() + scaled(30s);
   do {
     std::this_thread::sleep_for(100ms);  // polling the API
     status = get_json(c, "/api/v1/status", 200);
@@ -259,7 +262,7 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   get_json(c, "/tiles/1/-1/0.png", 400);
 
   node.signal(SIGTERM);
-  EXPECT_EQ(node.wait(20s), 0);
+  EXPECT_EQ(node.wait(scaled(20s)), 0);
 }
 
 // The dashboard's files, with the security headers, and nothing outside
@@ -269,7 +272,7 @@ TEST(NodeHttp, ServesTheDashboardAndNothingOutsideWeb) {
   const std::string log = testing::TempDir() + "node_http_static.log";
   ChildProcess node(hopnav::test::node_command({"--domain", std::to_string(kStaticDomain), "--http-port", "0", "--quiet"}),
                     log);
-  const int port = hopnav::test::port_from_log(log, 30s);
+  const int port = hopnav::test::port_from_log(log, scaled(30s));
   ASSERT_GT(port, 0);
   httplib::Client c("127.0.0.1", port);
   c.set_read_timeout(10, 0);
@@ -311,7 +314,7 @@ TEST(NodeHttp, ServesTheDashboardAndNothingOutsideWeb) {
   EXPECT_EQ(post->status, 404);  // nothing takes a POST
 
   node.signal(SIGTERM);
-  EXPECT_EQ(node.wait(20s), 0);
+  EXPECT_EQ(node.wait(scaled(20s)), 0);
 }
 
 // With a token configured, only the probes answer without it; scripts send
@@ -325,7 +328,7 @@ TEST(NodeHttp, WithATokenOnlyTheProbesAnswerWithoutIt) {
   ChildProcess node(hopnav::test::node_command({"--config", config, "--domain", std::to_string(kTokenDomain),
                                                 "--http-port", "0", "--quiet"}),
                     log);
-  const int port = hopnav::test::port_from_log(log, 30s);
+  const int port = hopnav::test::port_from_log(log, scaled(30s));
   ASSERT_GT(port, 0);
   httplib::Client c("127.0.0.1", port);
   c.set_read_timeout(10, 0);
@@ -364,7 +367,7 @@ TEST(NodeHttp, WithATokenOnlyTheProbesAnswerWithoutIt) {
   EXPECT_EQ(logged.find(token), std::string::npos) << "the token is in the node's log";
   EXPECT_NE(logged.find("\"token\":\"(set)\""), std::string::npos);
   node.signal(SIGTERM);
-  EXPECT_EQ(node.wait(20s), 0);
+  EXPECT_EQ(node.wait(scaled(20s)), 0);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "node_test_support.hpp"
 #include "sensor_msgs/msg/ImagePubSubTypes.h"
 #include "support/child_process.hpp"
+#include "support/time_scale.hpp"
 
 namespace {
 
@@ -18,6 +19,7 @@ using hopnav::dds::ImageWriter;
 using namespace std::chrono_literals;
 using hopnav::test::ChildProcess;
 using hopnav::test::program;
+using hopnav::test::scaled;
 
 class LargeImages : public testing::TestWithParam<std::pair<const char*, int>> {};
 
@@ -33,8 +35,8 @@ TEST_P(LargeImages, ReachTheNode) {
                      hopnav::dds::sensor_data_writer_qos());
   ChildProcess node(hopnav::test::node_command({"--no-http", "--config", config_file, "--domain", std::to_string(domain), "--quiet"}),
                     testing::TempDir() + "large_images_" + profile + ".log");
-  ASSERT_TRUE(heard.wait_matched(30s));
-  ASSERT_TRUE(images.matched().wait_for(1, 30s));
+  ASSERT_TRUE(heard.wait_matched(scaled(30s)));
+  ASSERT_TRUE(images.matched().wait_for(1, scaled(30s)));
 
   // The node's camera is 640 x 480: it answers each large frame with a status
   // rejecting its format, which proves the frame arrived whole.
@@ -49,7 +51,7 @@ TEST_P(LargeImages, ReachTheNode) {
     for (int attempt = 0; attempt < 15 && !answered; ++attempt) {
       t += 1000000;
       images.write(hopnav::messages::to_image_message(t, *image, "camera"));
-      answered = heard.wait_for_stamp(t, 2s);
+      answered = heard.wait_for_stamp(t, scaled(2s));
     }
     ASSERT_TRUE(answered) << profile << ": a " << image->cols << " x " << image->rows << " x "
                           << image->channels() << " frame never arrived";
@@ -57,7 +59,7 @@ TEST_P(LargeImages, ReachTheNode) {
     EXPECT_EQ(heard.status_at(t)->reason(), "frame_wrong_format");
   }
   node.signal(SIGTERM);
-  EXPECT_EQ(node.wait(20s), 0);
+  EXPECT_EQ(node.wait(scaled(20s)), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Transports, LargeImages,

@@ -9,12 +9,15 @@
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
 #include "support/demo_dataset.hpp"
+#include "support/time_scale.hpp"
 
 namespace {
 
 using namespace std::chrono_literals;
 using hopnav::test::ChildProcess;
 using hopnav::test::program;
+using hopnav::test::scaled;
+using hopnav::test::scaled_rate;
 
 constexpr int kDomain = 61;  // unique among the node tests
 constexpr double kDegreesPerMetre = 1.0 / 111320.0;  // of latitude, near enough for millimetres
@@ -36,17 +39,17 @@ TEST(NodeReplay, EveryFrameYieldsAnOutputAndTheSamePositionsAsTheEvaluator) {
   });
   ChildProcess node(hopnav::test::node_command({"--no-http", "--config", config_file, "--domain", domain, "--quiet"}),
                     testing::TempDir() + "node_replay_node.log");
-  ASSERT_TRUE(heard.wait_matched(30s)) << "the node's writers never matched";
+  ASSERT_TRUE(heard.wait_matched(scaled(30s))) << "the node's writers never matched";
   // Rate 20: a frame every 100 ms, well above the localiser's cost.
-  ChildProcess replay({program("hopnav-replay"), d.folder, "--rate", "20", "--domain", domain, "--linger", "0.2",
+  ChildProcess replay({program("hopnav-replay"), d.folder, "--rate", scaled_rate(20), "--domain", domain, "--linger", "0.2",
                        "--gps"},
                       testing::TempDir() + "node_replay_replay.log");
-  ASSERT_EQ(replay.wait(120s), 0) << "replay failed";
-  ASSERT_TRUE(heard.wait_statuses(d.frames.size(), 30s))
+  ASSERT_EQ(replay.wait(scaled(120s)), 0) << "replay failed";
+  ASSERT_TRUE(heard.wait_statuses(d.frames.size(), scaled(30s)))
       << "statuses: " << heard.statuses.size() << ", dropped by the queue: "
       << (heard.statuses.empty() ? 0 : heard.statuses.back().frames_dropped_queue());
   node.signal(SIGTERM);
-  EXPECT_EQ(node.wait(20s), 0) << "the node did not stop cleanly on SIGTERM";
+  EXPECT_EQ(node.wait(scaled(20s)), 0) << "the node did not stop cleanly on SIGTERM";
 
   const hopnav::Map map = hopnav::dataset_map(d);
   const auto report = hopnav::run_method("hop", d, map, hopnav::HopConfig::from_preset("hopnav"), nullptr);

@@ -22,12 +22,15 @@
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
 #include "support/demo_dataset.hpp"
+#include "support/time_scale.hpp"
 
 namespace {
 
 using namespace std::chrono_literals;
 using hopnav::test::ChildProcess;
 using hopnav::test::program;
+using hopnav::test::scaled;
+using hopnav::test::scaled_rate;
 
 constexpr int kDomain = 78;
 constexpr int kFrames = 10;
@@ -153,19 +156,19 @@ TEST(NodeSecurity, OnlyParticipantsWithTheVehiclesCertificatesHearTheNode) {
 
   ChildProcess node(hopnav::test::node_command({"--no-http", "--config", config, "--domain", domain, "--quiet"}),
                     temp("node.log"));
-  ASSERT_TRUE(trusted_heard.wait_matched(30s)) << "the trusted subscriber never matched the secured node";
+  ASSERT_TRUE(trusted_heard.wait_matched(scaled(30s))) << "the trusted subscriber never matched the secured node";
 
   // A replay without the certificates finds no subscriber of its images.
   ChildProcess plain_replay({program("hopnav-replay"), hopnav::test::demo_dataset().folder, "--domain", domain,
                              "--frames", "3", "--wait", "3"},
                             temp("plain_replay.log"));
-  EXPECT_NE(plain_replay.wait(30s), 0) << "a replay without certificates was matched by the secured node";
+  EXPECT_NE(plain_replay.wait(scaled(30s)), 0) << "a replay without certificates was matched by the secured node";
 
   ChildProcess replay({program("hopnav-replay"), hopnav::test::demo_dataset().folder, "--config", config, "--domain",
-                       domain, "--rate", "10", "--frames", std::to_string(kFrames), "--linger", "0.2"},
+                       domain, "--rate", scaled_rate(10), "--frames", std::to_string(kFrames), "--linger", "0.2"},
                       temp("replay.log"));
-  ASSERT_EQ(replay.wait(60s), 0);
-  ASSERT_TRUE(trusted_heard.wait_statuses(kFrames, 30s));
+  ASSERT_EQ(replay.wait(scaled(60s)), 0);
+  ASSERT_TRUE(trusted_heard.wait_statuses(kFrames, scaled(30s)));
   {
     auto lock = trusted_heard.lock();
     EXPECT_GE(trusted_heard.geoposes.size(), static_cast<size_t>(kFrames - 2)) << "the first frames may lack sensors";
@@ -174,7 +177,7 @@ TEST(NodeSecurity, OnlyParticipantsWithTheVehiclesCertificatesHearTheNode) {
     }
   }
   node.signal(SIGTERM);
-  EXPECT_EQ(node.wait(20s), 0);
+  EXPECT_EQ(node.wait(scaled(20s)), 0);
   if (wire.available()) {
     EXPECT_GT(wire.rtps_packets(), 100) << "the sniffer saw no RTPS traffic: it proves nothing";
     EXPECT_EQ(wire.packets_with_needle(), 0) << "a status went over UDP in the clear";
@@ -190,8 +193,8 @@ TEST(NodeSecurity, OnlyParticipantsWithTheVehiclesCertificatesHearTheNode) {
         << "no status said 'registered': the wire check would prove nothing";
   }
   // Everything the node published went only to the trusted participant.
-  EXPECT_FALSE(plain_heard.wait_matched(0ms));
-  EXPECT_FALSE(foreign_heard.wait_matched(0ms));
+  EXPECT_FALSE(plain_heard.wait_matched(scaled(0ms)));
+  EXPECT_FALSE(foreign_heard.wait_matched(scaled(0ms)));
   auto plain_lock = plain_heard.lock();
   auto foreign_lock = foreign_heard.lock();
   EXPECT_TRUE(plain_heard.statuses.empty() && plain_heard.geoposes.empty());
@@ -206,7 +209,7 @@ TEST(NodeSecurity, AMissingCertificateIsNamedAtStart) {
   });
   ChildProcess node(hopnav::test::node_command({"--no-http", "--config", config, "--domain", std::to_string(kDomain)}),
                     temp("missing_node.log"));
-  EXPECT_EQ(node.wait(30s), 1);
+  EXPECT_EQ(node.wait(scaled(30s)), 1);
   std::ifstream in(temp("missing_node.log"));
   const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(log.find("hopnav-node: dds: security: private_key '" + s.private_key + "' does not exist"),

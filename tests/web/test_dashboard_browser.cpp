@@ -17,12 +17,15 @@
 #include "node/node_test_support.hpp"
 #include "support/child_process.hpp"
 #include "support/demo_dataset.hpp"
+#include "support/time_scale.hpp"
 
 namespace {
 
 using namespace std::chrono_literals;
 using hopnav::test::ChildProcess;
 using hopnav::test::program;
+using hopnav::test::scaled;
+using hopnav::test::scaled_rate;
 namespace fs = std::filesystem;
 
 constexpr int kDomain = 70;  // unique among the node tests
@@ -79,12 +82,12 @@ TEST(DashboardBrowser, ShowsTheLiveFlightAndReconnectsAfterTheNodeRestarts) {
   std::optional<ChildProcess> node;
   node.emplace(hopnav::test::node_command({"--config", config, "--domain", domain, "--http-port", "0", "--quiet"}),
                dir + "dashboard_node1.log");
-  const int port = hopnav::test::port_from_log(dir + "dashboard_node1.log", 30s);
+  const int port = hopnav::test::port_from_log(dir + "dashboard_node1.log", scaled(30s));
   ASSERT_GT(port, 0) << "the node never said where it listens";
 
   // Rate 4: a frame every 0.5 s, a minute of flight: the page is checked
   // while it flies, and the restarted node still gets frames to localise.
-  ChildProcess replay({program("hopnav-replay"), d.folder, "--rate", "4", "--domain", domain, "--gps"},
+  ChildProcess replay({program("hopnav-replay"), d.folder, "--rate", scaled_rate(4), "--domain", domain, "--gps"},
                       dir + "dashboard_replay.log");
   const std::string restart_signal = dir + "dashboard_restart.signal";
   fs::remove(restart_signal);
@@ -93,11 +96,11 @@ TEST(DashboardBrowser, ShowsTheLiveFlightAndReconnectsAfterTheNodeRestarts) {
   ChildProcess check({HOPNAV_NODEJS, web + "/tests/dashboard_check.mjs", "--url",
                       "http://127.0.0.1:" + std::to_string(port) + "/", "--screenshot",
                       std::string(HOPNAV_ARTIFACT_DIR) + "/dashboard.png", "--min-fixes", "10", "--restart-signal",
-                      restart_signal, "--timeout-s", "90"},
+                      restart_signal, "--timeout-s", hopnav::test::scaled_seconds(90)},
                      check_log);
 
   // The browser says when it has seen the flight; then the node restarts.
-  const auto until = std::chrono::steady_clock::now() + 150s;
+  const auto until = std::chrono::steady_clock::now() + scaled(150s);
   while (!fs::exists(restart_signal) && !check.wait(0ms) && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(100ms);  // polling a file the browser check writes
   }
@@ -109,7 +112,7 @@ TEST(DashboardBrowser, ShowsTheLiveFlightAndReconnectsAfterTheNodeRestarts) {
                                         std::to_string(port), "--quiet"}),
                dir + "dashboard_node2.log");
 
-  const auto rc = check.wait(180s);
+  const auto rc = check.wait(scaled(180s));
   const std::string out = text_of(check_log);
   std::printf("%s", out.c_str());
   EXPECT_EQ(rc, 0) << out << "\nnode after the restart:\n" << text_of(dir + "dashboard_node2.log");
@@ -118,7 +121,7 @@ TEST(DashboardBrowser, ShowsTheLiveFlightAndReconnectsAfterTheNodeRestarts) {
   EXPECT_TRUE(fs::exists(std::string(HOPNAV_ARTIFACT_DIR) + "/dashboard-tablet.png"));
   EXPECT_NE(out.find("other vehicle uav1 on the map"), std::string::npos);
   replay.signal(SIGINT);
-  replay.wait(20s);
+  replay.wait(scaled(20s));
   node->signal(SIGTERM);
   EXPECT_EQ(node->wait(20s), 0);
 }
