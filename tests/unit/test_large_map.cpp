@@ -161,11 +161,14 @@ TEST(GlobalSearchPyramid, MoreCandidatesFindMoreSecondDateFrames) {
     }
     return n;
   };
-  // Measured: 3 of 16 with one candidate, 6 with 32 (two Sentinel-2 dates;
-  // the 192 px frame, 1.9 km of ground, is 24 px at the coarse level).
+  // Measured: 9 of 16 with one candidate, 12 with 32 (two Sentinel-2 dates;
+  // the 192 px frame, 1.9 km of ground, is 24 px at the coarse level). With
+  // the blur's full-resolution sigma applied at the coarse level too (before
+  // it was scaled to the level) they were 3 and 6.
   const int one = hits(1), many = hits(32);
-  EXPECT_GE(many, 2 * one);
-  EXPECT_GE(many, 5) << "with 1 candidate: " << one;
+  EXPECT_GT(many, one);
+  EXPECT_GE(one, 7);
+  EXPECT_GE(many, 10) << "with 1 candidate: " << one;
 }
 
 TEST(HogTileCache, PrefetchedTilesAreBuiltAheadWithTheSameValues) {

@@ -102,17 +102,23 @@ cv::Mat downsample_frame(const cv::Mat& frame, int levels) {
 
 }  // namespace
 
-std::vector<cv::Mat> GlobalSearch::channels(const cv::Mat& grey) const {
-  return correlation_channels(grey, options_.signal, options_.blur_sigma);
+std::vector<cv::Mat> GlobalSearch::channels(const cv::Mat& grey, int halvings) const {
+  // blur_sigma is a length on the map (full-resolution px): on a level
+  // halved `halvings` times it spans that many fewer pixels. Blurring a
+  // coarse level by the full-resolution sigma smoothed a 24-px frame into a
+  // few blobs that correlated highly almost anywhere: on the 250 Mpx mosaic
+  // the first fix's right place ranked 1,600th among the coarse peaks, and it
+  // ranks first with the sigma scaled (README "Large maps").
+  return correlation_channels(grey, options_.signal, options_.blur_sigma / (1 << halvings));
 }
 
 void GlobalSearch::prepare(Level& level, const cv::Mat& grey, const cv::Mat& valid,
-                           bool with_spectra) const {
+                           bool with_spectra, int halvings) const {
   level.size = grey.size();
   level.dft_size = {cv::getOptimalDFTSize(level.size.width), cv::getOptimalDFTSize(level.size.height)};
   cv::Mat invalid = (valid == 0) / 255;
   cv::integral(invalid, level.invalid_count, CV_64F);
-  for (cv::Mat c : channels(grey)) {
+  for (cv::Mat c : channels(grey, halvings)) {
     c.setTo(0, valid == 0);
     cv::Mat sum, sq;
     cv::integral(c, sum, sq, CV_64F, CV_64F);
@@ -140,12 +146,12 @@ GlobalSearch::GlobalSearch(const cv::Mat& map_grey, const cv::Mat& map_valid,
   map_valid_ = map_valid;
   full_.size = map_grey.size();
   if (level_ == 0) {
-    prepare(full_, map_grey, map_valid, true);
+    prepare(full_, map_grey, map_valid, true, 0);
     return;
   }
   cv::Mat grey, valid;
   downsample(map_grey, map_valid, level_, grey, valid);
-  prepare(coarse_, grey, valid, true);
+  prepare(coarse_, grey, valid, true, level_);
 }
 
 cv::Mat GlobalSearch::inverse_energy_in(const Level& level, cv::Size window, cv::Rect out) {
@@ -248,7 +254,7 @@ cv::Point2d GlobalSearch::refine(const cv::Mat& frame_grey, cv::Point2d coarse_t
   const cv::Mat valid = map_valid_(region);
   cv::integral((valid == 0) / 255, local.invalid_count, CV_64F);
   std::vector<cv::Mat> map_channels;
-  for (const cv::Mat& padded_channel : channels(map_grey_(padded))) {
+  for (const cv::Mat& padded_channel : channels(map_grey_(padded), 0)) {
     cv::Mat c = padded_channel(inner).clone();
     c.setTo(0, valid == 0);
     cv::Mat sum, sq;
@@ -257,7 +263,7 @@ cv::Point2d GlobalSearch::refine(const cv::Mat& frame_grey, cv::Point2d coarse_t
     local.sum_squares.push_back(sq);
     map_channels.push_back(c);
   }
-  const std::vector<cv::Mat> f = channels(frame_grey);
+  const std::vector<cv::Mat> f = channels(frame_grey, 0);
   cv::Mat numerator;
   double frame_energy = 0.0;
   for (size_t c = 0; c < f.size(); ++c) {
@@ -298,7 +304,7 @@ GlobalResult GlobalSearch::locate(const cv::Mat& frame_grey, cv::Rect allowed) {
   GlobalResult result;
   result.level = level_;
   double frame_energy = 0.0;
-  const cv::Mat correlation = correlate(level, channels(frame), &frame_energy);
+  const cv::Mat correlation = correlate(level, channels(frame, level_), &frame_energy);
   const cv::Mat& inverse = inverse_energy(level, window);
   cv::Mat searchable = inverse > 0.0f;
   if (allowed.area() > 0) {

@@ -15,7 +15,7 @@ struct GlobalSearchOptions {
   //   blur 2: grey 27/73 %, gradient 35/72 %, orientation 45/75 %, orientation2 43/72 %
   // so the default is "orientation" with blur 2 (README, "Global search").
   std::string signal = "orientation";
-  double blur_sigma = 2.0;         // px, Gaussian first: detail that changes between dates
+  double blur_sigma = 2.0;         // full-resolution map px (scaled on pyramid levels), Gaussian first: detail that changes between dates
   double psr_exclusion_px = 5.0;   // PSR sidelobe excludes this radius around the peak
   // The correlation runs on the map halved this many times (each halving
   // quarters its cost), then the peak is refined at full resolution in a
