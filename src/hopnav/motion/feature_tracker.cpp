@@ -69,12 +69,13 @@ std::vector<PointPair> FeatureTracker::track_from(const std::vector<cv::Mat>& py
                                                   cv::Point2f guess) {
   std::vector<cv::Point2f> forward, backward;
   std::vector<uchar> ok_f, ok_b;
-  std::vector<float> err;
   const cv::Size win(options_.lk_window_px, options_.lk_window_px);
   for (const auto& p : points_) forward.push_back(p + guess);
   const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, kLkIterations, kLkEpsilonPx);
-  cv::calcOpticalFlowPyrLK(previous_pyramid_, pyramid, points_, forward, ok_f, err, win, options_.lk_levels, stop,
-                           cv::OPTFLOW_USE_INITIAL_FLOW);
+  // No error output: LK would compute each track's residual over its window
+  // for it, and nothing here reads it (the forward-backward check decides).
+  cv::calcOpticalFlowPyrLK(previous_pyramid_, pyramid, points_, forward, ok_f, cv::noArray(), win, options_.lk_levels,
+                           stop, cv::OPTFLOW_USE_INITIAL_FLOW);
   if (options_.forward_backward) {
     // Backward from the common motion, not from where each track began: a
     // wrong track started at its own origin would find its way back there and
@@ -82,7 +83,7 @@ std::vector<PointPair> FeatureTracker::track_from(const std::vector<cv::Mat>& py
     // match really comes from. The start is close for a right track, so LK
     // needs fewer pyramid levels (lk_backward_levels).
     backward = backward_starts(forward, ok_f);
-    cv::calcOpticalFlowPyrLK(pyramid, previous_pyramid_, forward, backward, ok_b, err, win,
+    cv::calcOpticalFlowPyrLK(pyramid, previous_pyramid_, forward, backward, ok_b, cv::noArray(), win,
                              std::min(options_.lk_backward_levels, options_.lk_levels), stop,
                              cv::OPTFLOW_USE_INITIAL_FLOW);
   }
