@@ -15,6 +15,15 @@ case "$KIND" in
   thread) FLAGS=thread; OUT=build-tsan; SUBSET=(-R "LocalizerPipeline|InputQueue|Node|Dashboard|FlightLog"); SCALE=10 ;;
   *) echo "usage: sanitize.sh address|thread [ctest args]" >&2; exit 2 ;;
 esac
+export HOPNAV_TEST_TIME_SCALE="${HOPNAV_TEST_TIME_SCALE:-$SCALE}"
+# The tests read a bad value as 1 (tests/support/time_scale.hpp); here it also
+# sets ctest's limit, so it is refused before the build instead.
+if ! [[ "$HOPNAV_TEST_TIME_SCALE" =~ ^[0-9]+(\.[0-9]+)?$ ]] ||
+   ! awk -v v="$HOPNAV_TEST_TIME_SCALE" 'BEGIN { exit !(v >= 1 && v <= 100) }'; then
+  echo "sanitize: HOPNAV_TEST_TIME_SCALE='$HOPNAV_TEST_TIME_SCALE' is not a number from 1 to 100" >&2
+  exit 2
+fi
+TIMEOUT_S=$(awk -v v="$HOPNAV_TEST_TIME_SCALE" 'BEGIN { printf "%d", 600 * v }')
 bash scripts/setup.sh > /dev/null
 cmake -S . -B "$OUT" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHOPNAV_SANITIZE="$FLAGS" \
   -DHOPNAV_BUILD_BENCHMARKS=OFF > "$OUT.log" 2>&1 || { cat "$OUT.log"; exit 1; }
@@ -34,6 +43,5 @@ if [ $# -gt 0 ]; then SUBSET=("$@"); fi
 # tests stretch their waits and slow their replays by HOPNAV_TEST_TIME_SCALE
 # (tests/support/time_scale.hpp), so they test the node and not the slowdown;
 # ctest's per-test limit grows with it. One test at a time per core.
-export HOPNAV_TEST_TIME_SCALE="${HOPNAV_TEST_TIME_SCALE:-$SCALE}"
 echo "sanitize: real-time tests slowed ${HOPNAV_TEST_TIME_SCALE}x (HOPNAV_TEST_TIME_SCALE)"
-ctest --output-on-failure -j"$(nproc)" --timeout "$(( 600 * ${HOPNAV_TEST_TIME_SCALE%.*} ))" "${SUBSET[@]}"
+ctest --output-on-failure -j"$(nproc)" --timeout "$TIMEOUT_S" "${SUBSET[@]}"

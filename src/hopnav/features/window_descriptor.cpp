@@ -35,7 +35,6 @@ WindowDescriptor::WindowDescriptor(const HogOptions& options)
 }
 
 void WindowDescriptor::tabulate_votes() {
-  constexpr int kMaxDifference = (kDifferences - 1) / 2;
   cv::Mat dx(1, kDifferences * kDifferences, CV_32F), dy(dx.size(), CV_32F);
   for (int j = 0; j < kDifferences; ++j) {
     for (int i = 0; i < kDifferences; ++i) {
@@ -83,7 +82,6 @@ void WindowDescriptor::accumulate_looked_up(const cv::Mat& window, float* rows) 
     xmap[static_cast<size_t>(i + 1)] = cv::borderInterpolate(i + offset.x, whole.width, cv::BORDER_REFLECT_101) - offset.x;
     ymap[static_cast<size_t>(i + 1)] = cv::borderInterpolate(i + offset.y, whole.height, cv::BORDER_REFLECT_101) - offset.y;
   }
-  constexpr int kMaxDifference = (kDifferences - 1) / 2;
   const size_t row_size = row_floats();
   const auto step = static_cast<std::ptrdiff_t>(window.step[0]);
   for (int y = 0; y < w; ++y) {

@@ -44,7 +44,8 @@ class WindowDescriptor {
   // -255..255, so its votes are looked up: computed once for every pair by
   // OpenCV's own arithmetic (cv::cartToPolar and computeGradient's binning),
   // hence the same values, without a magnitude and arctangent per pixel.
-  static constexpr int kDifferences = 511;
+  static constexpr int kMaxDifference = 255;
+  static constexpr int kDifferences = 2 * kMaxDifference + 1;
   std::vector<Votes> votes_by_difference_;  // [(dy + 255) * 511 + dx + 255]; empty with gamma
   void tabulate_votes();
   void accumulate_looked_up(const cv::Mat& window, float* rows) const;

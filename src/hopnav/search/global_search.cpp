@@ -112,8 +112,7 @@ std::vector<cv::Mat> GlobalSearch::channels(const cv::Mat& grey, int halvings) c
   return correlation_channels(grey, options_.signal, options_.blur_sigma / (1 << halvings));
 }
 
-void GlobalSearch::prepare(Level& level, const cv::Mat& grey, const cv::Mat& valid,
-                           bool with_spectra, int halvings) const {
+void GlobalSearch::prepare(Level& level, const cv::Mat& grey, const cv::Mat& valid, int halvings) const {
   level.size = grey.size();
   level.dft_size = {cv::getOptimalDFTSize(level.size.width), cv::getOptimalDFTSize(level.size.height)};
   cv::Mat invalid = (valid == 0) / 255;
@@ -124,7 +123,6 @@ void GlobalSearch::prepare(Level& level, const cv::Mat& grey, const cv::Mat& val
     cv::integral(c, sum, sq, CV_64F, CV_64F);
     level.sums.push_back(sum);
     level.sum_squares.push_back(sq);
-    if (!with_spectra) continue;
     cv::Mat padded = cv::Mat::zeros(level.dft_size, CV_32F);
     c.copyTo(padded(cv::Rect(cv::Point(0, 0), level.size)));
     cv::Mat spectrum;
@@ -146,12 +144,12 @@ GlobalSearch::GlobalSearch(const cv::Mat& map_grey, const cv::Mat& map_valid,
   map_valid_ = map_valid;
   full_.size = map_grey.size();
   if (level_ == 0) {
-    prepare(full_, map_grey, map_valid, true, 0);
+    prepare(full_, map_grey, map_valid, 0);
     return;
   }
   cv::Mat grey, valid;
   downsample(map_grey, map_valid, level_, grey, valid);
-  prepare(coarse_, grey, valid, true, level_);
+  prepare(coarse_, grey, valid, level_);
 }
 
 cv::Mat GlobalSearch::inverse_energy_in(const Level& level, cv::Size window, cv::Rect out) {

@@ -53,7 +53,7 @@ class GlobalSearch {
   // The correlation signal of `grey`, an image of the map or frame halved
   // `halvings` times.
   std::vector<cv::Mat> channels(const cv::Mat& grey, int halvings) const;
-  void prepare(Level& level, const cv::Mat& grey, const cv::Mat& valid, bool with_spectra, int halvings) const;
+  void prepare(Level& level, const cv::Mat& grey, const cv::Mat& valid, int halvings) const;
   static const cv::Mat& inverse_energy(Level& level, cv::Size window);
   // The same over a rectangle of window top-lefts, uncached.
   static cv::Mat inverse_energy_in(const Level& level, cv::Size window, cv::Rect out);
