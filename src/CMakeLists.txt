@@ -42,6 +42,7 @@ add_library(hopnav_core
   hopnav/motion/translation.cpp
   hopnav/localizer/localizer_options.cpp
   hopnav/localizer/sensor_buffer.cpp
+  hopnav/localizer/reinit_policy.cpp
   hopnav/localizer/localizer.cpp
   hopnav/sim/frame_renderer.cpp
   hopnav/sim/photometric.cpp

@@ -214,3 +214,39 @@ TEST(Localizer, BadInputIsRejectedWithACountedReason) {
   EXPECT_EQ(counts.at("frame_out_of_order"), 1);
   EXPECT_EQ(counts.at("no_attitude_at_frame_time"), 1);
 }
+
+// From frame 6 on, 60 % of each frame (its left part) shows a place 700 m
+// north of the UAV: the local search's MD rises and is rejected, the global
+// search re-finds the track's place until that fails tau_d, and then finds
+// the other place, which now explains the frame better (MD 0.53 vs 0.75).
+// That jump is published only from the frame whose local search confirms it;
+// the frame of the global fix itself still reports the track.
+TEST(Localizer, AJumpIsPublishedOnlyOnceTheNextFrameConfirmsIt) {
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  hopnav::Localizer loc(demo().map, config, config.localizer, hopnav::CameraOptions{});
+  const Flight f = straight_flight(16, 1000, 0.0);
+  const Flight other = straight_flight(16, 0, 700.0);
+  constexpr double kOtherShare = 0.6;
+  int first_jumped = -1;
+  for (int k = 0; k < 16; ++k) {
+    feed_sensors(loc, k);
+    cv::Mat frame = f.frames[static_cast<size_t>(k)].clone();
+    if (k >= 6) {
+      const cv::Rect part(0, 0, static_cast<int>(kOtherShare * frame.cols), frame.rows);
+      other.frames[static_cast<size_t>(k)](part).copyTo(frame(part));
+    }
+    const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, frame);
+    const double to_other_m = cv::norm(e.map_px - other.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
+    const double to_track_m = cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
+    if (e.level == hopnav::SearchLevel::global && k > 0) {
+      EXPECT_LT(to_track_m, 100.0) << "frame " << k << ": an unconfirmed global fix was published";
+    }
+    if (first_jumped < 0 && to_other_m < 100.0) {
+      first_jumped = k;
+      EXPECT_EQ(e.state, hopnav::TrackState::registered) << k;
+      EXPECT_EQ(e.level, hopnav::SearchLevel::coarse) << k << ": the jump appears with its confirmation";
+    }
+  }
+  EXPECT_GT(first_jumped, 6) << "the scene must have made the track jump";
+  EXPECT_GE(loc.rejected().at("registration_md_rise"), 1);
+}

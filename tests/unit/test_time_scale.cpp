@@ -27,6 +27,8 @@ TEST(TimeScale, StretchesWaitsAndSlowsReplaysByTheScale) {
   using namespace std::chrono_literals;
   EXPECT_EQ(hopnav::test::scaled(30s).count(), static_cast<long>(30000 * scale));
   EXPECT_EQ(hopnav::test::scaled(0ms).count(), 0);
-  EXPECT_DOUBLE_EQ(std::stod(hopnav::test::scaled_rate(20)), 20 / scale);
-  EXPECT_DOUBLE_EQ(std::stod(hopnav::test::scaled_seconds(90)), 90 * scale);
+  // As text for a command line: to its printed precision (20 / 3 = "6.666667").
+  constexpr double kPrinted = 1e-6;
+  EXPECT_NEAR(std::stod(hopnav::test::scaled_rate(20)), 20 / scale, kPrinted * 20);
+  EXPECT_NEAR(std::stod(hopnav::test::scaled_seconds(90)), 90 * scale, kPrinted * 90 * scale);
 }

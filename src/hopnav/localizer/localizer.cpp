@@ -6,6 +6,7 @@
 
 #include "hopnav/core/error.hpp"
 #include "hopnav/frame/frame_rectifier.hpp"
+#include "hopnav/localizer/reinit_policy.hpp"
 #include "hopnav/motion/translation.hpp"
 #include "hopnav/search/correlation_signal.hpp"
 #include "hopnav/search/ncc_search.hpp"
@@ -121,6 +122,7 @@ double Localizer::grown_sigma(double sigma_m, double step_sigma_m) const {
 
 void Localizer::mark_fixed() {
   state_ = TrackState::registered;
+  held_by_flow_ = true;
   sigma_m_ = options_.fix_sigma_px / map_.px_per_m();
   failures_ = 0;
 }
@@ -205,7 +207,6 @@ bool Localizer::register_global(const cv::Mat& rectified, Estimate& e, double ra
     count("global_fix_weak_psr");
     return false;
   }
-  remember_md(r.md);
   position_px_ = r.centre;
   return true;
 }
@@ -301,6 +302,7 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
   if (m.gap && state_ != TrackState::initialising) {
     // The vehicle may be anywhere it could fly in the gap.
     tentative_ = false;
+    held_by_flow_ = false;
     sigma_m_ = grown_sigma(sigma_m_, options_.max_speed_mps * m.gap_s);
     state_ = TrackState::lost;
     count("frame_gap_track_lost");
@@ -317,11 +319,16 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
       position_px_ += step_px;
       sigma_m_ = grown_sigma(sigma_m_, step_sigma);
       if (state_ == TrackState::registered) state_ = TrackState::predicted;
+      if (tentative_) {
+        fallback_px_ += step_px;
+        fallback_sigma_m_ = grown_sigma(fallback_sigma_m_, step_sigma);
+      }
     }
   } else if (state_ == TrackState::initialising) {
     // The first fix comes from global search for every method, so that all
     // start from the same place (optical flow alone needs one too).
     if (register_global(rectified, e)) {
+      remember_md(e.md);
       mark_fixed();
     }
   } else {
@@ -331,17 +338,33 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
     bool fixed = false;
     if (options_.register_frames) {
       const auto t = Clock::now();
-      const bool lost = state_ == TrackState::lost;
+      bool lost = state_ == TrackState::lost;
+      const bool hop_scale = options_.matcher == "hop" && !feature_search_;
       if (!lost) fixed = register_near(rectified, predicted, e);
-      e.times.search_ms = ms_since(t);
+      // The best MD the local search found near the track (its fix's, or
+      // the rejected one's); only the HOG matcher's is on the global scale.
+      double track_md = e.md;
+      bool track_md_comparable = !lost && hop_scale;
       cv::Point2d track = predicted;
       if (tentative_ && !fixed) {
-        // The re-initialisation was not confirmed: back to the track before it.
+        // The re-initialisation was not confirmed: back to the track before
+        // it, which gets its own local search (the one above was around the
+        // re-initialisation), so that the track can be fixed again and the
+        // next re-initialisation is held to the track's MD.
+        count("reinit_not_confirmed");
         track = fallback_px_ + step_px;
         sigma_m_ = grown_sigma(fallback_sigma_m_, step_sigma);
         failures_ = fallback_failures_;
-        count("reinit_not_confirmed");
+        state_ = fallback_state_;
+        lost = state_ == TrackState::lost;
+        track_md_comparable = false;
+        if (!lost) {
+          fixed = register_near(rectified, track, e);
+          track_md = e.md;
+          track_md_comparable = hop_scale;
+        }
       }
+      e.times.search_ms = ms_since(t);
       tentative_ = false;
       if (!fixed) {
         position_px_ = track;
@@ -354,15 +377,35 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
           const double radius =
               options_.reinit_radius_m > 0.0 ? std::max(options_.reinit_radius_m, kRadiusSigmas * sigma_m_) : 0.0;
           fixed = register_global(rectified, e, radius);
-          if (fixed && options_.confirm_reinit && !lost) {
-            tentative_ = true;
-            fallback_px_ = track;
-            fallback_sigma_m_ = sigma_before;
-            fallback_failures_ = failures_before;
-          }
           if (!fixed) {
             position_px_ = track;
             state_ = TrackState::lost;
+          } else {
+            ReinitCandidate c;
+            c.distance_px = cv::norm(position_px_ - track);
+            c.reach_px = std::max(config_.search.coarse_side / 2.0, kRadiusSigmas * sigma_before * map_.px_per_m());
+            c.md = e.md;
+            c.track_md_known = track_md_comparable;
+            c.track_md = track_md;
+            c.can_fall_back = held_by_flow_;
+            c.track_lost = lost;
+            const ReinitVerdict verdict = judge_reinit(c, {options_.confirm_reinit, options_.reinit_jump_md_margin});
+            if (verdict == ReinitVerdict::refused) {
+              // Not lost: the track stands and the next frame tries again.
+              count("reinit_not_better_than_track");
+              fixed = false;
+              position_px_ = track;
+            } else {
+              remember_md(e.md);
+            }
+            if (verdict == ReinitVerdict::tentative) {
+              tentative_ = true;
+              tentative_jump_ = is_jump(c);
+              fallback_state_ = lost ? TrackState::lost : TrackState::predicted;
+              fallback_px_ = track;
+              fallback_sigma_m_ = sigma_before;
+              fallback_failures_ = failures_before;
+            }
           }
         }
       }
@@ -374,6 +417,14 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
     }
   }
   describe_state(e);
+  if (tentative_ && tentative_jump_) {
+    // An unconfirmed jump is not published: the track it may replace is,
+    // until the next frame's local search confirms it.
+    e.state = fallback_state_;
+    e.map_px = fallback_px_;
+    e.position = map_.pixel_to_latlon(fallback_px_);
+    e.sigma_m = fallback_sigma_m_;
+  }
   e.times.total_ms = m.times.total_ms + ms_since(start);
   return e;
 }

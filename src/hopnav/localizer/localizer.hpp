@@ -128,8 +128,13 @@ class Localizer {
   double sigma_m_ = 0.0;
   int failures_ = 0;
   std::deque<double> recent_md_;  // MDs of the last fixes
+  // Since the last fix every frame's flow carried the track (no frame gap),
+  // so even a lost track is a place to fall back to.
+  bool held_by_flow_ = false;
   // An unconfirmed re-initialisation and the track it replaced.
   bool tentative_ = false;
+  bool tentative_jump_ = false;  // it lies beyond the local search's reach of the track
+  TrackState fallback_state_ = TrackState::predicted;
   cv::Point2d fallback_px_;
   double fallback_sigma_m_ = 0.0;
   int fallback_failures_ = 0;

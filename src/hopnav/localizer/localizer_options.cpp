@@ -28,6 +28,7 @@ void LocalizerOptions::read(JsonReader& in) {
   global_min_psr = in.number("global_min_psr", global_min_psr, 0.0, 1000.0);
   gate_sigmas = in.number("gate_sigmas", gate_sigmas, 0.0, 1000.0);
   confirm_reinit = in.boolean("confirm_reinit", confirm_reinit);
+  reinit_jump_md_margin = in.number("reinit_jump_md_margin", reinit_jump_md_margin, -1.0, 1.0);
   reinit_radius_m = in.number("reinit_radius_m", reinit_radius_m, 0.0, 1e7);
   reinit_after_failures = in.integer("reinit_after_failures", reinit_after_failures, 1, 100000);
   reinit_sigma_m = in.number("reinit_sigma_m", reinit_sigma_m, 0.1, 1e6);
@@ -69,6 +70,7 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"global_min_psr", global_min_psr},
           {"gate_sigmas", gate_sigmas},
           {"confirm_reinit", confirm_reinit},
+          {"reinit_jump_md_margin", reinit_jump_md_margin},
           {"reinit_radius_m", reinit_radius_m},
           {"reinit_after_failures", reinit_after_failures},
           {"reinit_sigma_m", reinit_sigma_m},

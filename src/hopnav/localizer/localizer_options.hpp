@@ -51,6 +51,14 @@ struct LocalizerOptions {
   // frame's local search confirms it; otherwise the track from before it
   // continues. Wrong global peaks (cloud, pasture) then cost one frame.
   bool confirm_reinit = true;
+  // A re-initialisation that jumps beyond the local search's reach of a
+  // track the flow still holds must match the frame better than the track's
+  // own place does: its MD at least this much below the best MD this frame's
+  // local search found near the track (negative: no such test). Measured on
+  // the 250 Mpx mosaic flight, wrong peaks 0.7-1.3 km off scored 0.01-0.16
+  // below the track's place in a two-date patch (0.54-0.70 vs 0.62-0.71);
+  // the right place after the demo's 500 m kidnapping 0.44 below (0.28 vs 0.72).
+  double reinit_jump_md_margin = 0.2;
   // Re-initialisation searches within this radius of the track, or three
   // 1-sigmas if wider (0: the whole map). A global peak kilometres away from a
   // track the flow still holds is far likelier wrong than a kidnapping.
