@@ -80,10 +80,10 @@ int run(int argc, char** argv) {
     std::printf("\n");
     report["methods"][r.name] = r.to_json();
   }
-  std::printf("\nper stage (median ms; global: mean per frame): ");
+  std::printf("\nper stage (median ms; global: mean per frame; cpu: the frame's CPU time, median): ");
   for (const auto& r : reports) {
-    std::printf("%s rectify %.2f flow %.2f search %.2f global %.2f; ", r.name.c_str(), r.rectify_ms, r.flow_ms,
-                r.search_ms, r.global_ms_mean);
+    std::printf("%s rectify %.2f flow %.2f search %.2f global %.2f cpu %.2f; ", r.name.c_str(), r.rectify_ms, r.flow_ms,
+                r.search_ms, r.global_ms_mean, r.cpu_ms_median);
   }
   std::printf("\n");
   for (const auto& r : reports) {

@@ -8,6 +8,9 @@
 // Frames go in as fast as the pipeline takes them (no frame dropped), so
 // frames/s is the throughput; median_ms is the median of a frame's own work
 // (Estimate::times.total_ms), which a second thread does not shorten.
+// median_cpu_ms is the median of the frame's CPU time (Estimate::times.cpu_ms,
+// both stages' threads), which other processes on a shared machine cannot
+// lengthen by taking the core away (they still share the caches).
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core/utility.hpp>
@@ -45,6 +48,7 @@ void BM_DemoFlight(benchmark::State& state) {
   options.max_queued_sensor_samples = 1000000;
   options.motion_thread = mode == 2;
   std::vector<double> frame_ms;
+  std::vector<double> frame_cpu_ms;
   size_t frames = 0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -53,7 +57,10 @@ void BM_DemoFlight(benchmark::State& state) {
     std::vector<hopnav::PipelineInput> inputs = f.inputs;
     state.ResumeTiming();
     hopnav::LocalizerPipeline pipeline(localizer, options, [&](const hopnav::PipelineOutput& o) {
-      if (o.estimate.accepted) frame_ms.push_back(o.estimate.times.total_ms);
+      if (o.estimate.accepted) {
+        frame_ms.push_back(o.estimate.times.total_ms);
+        frame_cpu_ms.push_back(o.estimate.times.cpu_ms);
+      }
       ++frames;
     });
     if (mode > 0) pipeline.start();
@@ -69,6 +76,7 @@ void BM_DemoFlight(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<int64_t>(frames));
   state.counters["median_ms"] = hopnav::median(frame_ms);
+  state.counters["median_cpu_ms"] = hopnav::median(frame_cpu_ms);
 }
 BENCHMARK(BM_DemoFlight)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 

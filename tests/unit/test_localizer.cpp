@@ -141,6 +141,22 @@ TEST(Localizer, SameInputSameOutput) {
   }
 }
 
+TEST(Localizer, EachFrameCarriesItsCpuTimeBesideItsWallTime) {
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  hopnav::Localizer loc(demo().map, config, config.localizer, hopnav::CameraOptions{});
+  const Flight f = straight_flight(4, 1000, 0.0);
+  for (int k = 0; k < 4; ++k) {
+    feed_sensors(loc, k);
+    const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
+    ASSERT_TRUE(e.accepted) << e.reject_reason;
+    // One thread did all of it: its CPU time is real work, and no more than
+    // the wall time it took (clocks read a few microseconds apart).
+    constexpr double kClockSkewMs = 0.05;
+    EXPECT_GT(e.times.cpu_ms, 0.1) << k;
+    EXPECT_LE(e.times.cpu_ms, e.times.total_ms + kClockSkewMs) << k;
+  }
+}
+
 TEST(Localizer, KidnappedUavIsFoundAgainWithinFiveFrames) {
   // 500 m: beyond the +-20 px (200 m) search square, so only re-initialisation helps.
   EXPECT_LE(frames_to_recover("hop_no_of", 500.0), 5);

@@ -72,7 +72,7 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
   Localizer localizer(map, config, options, dataset_camera(d));
   MethodReport report;
   report.name = method;
-  std::vector<double> errors, times, rectify, flow, search;
+  std::vector<double> errors, times, cpu_times, rectify, flow, search;
   double global_total = 0.0;
   int failures = 0;
   bool fixed_once = false;
@@ -85,6 +85,7 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
     if (out.estimate.accepted) {
       const StageTimes& st = out.estimate.times;
       times.push_back(st.total_ms);
+      cpu_times.push_back(st.cpu_ms);
       rectify.push_back(st.rectify_ms);
       flow.push_back(st.flow_ms);
       search.push_back(st.search_ms);
@@ -121,6 +122,7 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
   if (!times.empty()) {
     report.ms_median = percentile(times, 50);
     report.ms_p99 = percentile(times, 99);
+    report.cpu_ms_median = percentile(cpu_times, 50);
     double total = 0;
     for (double t : times) total += t;
     report.hz = 1000.0 * static_cast<double>(times.size()) / total;
@@ -135,7 +137,7 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
 nlohmann::json MethodReport::to_json() const {
   return {{"rmse_m", rmse_m},        {"mean_m", mean_m},           {"p95_m", p95_m},
           {"max_m", max_m},          {"failure_rate", failure_rate}, {"ms_per_frame_median", ms_median},
-          {"ms_per_frame_p99", ms_p99}, {"hz", hz},                 {"frames_scored", scored},
+          {"ms_per_frame_p99", ms_p99}, {"cpu_ms_per_frame_median", cpu_ms_median}, {"hz", hz},                 {"frames_scored", scored},
           {"stage_ms", {{"rectify_median", rectify_ms}, {"flow_median", flow_ms}, {"search_median", search_ms},
                         {"global_mean_per_frame", global_ms_mean}}},
           {"rejected", rejected}};

@@ -25,6 +25,7 @@ struct MethodReport {
   int scored = 0;
   double rmse_m = 0, mean_m = 0, p95_m = 0, max_m = 0, failure_rate = 0;
   double ms_median = 0, ms_p99 = 0, hz = 0;
+  double cpu_ms_median = 0;  // the frame's CPU time (ms_* are wall time)
   // Median per stage over the accepted frames, ms.
   double rectify_ms = 0, flow_ms = 0, search_ms = 0, global_ms_mean = 0;
   nlohmann::json to_json() const;

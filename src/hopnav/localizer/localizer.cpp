@@ -4,6 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "hopnav/core/cpu_time.hpp"
 #include "hopnav/core/error.hpp"
 #include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/localizer/reinit_policy.hpp"
@@ -220,6 +221,7 @@ FrameMotion Localizer::reject_motion(FrameMotion m, const std::string& reason) c
 
 FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   const auto start = Clock::now();
+  const double cpu_start = thread_cpu_ms();
   FrameMotion m;
   m.t_ns = t_ns;
   if (grey.empty() || grey.type() != CV_8UC1 || grey.cols != camera_.width || grey.rows != camera_.height) {
@@ -289,11 +291,13 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   previous_altitude_ = *altitude;
   have_previous_ = true;
   m.times.total_ms = ms_since(start);
+  m.times.cpu_ms = thread_cpu_ms() - cpu_start;
   return m;
 }
 
 Estimate Localizer::register_motion(const FrameMotion& m) {
   const auto start = Clock::now();
+  const double cpu_start = thread_cpu_ms();
   Estimate e;
   e.t_ns = m.t_ns;
   e.times = m.times;
@@ -426,6 +430,7 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
     e.sigma_m = fallback_sigma_m_;
   }
   e.times.total_ms = m.times.total_ms + ms_since(start);
+  e.times.cpu_ms = m.times.cpu_ms + thread_cpu_ms() - cpu_start;
   return e;
 }
 

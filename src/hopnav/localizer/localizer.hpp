@@ -25,6 +25,7 @@ std::string to_string(TrackState state);
 
 struct StageTimes {
   double rectify_ms = 0, flow_ms = 0, search_ms = 0, global_ms = 0, total_ms = 0;
+  double cpu_ms = 0;  // CPU time of the threads that worked on the frame (total_ms is wall time)
 };
 
 // The localiser's answer to one frame.
