@@ -31,6 +31,7 @@ using hopnav::test::ChildProcess;
 using hopnav::test::program;
 using hopnav::test::scaled;
 using hopnav::test::scaled_rate;
+using hopnav::test::scaled_seconds;
 
 constexpr int kDomain = 78;
 constexpr int kFrames = 10;
@@ -164,10 +165,14 @@ TEST(NodeSecurity, OnlyParticipantsWithTheVehiclesCertificatesHearTheNode) {
                             temp("plain_replay.log"));
   EXPECT_NE(plain_replay.wait(scaled(30s)), 0) << "a replay without certificates was matched by the secured node";
 
+  // Its own wait for the node's readers is long: each secured match is a
+  // PKI-DH handshake with every participant here, which took over the
+  // replay's default 20 s once while the browser test held both cores.
   ChildProcess replay({program("hopnav-replay"), hopnav::test::demo_dataset().folder, "--config", config, "--domain",
-                       domain, "--rate", scaled_rate(10), "--frames", std::to_string(kFrames), "--linger", "0.2"},
+                       domain, "--rate", scaled_rate(10), "--frames", std::to_string(kFrames), "--linger", "0.2",
+                       "--wait", scaled_seconds(60)},
                       temp("replay.log"));
-  ASSERT_EQ(replay.wait(scaled(60s)), 0);
+  ASSERT_EQ(replay.wait(scaled(120s)), 0);
   ASSERT_TRUE(trusted_heard.wait_statuses(kFrames, scaled(30s)));
   {
     auto lock = trusted_heard.lock();
