@@ -106,14 +106,16 @@ Estimate Localizer::reject(Estimate e, const std::string& reason) {
   return e;
 }
 
-void Localizer::describe_state(Estimate& e) const {
-  e.state = state_;
-  e.has_position = state_ != TrackState::initialising;
+void Localizer::describe_state(Estimate& e) const { describe(e, state_, position_px_, sigma_m_); }
+
+void Localizer::describe(Estimate& e, TrackState state, cv::Point2d position_px, double sigma_m) const {
+  e.state = state;
+  e.has_position = state != TrackState::initialising;
   if (e.has_position) {
-    e.map_px = position_px_;
-    e.position = map_.pixel_to_latlon(position_px_);
+    e.map_px = position_px;
+    e.position = map_.pixel_to_latlon(position_px);
   }
-  e.sigma_m = sigma_m_;
+  e.sigma_m = sigma_m;
 }
 
 double Localizer::grown_sigma(double sigma_m, double step_sigma_m) const {
@@ -393,7 +395,7 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
             c.track_md = track_md;
             c.can_fall_back = held_by_flow_;
             c.track_lost = lost;
-            const ReinitVerdict verdict = judge_reinit(c, {options_.confirm_reinit, options_.reinit_jump_md_margin});
+            const ReinitVerdict verdict = judge_reinit(c, options_);
             if (verdict == ReinitVerdict::refused) {
               // Not lost: the track stands and the next frame tries again.
               count("reinit_not_better_than_track");
@@ -420,14 +422,12 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
       state_ = TrackState::predicted;
     }
   }
-  describe_state(e);
   if (tentative_ && tentative_jump_) {
     // An unconfirmed jump is not published: the track it may replace is,
     // until the next frame's local search confirms it.
-    e.state = fallback_state_;
-    e.map_px = fallback_px_;
-    e.position = map_.pixel_to_latlon(fallback_px_);
-    e.sigma_m = fallback_sigma_m_;
+    describe(e, fallback_state_, fallback_px_, fallback_sigma_m_);
+  } else {
+    describe_state(e);
   }
   e.times.total_ms = m.times.total_ms + ms_since(start);
   e.times.cpu_ms = m.times.cpu_ms + thread_cpu_ms() - cpu_start;

@@ -98,6 +98,7 @@ class Localizer {
   bool register_global(const cv::Mat& rectified, Estimate& e, double radius_m = 0.0);
   // The current state, position and 1-sigma into an estimate.
   void describe_state(Estimate& e) const;
+  void describe(Estimate& e, TrackState state, cv::Point2d position_px, double sigma_m) const;
   bool md_rose(double md) const;
   // The prediction's 1-sigma after one more flow step of 1-sigma step_sigma_m.
   double grown_sigma(double sigma_m, double step_sigma_m) const;

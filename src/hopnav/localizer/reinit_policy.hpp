@@ -1,5 +1,7 @@
 #pragma once
 
+#include "hopnav/localizer/localizer_options.hpp"
+
 namespace hopnav {
 
 // What becomes of a global fix found while re-initialising a track.
@@ -19,14 +21,10 @@ struct ReinitCandidate {
   bool track_lost = false;      // global searches had failed: no local search ran
 };
 
-struct ReinitPolicy {
-  bool confirm = true;            // LocalizerOptions::confirm_reinit
-  double jump_md_margin = 0.2;    // LocalizerOptions::reinit_jump_md_margin (negative: off)
-};
-
 // A fix beyond the reach is a jump; nearer, it re-finds the track's own place.
 inline bool is_jump(const ReinitCandidate& c) { return c.distance_px > c.reach_px; }
 
-ReinitVerdict judge_reinit(const ReinitCandidate& c, const ReinitPolicy& policy);
+// Decided by options.confirm_reinit and options.reinit_jump_md_margin.
+ReinitVerdict judge_reinit(const ReinitCandidate& c, const LocalizerOptions& options);
 
 }  // namespace hopnav
