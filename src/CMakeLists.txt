@@ -38,6 +38,7 @@ add_library(hopnav_core
   hopnav/sim/trajectory.cpp
   hopnav/frame/camera_model.cpp
   hopnav/frame/frame_rectifier.cpp
+  hopnav/motion/lucas_kanade.cpp
   hopnav/motion/feature_tracker.cpp
   hopnav/motion/translation.cpp
   hopnav/localizer/localizer_options.cpp

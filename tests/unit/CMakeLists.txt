@@ -12,6 +12,7 @@ target_compile_definitions(test_hop_locate PRIVATE HOP_LOCATE_BIN="$<TARGET_FILE
 add_dependencies(test_hop_locate hop-locate)
 hopnav_unit_test(test_sim test_sim.cpp)
 hopnav_unit_test(test_motion test_motion.cpp)
+hopnav_unit_test(test_lucas_kanade test_lucas_kanade.cpp)
 hopnav_unit_test(test_frame test_frame.cpp)
 hopnav_unit_test(test_localizer test_localizer.cpp)
 hopnav_unit_test(test_reinit_policy test_reinit_policy.cpp)

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/video/tracking.hpp>
 
 #include "hopnav/core/statistics.hpp"
 
@@ -13,9 +12,6 @@ namespace {
 constexpr float kMaxForwardBackwardPx = 1.0f;
 // Resolution of the whole-frame shift estimate (a quarter keeps it ~1 ms).
 constexpr double kGlobalShiftScale = 0.25;
-// LK stops after this many iterations or a step below this (tracking image px).
-constexpr int kLkIterations = 30;
-constexpr double kLkEpsilonPx = 0.01;
 // The backward check's starting motion: a similarity fitted by RANSAC to at
 // least this many forward tracks, inliers within this (tracking image px).
 constexpr size_t kMinSimilarityTracks = 8;
@@ -65,17 +61,14 @@ void FeatureTracker::detect(const cv::Mat& work) {
   for (const auto& p : corners) points_.push_back(unscaled(p, scale));
 }
 
-std::vector<PointPair> FeatureTracker::track_from(const std::vector<cv::Mat>& pyramid, cv::Size size,
+std::vector<PointPair> FeatureTracker::track_from(const LkPyramid& pyramid, cv::Size size,
                                                   cv::Point2f guess) {
   std::vector<cv::Point2f> forward, backward;
   std::vector<uchar> ok_f, ok_b;
-  const cv::Size win(options_.lk_window_px, options_.lk_window_px);
+  LkOptions lk;
+  lk.window_px = options_.lk_window_px;
   for (const auto& p : points_) forward.push_back(p + guess);
-  const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, kLkIterations, kLkEpsilonPx);
-  // No error output: LK would compute each track's residual over its window
-  // for it, and nothing here reads it (the forward-backward check decides).
-  cv::calcOpticalFlowPyrLK(previous_pyramid_, pyramid, points_, forward, ok_f, cv::noArray(), win, options_.lk_levels,
-                           stop, cv::OPTFLOW_USE_INITIAL_FLOW);
+  track_lucas_kanade(previous_pyramid_, pyramid, points_, forward, ok_f, options_.lk_levels, lk);
   if (options_.forward_backward) {
     // Backward from the common motion, not from where each track began: a
     // wrong track started at its own origin would find its way back there and
@@ -83,9 +76,8 @@ std::vector<PointPair> FeatureTracker::track_from(const std::vector<cv::Mat>& py
     // match really comes from. The start is close for a right track, so LK
     // needs fewer pyramid levels (lk_backward_levels).
     backward = backward_starts(forward, ok_f);
-    cv::calcOpticalFlowPyrLK(pyramid, previous_pyramid_, forward, backward, ok_b, cv::noArray(), win,
-                             std::min(options_.lk_backward_levels, options_.lk_levels), stop,
-                             cv::OPTFLOW_USE_INITIAL_FLOW);
+    track_lucas_kanade(pyramid, previous_pyramid_, forward, backward, ok_b,
+                       std::min(options_.lk_backward_levels, options_.lk_levels), lk);
   }
   const auto max_disagreement = static_cast<float>(kMaxForwardBackwardPx * options_.track_scale);
   std::vector<PointPair> pairs;
@@ -137,8 +129,7 @@ cv::Point2f FeatureTracker::global_shift(const cv::Mat& work) const {
 std::vector<PointPair> FeatureTracker::track(const cv::Mat& grey) {
   const cv::Mat work = resized(grey, options_.track_scale);
   std::vector<PointPair> pairs;
-  const cv::Size win(options_.lk_window_px, options_.lk_window_px);
-  cv::buildOpticalFlowPyramid(work, pyramid_, win, options_.lk_levels, true);
+  pyramid_.build(work, options_.lk_levels, options_.lk_window_px);
   if (!previous_.empty() && previous_.size() == work.size() && !points_.empty()) {
     // Constant image velocity as the starting guess; when too few tracks
     // survive from it (a long gap between frames, a gust), the whole-frame

@@ -2,6 +2,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "hopnav/motion/lucas_kanade.hpp"
+
 namespace hopnav {
 
 // Tracking at half size with a 13-px LK window halved the flow stage (3.5 to
@@ -50,7 +52,7 @@ class FeatureTracker {
  private:
   // work: the frame at track_scale; points_ and previous_ are at that scale too.
   void detect(const cv::Mat& work);
-  std::vector<PointPair> track_from(const std::vector<cv::Mat>& pyramid, cv::Size size, cv::Point2f guess);
+  std::vector<PointPair> track_from(const LkPyramid& pyramid, cv::Size size, cv::Point2f guess);
   cv::Point2f global_shift(const cv::Mat& work) const;
   // Where the common motion of the tracks says each forward point came from.
   std::vector<cv::Point2f> backward_starts(const std::vector<cv::Point2f>& forward,
@@ -58,12 +60,10 @@ class FeatureTracker {
 
   TrackerOptions options_;
   cv::Mat previous_;
-  // The previous frame's LK pyramid with its derivatives: each frame's is
-  // built once and serves the forward pass, the backward pass and the next
-  // frame (calcOpticalFlowPyrLK on images builds both of its pyramids and the
-  // derivatives of the first on every call: four builds a frame instead of one).
-  std::vector<cv::Mat> previous_pyramid_;
-  std::vector<cv::Mat> pyramid_;  // this frame's; swapped with the previous to keep both buffers
+  // The previous frame's LK pyramid: each frame's is built once and serves
+  // the forward pass, the backward pass and the next frame.
+  LkPyramid previous_pyramid_;
+  LkPyramid pyramid_;  // this frame's; swapped with the previous to keep both buffers
   std::vector<cv::Point2f> points_;
   cv::Point2f last_shift_{0.0f, 0.0f};  // median image motion of the last pair
 };
