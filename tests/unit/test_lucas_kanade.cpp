@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -124,6 +125,12 @@ TEST(LucasKanade, FlatWindowsAndPointsOffTheImageFail) {
   hopnav::track_lucas_kanade(qt, qt, far, at, ok, kLevels, {});
   EXPECT_EQ(ok, (std::vector<uchar>{1, 0}));
   EXPECT_LT(cv::norm(at[0] - inside[0]), 0.01) << "a frame against itself stays put";
+
+  // A guess that is not a number fails its track and touches no memory.
+  const std::vector<cv::Point2f> twice = {inside[0], inside[0]};
+  at = {inside[0], {std::nanf(""), inside[0].y}};
+  hopnav::track_lucas_kanade(qt, qt, twice, at, ok, kLevels, {});
+  EXPECT_EQ(ok, (std::vector<uchar>{1, 0}));
 }
 
 TEST(LkPyramid, HasAsManyLevelsAsOpenCvsForTheWindow) {

@@ -137,9 +137,13 @@ struct Template {
   }
 };
 
+// A window (its top-left corner) wholly outside the level, as OpenCV tests
+// its floor; compared in float, so a NaN or huge guess is outside too and
+// never becomes a pixel index.
 bool outside(cv::Point2f corner, cv::Size size, int window) {
-  const int ix = static_cast<int>(std::floor(corner.x)), iy = static_cast<int>(std::floor(corner.y));
-  return ix < -window || ix >= size.width || iy < -window || iy >= size.height;
+  const auto w = static_cast<float>(window);
+  return !(corner.x >= -w && corner.x < static_cast<float>(size.width) && corner.y >= -w &&
+           corner.y < static_cast<float>(size.height));
 }
 }  // namespace
 
