@@ -22,12 +22,18 @@ constexpr float kScharrNorm = 1.0f / 32.0f;  // Scharr (3, 10, 3) x central diff
 
 int round_up(int n, int m) { return (n + m - 1) / m * m; }
 
+// The border a level needs for a window whose corner OpenCV would still
+// accept (up to a window outside the image), its grid's one-pixel ring and
+// the lanes read past the window's last column.
+int border_for(int window_px) { return round_up(window_px, kLanes) + 2 * kLanes; }
+
 // The window's layout: `size` square, rows of `stride` floats (a multiple of
-// the lanes; the columns past `size` are masked out of every sum).
+// the lanes; the columns past `size` are masked out of every sum); the
+// derivative grid under it has rows of `grid_stride` (one column more, rounded up).
 struct Layout {
-  int size, stride, patch_stride;
+  int size, stride, grid_stride;
   std::vector<float> mask;  // 1 for the window's columns, 0 past them
-  explicit Layout(int window) : size(window), stride(round_up(window, kLanes)), patch_stride(stride + kLanes) {
+  explicit Layout(int window) : size(window), stride(round_up(window, kLanes)), grid_stride(stride + kLanes) {
     mask.assign(static_cast<size_t>(stride), 0.0f);
     std::fill(mask.begin(), mask.begin() + size, 1.0f);
   }
@@ -47,18 +53,17 @@ const float* pixel(const LkPyramid& p, int level, int x, int y) {
   return p.padded(level).ptr<float>(y + p.border()) + x + p.border();
 }
 
-// The template's window at one level: its values and gradients, and the
-// structure tensor they make.
+// The template's window at one level: its values and gradients at the
+// point, the structure tensor they make, and the Scharr derivatives on the
+// integer grid under it (one more row and column) they are sampled from.
 struct Template {
-  // The window's values and gradients at the point, and the Scharr
-  // derivatives on the integer grid under it (one more row and column).
   std::vector<float> value, gx, gy, grid_dx, grid_dy, inside;
   double a11 = 0, a12 = 0, a22 = 0;
 
   explicit Template(const Layout& l)
       : value(static_cast<size_t>(l.size * l.stride)), gx(value.size()), gy(value.size()),
-        grid_dx(static_cast<size_t>((l.size + 1) * l.patch_stride)), grid_dy(grid_dx.size()),
-        inside(static_cast<size_t>(l.patch_stride)) {}
+        grid_dx(static_cast<size_t>((l.size + 1) * l.grid_stride)), grid_dy(grid_dx.size()),
+        inside(static_cast<size_t>(l.grid_stride)) {}
 
   // corner: the window's top-left corner in level pixels. False: too flat to track.
   bool sample(const LkPyramid& from, int level, cv::Point2f corner, const Layout& l) {
@@ -68,7 +73,7 @@ struct Template {
     // OpenCV's derivative images have a zero border while the values are
     // reflected, so a window at the edge is matched on its part inside (with
     // reflected derivatives LEVIR's low flight drifted 3.28 m instead of 2.84).
-    for (int c = 0; c < l.patch_stride; ++c) {
+    for (int c = 0; c < l.grid_stride; ++c) {
       inside[static_cast<size_t>(c)] = ix + c >= 0 && ix + c <= size.width - 1 ? kScharrNorm : 0.0f;
     }
     const cv::v_float32x4 three = cv::v_setall_f32(3.0f), ten = cv::v_setall_f32(10.0f), none = cv::v_setzero_f32();
@@ -77,8 +82,8 @@ struct Template {
       const float* up = pixel(from, level, ix - 1, iy + r - 1);
       const float* mid = pixel(from, level, ix - 1, iy + r);
       const float* down = pixel(from, level, ix - 1, iy + r + 1);
-      const size_t o = static_cast<size_t>(r * l.patch_stride);
-      for (int c = 0; c < l.patch_stride; c += kLanes) {
+      const size_t o = static_cast<size_t>(r * l.grid_stride);
+      for (int c = 0; c < l.grid_stride; c += kLanes) {
         const cv::v_float32x4 m = row_inside ? cv::v_load(&inside[static_cast<size_t>(c)]) : none;
         const cv::v_float32x4 dx = ((cv::v_load(up + c + 2) - cv::v_load(up + c)) * three +
                                     (cv::v_load(mid + c + 2) - cv::v_load(mid + c)) * ten +
@@ -97,13 +102,13 @@ struct Template {
     for (int r = 0; r < l.size; ++r) {
       const float* row = pixel(from, level, ix, iy + r);
       const float* below = pixel(from, level, ix, iy + r + 1);
-      const float* dx_row = &grid_dx[static_cast<size_t>(r * l.patch_stride)];
-      const float* dy_row = &grid_dy[static_cast<size_t>(r * l.patch_stride)];
+      const float* dx_row = &grid_dx[static_cast<size_t>(r * l.grid_stride)];
+      const float* dy_row = &grid_dy[static_cast<size_t>(r * l.grid_stride)];
       const size_t o = static_cast<size_t>(r * l.stride);
       for (int c = 0; c < l.stride; c += kLanes) {
         const cv::v_float32x4 m = cv::v_load(&l.mask[static_cast<size_t>(c)]);
-        const cv::v_float32x4 dx = w.at(dx_row + c, dx_row + l.patch_stride + c) * m;
-        const cv::v_float32x4 dy = w.at(dy_row + c, dy_row + l.patch_stride + c) * m;
+        const cv::v_float32x4 dx = w.at(dx_row + c, dx_row + l.grid_stride + c) * m;
+        const cv::v_float32x4 dy = w.at(dy_row + c, dy_row + l.grid_stride + c) * m;
         cv::v_store(&value[o + c], w.at(row + c, below + c));
         cv::v_store(&gx[o + c], dx);
         cv::v_store(&gy[o + c], dy);
@@ -149,29 +154,29 @@ bool outside(cv::Point2f corner, cv::Size size, int window) {
 
 void LkPyramid::build(const cv::Mat& grey, int levels, int window_px) {
   CV_Assert(grey.type() == CV_8UC1);
-  border_ = round_up(window_px, kLanes) + 2 * kLanes;
-  padded_.resize(1);
+  border_ = border_for(window_px);
   sizes_.assign(1, grey.size());
-  bytes_.resize(static_cast<size_t>(std::max(levels, 0)) + 1);
-  cv::Mat bordered;
-  const cv::Mat* level = &grey;
-  for (int k = 0;; ++k) {
-    cv::copyMakeBorder(*level, bordered, border_, border_, border_, border_, cv::BORDER_REFLECT_101);
-    bordered.convertTo(padded_.back(), CV_32F);
-    const cv::Size next((level->cols + 1) / 2, (level->rows + 1) / 2);
-    // As cv::buildOpticalFlowPyramid: no level smaller than the window.
-    if (k == levels || next.width <= window_px || next.height <= window_px) break;
-    cv::pyrDown(*level, bytes_[static_cast<size_t>(k) + 1], next);
-    level = &bytes_[static_cast<size_t>(k) + 1];
-    sizes_.push_back(level->size());
-    padded_.emplace_back();
+  // As cv::buildOpticalFlowPyramid: no level smaller than the window.
+  for (cv::Size s = grey.size(); static_cast<int>(sizes_.size()) <= levels;) {
+    s = cv::Size((s.width + 1) / 2, (s.height + 1) / 2);
+    if (s.width <= window_px || s.height <= window_px) break;
+    sizes_.push_back(s);
+  }
+  // Resized, not rebuilt: each level's buffers stay from frame to frame.
+  padded_.resize(sizes_.size());
+  bytes_.resize(sizes_.size());
+  for (size_t k = 0; k < sizes_.size(); ++k) {
+    if (k > 0) cv::pyrDown(k == 1 ? grey : bytes_[k - 1], bytes_[k], sizes_[k]);
+    const cv::Mat& level = k == 0 ? grey : bytes_[k];
+    cv::copyMakeBorder(level, bordered_, border_, border_, border_, border_, cv::BORDER_REFLECT_101);
+    bordered_.convertTo(padded_[k], CV_32F);
   }
 }
 
 void track_lucas_kanade(const LkPyramid& from, const LkPyramid& to, const std::vector<cv::Point2f>& points,
                         std::vector<cv::Point2f>& at, std::vector<uchar>& ok, int levels, const LkOptions& options) {
   CV_Assert(at.size() == points.size());
-  CV_Assert(from.border() == to.border() && from.border() >= round_up(options.window_px, kLanes) + 2 * kLanes);
+  CV_Assert(from.border() == to.border() && from.border() >= border_for(options.window_px));
   const int top = std::min({levels, from.levels(), to.levels()});
   const Layout layout(options.window_px);
   const float half = static_cast<float>(options.window_px - 1) / 2.0f;

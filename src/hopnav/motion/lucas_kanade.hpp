@@ -23,7 +23,6 @@ class LkPyramid {
   // than the window), reusing this pyramid's buffers.
   void build(const cv::Mat& grey, int levels, int window_px);
   int levels() const { return static_cast<int>(padded_.size()) - 1; }  // above the finest
-  bool empty() const { return padded_.empty(); }
   cv::Size size(int level) const { return sizes_[static_cast<size_t>(level)]; }
   int border() const { return border_; }
   // The level with its border: pixel (x, y) of the level is at (x + border, y + border).
@@ -32,7 +31,8 @@ class LkPyramid {
  private:
   std::vector<cv::Mat> padded_;
   std::vector<cv::Size> sizes_;
-  std::vector<cv::Mat> bytes_;  // the 8-bit levels pyrDown works on
+  std::vector<cv::Mat> bytes_;  // the 8-bit levels pyrDown works on (level 0 is the frame given)
+  cv::Mat bordered_;             // a level with its border, before conversion to float
   int border_ = 0;
 };
 
