@@ -32,10 +32,10 @@ NavigationNode::NavigationNode(const NodeConfig& config, const Map& map)
   const std::string& ns = n.vehicle_namespace;
   participant_ = std::make_unique<dds::Participant>(n.participant("hopnav_" + (ns.empty() ? "node" : ns)));
   geopose_writer_ = std::make_unique<dds::GeoPoseWriter>(*participant_, dds_topic_name(ns, n.topics.geopose),
-                                                    dds::reliable_writer_qos());
-  fix_writer_ = std::make_unique<dds::FixWriter>(*participant_, dds_topic_name(ns, n.topics.fix), dds::reliable_writer_qos());
+                                                    dds::output_writer_qos());
+  fix_writer_ = std::make_unique<dds::FixWriter>(*participant_, dds_topic_name(ns, n.topics.fix), dds::output_writer_qos());
   status_writer_ = std::make_unique<dds::StatusWriter>(*participant_, dds_topic_name(ns, n.topics.status),
-                                                  dds::reliable_writer_qos());
+                                                  dds::output_writer_qos());
   image_reader_ = std::make_unique<dds::ImageReader>(
       *participant_, dds_topic_name(ns, n.topics.image), dds::sensor_data_reader_qos(),
       [this](const sensor_msgs::msg::Image& m) {

@@ -42,7 +42,15 @@ trap cleanup EXIT
 NODE_PID=$!
 ./build/bin/hopnav-echo --domain "$DOMAIN" --truth "$OUT/dataset" > "$OUT/echo.log" 2>&1 &
 ECHO_PID=$!
-echo "demo: hopnav-node (pid $NODE_PID) and hopnav-echo started; replaying at ${RATE}x"
+# The echo must hear every pose: the flight starts once it has matched the
+# node's outputs (their transient-local history would also cover a late match).
+for _ in $(seq 1 300); do
+  grep -q "^hopnav-echo: matched" "$OUT/echo.log" 2>/dev/null && break
+  kill -0 "$ECHO_PID" 2>/dev/null || { cat "$OUT/echo.log"; echo "demo: hopnav-echo exited" >&2; exit 1; }
+  sleep 0.1
+done
+grep -q "^hopnav-echo: matched" "$OUT/echo.log" || { echo "demo: hopnav-echo did not match the node in 30 s" >&2; exit 1; }
+echo "demo: hopnav-node (pid $NODE_PID) and hopnav-echo matched; replaying at ${RATE}x"
 echo "demo: dashboard at http://127.0.0.1:8080/ while the node runs (--watch keeps it up)"
 ./build/bin/hopnav-replay "$OUT/dataset" --rate "$RATE" --domain "$DOMAIN"
 if [ "$WATCH" = 1 ]; then

@@ -44,6 +44,11 @@ add_library(hopnav_core
   hopnav/localizer/localizer_options.cpp
   hopnav/localizer/sensor_buffer.cpp
   hopnav/localizer/reinit_policy.cpp
+  hopnav/localizer/reasons.cpp
+  hopnav/localizer/matcher.cpp
+  hopnav/localizer/matchers/hop_matcher.cpp
+  hopnav/localizer/matchers/ncc_matcher.cpp
+  hopnav/localizer/matchers/feature_matcher.cpp
   hopnav/localizer/localizer.cpp
   hopnav/sim/frame_renderer.cpp
   hopnav/sim/photometric.cpp

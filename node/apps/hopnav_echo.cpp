@@ -31,7 +31,9 @@ const char* kUsage = R"(usage: hopnav-echo [--ns NAMESPACE] [--domain N] [--conf
                    [--truth DATASET]
 
 Prints rt/<ns>/hop/geopose (one "pose" line each) and rt/<ns>/hop/status
-(one "status" line each). Stops after N poses (--count), after S s without
+(one "status" line each), with the node's recent history when it started
+late (the outputs are transient local). Prints "hopnav-echo: matched ..."
+once both topics have a writer. Stops after N poses (--count), after S s without
 any sample (--timeout), or on Ctrl-C. With --truth, each pose also shows its
 error against the dataset's ground truth at the same stamp, and the end a
 summary. Exit 0 when anything was received.
@@ -66,7 +68,7 @@ int run(int argc, char** argv) {
   hopnav::dds::Participant participant(n.participant("hopnav_echo"));
   const std::string& ns = n.vehicle_namespace;
   GeoPoseReader pose_reader(participant, hopnav::dds_topic_name(ns, n.topics.geopose),
-                            hopnav::dds::reliable_reader_qos(),
+                            hopnav::dds::output_history_reader_qos(),
                             [&](const geographic_msgs::msg::GeoPoseWithCovarianceStamped& m) {
                               std::lock_guard<std::mutex> lock(print);
                               const auto& p = m.pose().pose().position();
@@ -84,7 +86,7 @@ int run(int argc, char** argv) {
                               heard();
                             });
   StatusReader status_reader(participant, hopnav::dds_topic_name(ns, n.topics.status),
-                             hopnav::dds::reliable_reader_qos(), [&](const hopnav_msgs::msg::RegistrationStatus& m) {
+                             hopnav::dds::output_history_reader_qos(), [&](const hopnav_msgs::msg::RegistrationStatus& m) {
                                std::lock_guard<std::mutex> lock(print);
                                std::printf("status t=%.3f state=%s%s%s level=%s md=%.3f psr=%.2f latency=%.1f ms\n",
                                            seconds(m.header().stamp()), m.state().c_str(),
@@ -95,8 +97,17 @@ int run(int argc, char** argv) {
                                heard();
                              });
   hopnav::cli::install_stop_signals();
+  bool announced = false;
   while (!hopnav::cli::stop_requested() && (count == 0 || poses < count)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!announced && pose_reader.matched().current() > 0 && status_reader.matched().current() > 0) {
+      // Scripts wait for this line before they start a flight (scripts/demo.sh).
+      std::lock_guard<std::mutex> lock(print);
+      std::printf("hopnav-echo: matched %s and %s\n", hopnav::dds_topic_name(ns, n.topics.geopose).c_str(),
+                  hopnav::dds_topic_name(ns, n.topics.status).c_str());
+      std::fflush(stdout);
+      announced = true;
+    }
     const auto idle = std::chrono::steady_clock::now().time_since_epoch().count() - last_heard.load();
     if (timeout_s > 0 && std::chrono::steady_clock::duration(idle) > std::chrono::duration<double>(timeout_s)) break;
   }

@@ -23,4 +23,16 @@ DataWriterQos sensor_data_writer_qos() { return with(DATAWRITER_QOS_DEFAULT, BES
 DataReaderQos reliable_reader_qos(int depth) { return with(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, depth); }
 DataWriterQos reliable_writer_qos(int depth) { return with(DATAWRITER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, depth); }
 
+DataWriterQos output_writer_qos() {
+  DataWriterQos qos = with(DATAWRITER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, kOutputHistoryDepth);
+  qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
+  return qos;
+}
+
+DataReaderQos output_history_reader_qos() {
+  DataReaderQos qos = with(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, kOutputHistoryDepth);
+  qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
+  return qos;
+}
+
 }  // namespace hopnav::dds

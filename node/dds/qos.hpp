@@ -5,14 +5,23 @@
 namespace hopnav::dds {
 
 // ROS 2's QoS presets (rmw_qos_profile_sensor_data / rmw_qos_profile_default):
-// sensor data is best effort, keep last 5, volatile; outputs are reliable,
-// keep last, volatile.
+// sensor data is best effort, keep last 5, volatile; reliable endpoints keep
+// last 10, volatile.
 constexpr int kSensorDataDepth = 5;
 constexpr int kReliableDepth = 10;
+// The node's outputs (geo-pose, fix, status) are reliable and transient
+// local with this bounded history, so that a tool matched late (an operator's
+// echo, a ground station restarted) still gets the recent track: about a
+// minute of poses at 2 Hz. Volatile readers match them as well.
+constexpr int kOutputHistoryDepth = 120;
 
 eprosima::fastdds::dds::DataReaderQos sensor_data_reader_qos();
 eprosima::fastdds::dds::DataWriterQos sensor_data_writer_qos();
 eprosima::fastdds::dds::DataReaderQos reliable_reader_qos(int depth = kReliableDepth);
 eprosima::fastdds::dds::DataWriterQos reliable_writer_qos(int depth = kReliableDepth);
+eprosima::fastdds::dds::DataWriterQos output_writer_qos();
+// A reader asking for the outputs' history (transient local): it matches only
+// transient-local writers such as the node's.
+eprosima::fastdds::dds::DataReaderQos output_history_reader_qos();
 
 }  // namespace hopnav::dds

@@ -64,7 +64,7 @@ hopnav_msgs::msg::RegistrationStatus to_status(const PipelineOutput& out,
   m.header().stamp(to_stamp(e.t_ns));
   m.header().frame_id(kEarthFrame);
   m.state(state_name(out));
-  m.reason(e.reject_reason);
+  m.reason(hopnav::name_of(e.reason));
   m.search_level(to_string(e.level));
   m.md(e.md);
   m.psr(e.psr);

@@ -167,7 +167,7 @@ TEST(OutputMessages, PoseFixAndStatusCarryTheEstimate) {
   EXPECT_EQ(status.rejected_reasons()[1], "image_empty");
   EXPECT_EQ(status.rejected_counts()[1], 5u);
   out.estimate.accepted = false;
-  out.estimate.reject_reason = "frame_out_of_order";
+  out.estimate.reason = hopnav::Reason::frame_out_of_order;
   EXPECT_FALSE(has_new_position(out));
   EXPECT_EQ(to_status(out, {}).state(), "rejected");
 }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <set>
 
 #include "hopnav/config/json_reader.hpp"
 #include "hopnav/eval/evaluator.hpp"
@@ -69,7 +70,7 @@ int frames_to_recover(const std::string& method, double jump_m) {
   for (int k = 0; k < 16; ++k) {
     feed_sensors(loc, k);
     const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
-    EXPECT_TRUE(e.accepted) << e.reject_reason;
+    EXPECT_TRUE(e.accepted) << hopnav::name_of(e.reason);
     const double error_m = cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
     if (k < jump_at) {
       EXPECT_EQ(e.state, hopnav::TrackState::registered) << k;
@@ -148,7 +149,7 @@ TEST(Localizer, EachFrameCarriesItsCpuTimeBesideItsWallTime) {
   for (int k = 0; k < 4; ++k) {
     feed_sensors(loc, k);
     const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
-    ASSERT_TRUE(e.accepted) << e.reject_reason;
+    ASSERT_TRUE(e.accepted) << hopnav::name_of(e.reason);
     // One thread did all of it: its CPU time is real work, and no more than
     // the wall time it took (clocks read a few microseconds apart).
     constexpr double kClockSkewMs = 0.05;
@@ -202,22 +203,22 @@ TEST(Localizer, BadInputIsRejectedWithACountedReason) {
   EXPECT_FALSE(loc.feed_altitude(4, -10.0));
   EXPECT_FALSE(loc.feed_altitude(5, NAN));
   // No attitude or altitude around the frame: rejected, not guessed.
-  EXPECT_EQ(loc.feed_image(frame_time(0), f.frames[0]).reject_reason, "no_attitude_at_frame_time");
+  EXPECT_EQ(loc.feed_image(frame_time(0), f.frames[0]).reason, hopnav::Reason::no_attitude_at_frame_time);
   feed_sensors(loc, 0);
   feed_sensors(loc, 1);
   feed_sensors(loc, 2);
-  EXPECT_EQ(loc.feed_image(frame_time(0) + 1, cv::Mat(480, 640, CV_8UC1, cv::Scalar(0))).reject_reason,
-            "frame_blank_or_saturated");
-  EXPECT_EQ(loc.feed_image(frame_time(0) + 2, cv::Mat(480, 640, CV_8UC1, cv::Scalar(255))).reject_reason,
-            "frame_blank_or_saturated");
-  EXPECT_EQ(loc.feed_image(frame_time(0) + 3, cv::Mat(100, 640, CV_8UC1, cv::Scalar(9))).reject_reason,
-            "frame_wrong_format");
-  EXPECT_EQ(loc.feed_image(frame_time(0) + 4, cv::Mat(480, 640, CV_8UC3, cv::Scalar(9))).reject_reason,
-            "frame_wrong_format");
+  EXPECT_EQ(loc.feed_image(frame_time(0) + 1, cv::Mat(480, 640, CV_8UC1, cv::Scalar(0))).reason,
+            hopnav::Reason::frame_blank_or_saturated);
+  EXPECT_EQ(loc.feed_image(frame_time(0) + 2, cv::Mat(480, 640, CV_8UC1, cv::Scalar(255))).reason,
+            hopnav::Reason::frame_blank_or_saturated);
+  EXPECT_EQ(loc.feed_image(frame_time(0) + 3, cv::Mat(100, 640, CV_8UC1, cv::Scalar(9))).reason,
+            hopnav::Reason::frame_wrong_format);
+  EXPECT_EQ(loc.feed_image(frame_time(0) + 4, cv::Mat(480, 640, CV_8UC3, cv::Scalar(9))).reason,
+            hopnav::Reason::frame_wrong_format);
   const hopnav::Estimate good = loc.feed_image(frame_time(0) + 5, f.frames[0]);
-  EXPECT_TRUE(good.accepted) << good.reject_reason;
+  EXPECT_TRUE(good.accepted) << hopnav::name_of(good.reason);
   EXPECT_EQ(good.state, hopnav::TrackState::registered);
-  EXPECT_EQ(loc.feed_image(frame_time(0), f.frames[1]).reject_reason, "frame_out_of_order");
+  EXPECT_EQ(loc.feed_image(frame_time(0), f.frames[1]).reason, hopnav::Reason::frame_out_of_order);
   // Still usable: the next frame is registered.
   const hopnav::Estimate next = loc.feed_image(frame_time(1), f.frames[1]);
   EXPECT_EQ(next.state, hopnav::TrackState::registered);
@@ -265,4 +266,65 @@ TEST(Localizer, AJumpIsPublishedOnlyOnceTheNextFrameConfirmsIt) {
   }
   EXPECT_GT(first_jumped, 6) << "the scene must have made the track jump";
   EXPECT_GE(loc.rejected().at("registration_md_rise"), 1);
+}
+
+// The matcher is chosen once; each reports what it measures: HOP a PSR and
+// its particles, the keypoint baselines their inliers and no PSR.
+TEST(Localizer, EachMatcherReportsItsOwnScores) {
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  const Flight f = straight_flight(4, 100, 0.0);
+  for (const std::string matcher : {"hop", "ncc", "sift"}) {
+    hopnav::LocalizerOptions options = config.localizer;
+    options.matcher = matcher;
+    hopnav::Localizer loc(demo().map, config, options, hopnav::CameraOptions{});
+    int local = 0;  // frames fixed or tried by the local matcher
+    for (int k = 0; k < 4; ++k) {
+      feed_sensors(loc, k);
+      const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
+      ASSERT_TRUE(e.accepted) << matcher << ": " << hopnav::name_of(e.reason);
+      // NCC of grey levels often fails across the demo's two dates (9 % of
+      // the demo flight); its scores are what this test is about.
+      if (matcher != "ncc") {
+        ASSERT_EQ(e.state, hopnav::TrackState::registered) << matcher << " frame " << k;
+        EXPECT_LT(cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m(), 50.0) << matcher;
+      }
+      // The first fix (and a re-initialisation after NCC's failures) is the
+      // global search's for every matcher: a correlation PSR.
+      if (k == 0) {
+        EXPECT_EQ(e.level, hopnav::SearchLevel::global);
+      }
+      if (e.level == hopnav::SearchLevel::global) {
+        EXPECT_GT(e.psr, 4.0) << matcher;
+        continue;
+      }
+      ++local;
+      if (matcher == "hop") {
+        EXPECT_GT(e.psr, 0.0);
+        EXPECT_GT(e.evaluated, 0);
+        EXPECT_EQ(e.inliers, 0);
+      } else if (matcher == "ncc") {
+        EXPECT_EQ(e.level, hopnav::SearchLevel::coarse);
+        EXPECT_TRUE(std::isnan(e.psr)) << e.psr;
+        EXPECT_GT(e.md, 0.0);  // 1 - NCC peak
+        EXPECT_LT(e.md, 2.0);
+      } else {
+        EXPECT_TRUE(std::isnan(e.psr)) << e.psr;
+        EXPECT_GE(e.inliers, config.localizer.features.min_inliers);
+        EXPECT_EQ(e.evaluated, 0);
+      }
+    }
+    EXPECT_GE(local, matcher == "ncc" ? 1 : 3) << matcher;
+  }
+}
+
+TEST(Reasons, EveryReasonHasItsOwnName) {
+  std::set<std::string> names;
+  for (hopnav::Reason r : hopnav::all_reasons()) {
+    const std::string name = hopnav::name_of(r);
+    EXPECT_FALSE(name.empty());
+    EXPECT_EQ(name.find_first_not_of("abcdefghijklmnopqrstuvwxyz_"), std::string::npos) << name;
+    EXPECT_TRUE(names.insert(name).second) << name << " twice";
+  }
+  EXPECT_EQ(names.size(), static_cast<size_t>(hopnav::kReasonCount - 1));
+  EXPECT_STREQ(hopnav::name_of(hopnav::Reason::none), "");
 }

@@ -153,7 +153,7 @@ TEST(LocalizerPipeline, ImagesWithoutSensorsAreReleasedAndRejected) {
   ASSERT_EQ(outs.size(), 3u);
   for (const auto& o : outs) {
     EXPECT_FALSE(o.estimate.accepted);
-    EXPECT_EQ(o.estimate.reject_reason, "no_attitude_at_frame_time");
+    EXPECT_EQ(o.estimate.reason, hopnav::Reason::no_attitude_at_frame_time);
   }
   EXPECT_EQ(outs.back().rejected.at("no_attitude_at_frame_time"), 3);
   pipeline.flush();

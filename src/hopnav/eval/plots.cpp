@@ -168,7 +168,7 @@ std::vector<std::string> write_plots(const Map& map, const std::vector<MethodRep
       const Estimate& e = r.frames[k].estimate;
       if (!e.accepted || e.level == SearchLevel::none) continue;
       md.points.emplace_back(seconds(r, k), e.md);
-      psr.points.emplace_back(seconds(r, k), e.psr);
+      if (std::isfinite(e.psr)) psr.points.emplace_back(seconds(r, k), e.psr);
     }
     cv::Mat top = chart("HOP: minimum distance MD per frame (tau_d decides)", "time (s)", "MD", {md},
                         cv::Size(1000, 300));

@@ -9,8 +9,6 @@
 #include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/localizer/reinit_policy.hpp"
 #include "hopnav/motion/translation.hpp"
-#include "hopnav/search/correlation_signal.hpp"
-#include "hopnav/search/ncc_search.hpp"
 #include "hopnav/core/statistics.hpp"
 
 namespace hopnav {
@@ -24,12 +22,11 @@ constexpr double kSaturatedFraction = 0.95;
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-// The matched window (side w) in the middle of the rectified frame, whose
-// margin holds the neighbours the window's edge gradients see.
-cv::Rect middle_window(const cv::Mat& rectified, int w) {
-  return {(rectified.cols - w) / 2, (rectified.rows - w) / 2, w, w};
-}
+// A global fix is searched within this many of the track's 1-sigmas (or the
+// configured radius, whichever is wider); beyond them it is a jump.
+constexpr double kRadiusSigmas = 3.0;
+// The MD history is trusted for the rise test from this many fixes.
+constexpr size_t kMinMdHistory = 5;
 }  // namespace
 
 std::string to_string(TrackState s) {
@@ -49,28 +46,19 @@ Localizer::Localizer(const Map& map, const HopConfig& config, const LocalizerOpt
       options_(options),
       camera_(camera),
       registrar_(map, config),
+      matcher_(make_matcher(map, config, options, registrar_)),
       tracker_(options.tracker),
       attitude_(kSensorCapacity),
-      altitude_(kSensorCapacity) {
-  if (options_.matcher == "gradient_ncc") {
-    map_signal_ = correlation_image(map_.grey(), options_.gradient_signal, options_.gradient_blur_px);
-    map_signal_.setTo(0, map_.valid() == 0);
-  }
-  if (options_.matcher == "orb" || options_.matcher == "sift") {
-    FeatureSearchOptions f = options_.features;
-    f.detector = options_.matcher;
-    feature_search_.emplace(f);
-  }
-}
+      altitude_(kSensorCapacity) {}
 
 bool Localizer::feed_attitude(std::int64_t t_ns, const Eigen::Quaterniond& q, const Eigen::Vector3d& rates) {
   const double norm = q.norm();
   if (!q.coeffs().allFinite() || !rates.allFinite() || std::abs(norm - 1.0) > 0.1) {
-    count("attitude_invalid");
+    count(Reason::attitude_invalid);
     return false;
   }
   if (!attitude_.push({t_ns, q.normalized(), rates})) {
-    count("attitude_out_of_order");
+    count(Reason::attitude_out_of_order);
     return false;
   }
   return true;
@@ -78,44 +66,46 @@ bool Localizer::feed_attitude(std::int64_t t_ns, const Eigen::Quaterniond& q, co
 
 bool Localizer::feed_altitude(std::int64_t t_ns, double altitude_m) {
   if (!std::isfinite(altitude_m) || altitude_m <= 0.0) {
-    count("altitude_invalid");
+    count(Reason::altitude_invalid);
     return false;
   }
   if (!altitude_.push(t_ns, altitude_m)) {
-    count("altitude_out_of_order");
+    count(Reason::altitude_out_of_order);
     return false;
   }
   return true;
 }
 
-void Localizer::count(const std::string& reason) {
-  const std::lock_guard<std::mutex> lock(rejected_mutex_);
-  ++rejected_[reason];
+void Localizer::count(Reason reason) {
+  const std::lock_guard<std::mutex> lock(counts_mutex_);
+  ++counts_[static_cast<size_t>(reason)];
 }
 
 std::map<std::string, int> Localizer::rejected() const {
-  const std::lock_guard<std::mutex> lock(rejected_mutex_);
-  return rejected_;
+  const std::lock_guard<std::mutex> lock(counts_mutex_);
+  std::map<std::string, int> out;
+  for (Reason r : all_reasons()) {
+    if (const int n = counts_[static_cast<size_t>(r)]) out[name_of(r)] = n;
+  }
+  return out;
 }
 
-Estimate Localizer::reject(Estimate e, const std::string& reason) {
+Estimate Localizer::reject(Estimate e, Reason reason) {
   count(reason);
   e.accepted = false;
-  e.reject_reason = reason;
-  describe_state(e);
+  e.reason = reason;
+  describe(e, track_);
   return e;
 }
 
-void Localizer::describe_state(Estimate& e) const { describe(e, state_, position_px_, sigma_m_); }
-
-void Localizer::describe(Estimate& e, TrackState state, cv::Point2d position_px, double sigma_m) const {
-  e.state = state;
-  e.has_position = state != TrackState::initialising;
+void Localizer::describe(Estimate& e, const Track& track) const {
+  e.state = track.state;
+  e.has_position = track.state != TrackState::initialising;
   if (e.has_position) {
-    e.map_px = position_px;
-    e.position = map_.pixel_to_latlon(position_px);
+    e.map_px = track.position_px;
+    e.position = map_.pixel_to_latlon(track.position_px);
   }
-  e.sigma_m = sigma_m;
+  e.sigma_m = track.sigma_m;
 }
 
 double Localizer::grown_sigma(double sigma_m, double step_sigma_m) const {
@@ -123,16 +113,18 @@ double Localizer::grown_sigma(double sigma_m, double step_sigma_m) const {
                    options_.flow_sigma_floor_m * options_.flow_sigma_floor_m);
 }
 
-void Localizer::mark_fixed() {
-  state_ = TrackState::registered;
+void Localizer::carry(Track& track, const FrameMotion& m) const {
+  track.position_px += m.step_px;
+  track.sigma_m = grown_sigma(track.sigma_m, m.step_sigma_m);
+}
+
+void Localizer::mark_fixed(cv::Point2d position_px) {
+  track_ = Track{TrackState::registered, position_px, options_.fix_sigma_px / map_.px_per_m(), 0};
   held_by_flow_ = true;
-  sigma_m_ = options_.fix_sigma_px / map_.px_per_m();
-  failures_ = 0;
 }
 
 bool Localizer::md_rose(double md) const {
-  constexpr size_t kMinHistory = 5;
-  if (options_.md_rise_limit <= 0.0 || recent_md_.size() < kMinHistory) return false;
+  if (options_.md_rise_limit <= 0.0 || recent_md_.size() < kMinMdHistory) return false;
   return md > median(std::vector<double>(recent_md_.begin(), recent_md_.end())) + options_.md_rise_limit;
 }
 
@@ -141,83 +133,57 @@ void Localizer::remember_md(double md) {
   while (static_cast<int>(recent_md_.size()) > options_.md_history) recent_md_.pop_front();
 }
 
-bool Localizer::register_by_ncc(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e) {
-  const cv::Rect middle = middle_window(rectified, config_.hog.window);
-  const bool gradient = options_.matcher == "gradient_ncc";
-  // The signal of the whole rectified frame, then its middle: the blur and
-  // gradients at the window's edge see real neighbours, as in the map.
-  const cv::Mat window =
-      gradient ? correlation_image(rectified, options_.gradient_signal, options_.gradient_blur_px)(middle)
-               : rectified(middle);
-  const NccResult r = ncc_search(gradient ? map_signal_ : map_.grey(), window, registrar_.top_left_of(predicted),
-                                 config_.search.coarse_side, options_.ncc_min_score);
-  e.level = SearchLevel::coarse;
-  e.md = 1.0 - r.score;
-  e.psr = 0.0;
-  if (!r.accepted) return false;
-  position_px_ = registrar_.centre_of(r.top_left);
-  return true;
-}
-
-bool Localizer::register_by_features(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e) {
-  const cv::Rect middle = middle_window(rectified, config_.hog.window);
-  const FeatureResult r = feature_search_->locate(map_.grey(), rectified(middle), predicted, config_.search.coarse_side);
-  e.level = SearchLevel::coarse;
-  // The score scale of the other matchers (0 best): the share of matches the
-  // homography rejects; PSR slot: the inlier count.
-  e.md = r.matches > 0 ? 1.0 - static_cast<double>(r.inliers) / r.matches : 1.0;
-  e.psr = r.inliers;
-  if (!r.accepted) return false;
-  position_px_ = r.centre;
-  return true;
-}
-
-bool Localizer::register_near(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e) {
-  if (options_.matcher == "ncc" || options_.matcher == "gradient_ncc") return register_by_ncc(rectified, predicted, e);
-  if (feature_search_) return register_by_features(rectified, predicted, e);
-  const Registration r = registrar_.locate_near(rectified, predicted);
+bool Localizer::match_near(const cv::Mat& rectified, cv::Point2d predicted, double sigma_m, Estimate& e,
+                           cv::Point2d* fix) {
+  const LocalMatch r = matcher_->match_near(rectified, predicted);
   e.level = r.level;
   e.md = r.md;
   e.psr = r.psr;
   e.evaluated = r.evaluated;
+  e.inliers = r.inliers;
   if (!r.fixed) return false;
-  if (md_rose(r.md)) {
-    count("registration_md_rise");
-    return false;
-  }
-  if (options_.gate_sigmas > 0.0 && options_.motion != "none") {
-    const double fix_sigma = options_.fix_sigma_px / map_.px_per_m();
-    const double limit = options_.gate_sigmas * std::sqrt(sigma_m_ * sigma_m_ + fix_sigma * fix_sigma);
-    if (cv::norm(r.centre - predicted) / map_.px_per_m() > limit) {
-      count("registration_inconsistent_with_prediction");
+  // The baselines are held only to what their own matcher confirms; HOP's
+  // fixes also to the MD history and the flow's prediction.
+  if (matcher_->on_global_md_scale()) {
+    if (md_rose(r.md)) {
+      count(Reason::registration_md_rise);
       return false;
     }
+    if (options_.gate_sigmas > 0.0 && options_.motion != "none") {
+      const double fix_sigma = options_.fix_sigma_px / map_.px_per_m();
+      const double limit = options_.gate_sigmas * std::sqrt(sigma_m * sigma_m + fix_sigma * fix_sigma);
+      if (cv::norm(r.centre - predicted) / map_.px_per_m() > limit) {
+        count(Reason::registration_inconsistent_with_prediction);
+        return false;
+      }
+    }
+    remember_md(r.md);
   }
-  remember_md(r.md);
-  position_px_ = r.centre;
+  *fix = r.centre;
   return true;
 }
 
-bool Localizer::register_global(const cv::Mat& rectified, Estimate& e, double radius_m) {
+bool Localizer::global_fix(const cv::Mat& rectified, cv::Point2d near, double radius_m, Estimate& e,
+                           cv::Point2d* fix) {
   const auto start = Clock::now();
-  const Registration r = registrar_.locate_global(rectified, position_px_, radius_m * map_.px_per_m());
+  const Registration r = registrar_.locate_global(rectified, near, radius_m * map_.px_per_m());
   e.times.global_ms = ms_since(start);
   e.level = SearchLevel::global;
   e.md = r.md;
   e.psr = r.psr;
   if (!r.fixed) return false;
   if (r.psr < options_.global_min_psr) {
-    count("global_fix_weak_psr");
+    count(Reason::global_fix_weak_psr);
     return false;
   }
-  position_px_ = r.centre;
+  *fix = r.centre;
   return true;
 }
 
 Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) { return register_motion(motion(t_ns, grey)); }
 
-FrameMotion Localizer::reject_motion(FrameMotion m, const std::string& reason) const {
-  m.reject_reason = reason;
+FrameMotion Localizer::reject_motion(FrameMotion m, Reason reason) const {
+  m.reject = reason;
   return m;
 }
 
@@ -227,21 +193,21 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   FrameMotion m;
   m.t_ns = t_ns;
   if (grey.empty() || grey.type() != CV_8UC1 || grey.cols != camera_.width || grey.rows != camera_.height) {
-    return reject_motion(m, "frame_wrong_format");
+    return reject_motion(m, Reason::frame_wrong_format);
   }
-  if (t_ns <= last_frame_ns_) return reject_motion(m, "frame_out_of_order");
+  if (t_ns <= last_frame_ns_) return reject_motion(m, Reason::frame_out_of_order);
   cv::Scalar mean, sd;
   cv::meanStdDev(grey, mean, sd);
   const double dark = cv::countNonZero(grey <= 5) / static_cast<double>(grey.total());
   const double bright = cv::countNonZero(grey >= 250) / static_cast<double>(grey.total());
   if (sd[0] < options_.min_contrast || dark > kSaturatedFraction || bright > kSaturatedFraction) {
-    return reject_motion(m, "frame_blank_or_saturated");
+    return reject_motion(m, Reason::frame_blank_or_saturated);
   }
   const auto gap = static_cast<std::int64_t>(options_.max_sensor_gap_s * 1e9);
   const auto attitude = attitude_.at(t_ns, gap);
-  if (!attitude) return reject_motion(m, "no_attitude_at_frame_time");
+  if (!attitude) return reject_motion(m, Reason::no_attitude_at_frame_time);
   const auto altitude = altitude_.at(t_ns, gap);
-  if (!altitude) return reject_motion(m, "no_altitude_at_frame_time");
+  if (!altitude) return reject_motion(m, Reason::no_altitude_at_frame_time);
 
   const double since_last_s = static_cast<double>(t_ns - last_frame_ns_) * 1e-9;
   if (have_previous_ && since_last_s > options_.max_frame_gap_s) {
@@ -260,7 +226,7 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   // A frame too small for the window (low altitude, steep tilt) still
   // carries the optical flow; it is only not registered.
   m.can_register = m.rectified.coverage(config_.hog.window) >= options_.min_coverage;
-  if (!m.can_register) m.notes.push_back("registration_frame_does_not_cover_the_window");
+  if (!m.can_register) m.notes.push_back(Reason::registration_frame_does_not_cover_the_window);
 
   // The optical-flow translation since the previous frame.
   t = Clock::now();
@@ -277,7 +243,7 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
     in.dt_s = static_cast<double>(t_ns - last_frame_ns_) * 1e-9;
     auto d = options_.motion == "homography" ? translation_by_homography(in) : translation_by_motion_field(in);
     if (d && std::hypot(d->x(), d->y()) > options_.max_speed_mps * in.dt_s) {
-      m.notes.push_back("flow_implausible_speed");
+      m.notes.push_back(Reason::flow_implausible_speed);
       d.reset();
     }
     if (d) {
@@ -297,141 +263,143 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   return m;
 }
 
+// The paper's loop for one frame: predict by the flow, search the map around
+// the prediction, and re-initialise by global search when the track is lost.
 Estimate Localizer::register_motion(const FrameMotion& m) {
   const auto start = Clock::now();
   const double cpu_start = thread_cpu_ms();
   Estimate e;
   e.t_ns = m.t_ns;
   e.times = m.times;
-  if (!m.reject_reason.empty()) return reject(e, m.reject_reason);
-  for (const auto& note : m.notes) count(note);
-  if (m.gap && state_ != TrackState::initialising) {
-    // The vehicle may be anywhere it could fly in the gap.
-    tentative_ = false;
-    held_by_flow_ = false;
-    sigma_m_ = grown_sigma(sigma_m_, options_.max_speed_mps * m.gap_s);
-    state_ = TrackState::lost;
-    count("frame_gap_track_lost");
-  }
+  if (m.reject != Reason::none) return reject(e, m.reject);
+  for (Reason note : m.notes) count(note);
+  if (m.gap && track_.state != TrackState::initialising) lose_track_over_gap(m.gap_s);
   e.tracks = m.tracks;
   e.accepted = true;
-  const bool can_register = m.can_register;
-  const cv::Mat& rectified = m.rectified.image;
-  const cv::Point2d step_px = m.step_px;
-  const double step_sigma = m.step_sigma_m;
 
-  if (!can_register) {
-    if (state_ != TrackState::initialising) {
-      position_px_ += step_px;
-      sigma_m_ = grown_sigma(sigma_m_, step_sigma);
-      if (state_ == TrackState::registered) state_ = TrackState::predicted;
-      if (tentative_) {
-        fallback_px_ += step_px;
-        fallback_sigma_m_ = grown_sigma(fallback_sigma_m_, step_sigma);
-      }
-    }
-  } else if (state_ == TrackState::initialising) {
-    // The first fix comes from global search for every method, so that all
-    // start from the same place (optical flow alone needs one too).
-    if (register_global(rectified, e)) {
-      remember_md(e.md);
-      mark_fixed();
-    }
+  if (!m.can_register || (track_.state != TrackState::initialising && !options_.register_frames)) {
+    carry_by_flow(m);
+  } else if (track_.state == TrackState::initialising) {
+    first_fix(m.rectified.image, e);
   } else {
-    const cv::Point2d predicted = position_px_ + step_px;
-    position_px_ = predicted;
-    sigma_m_ = grown_sigma(sigma_m_, step_sigma);
-    bool fixed = false;
-    if (options_.register_frames) {
-      const auto t = Clock::now();
-      bool lost = state_ == TrackState::lost;
-      const bool hop_scale = options_.matcher == "hop" && !feature_search_;
-      if (!lost) fixed = register_near(rectified, predicted, e);
-      // The best MD the local search found near the track (its fix's, or
-      // the rejected one's); only the HOG matcher's is on the global scale.
-      double track_md = e.md;
-      bool track_md_comparable = !lost && hop_scale;
-      cv::Point2d track = predicted;
-      if (tentative_ && !fixed) {
-        // The re-initialisation was not confirmed: back to the track before
-        // it, which gets its own local search (the one above was around the
-        // re-initialisation), so that the track can be fixed again and the
-        // next re-initialisation is held to the track's MD.
-        count("reinit_not_confirmed");
-        track = fallback_px_ + step_px;
-        sigma_m_ = grown_sigma(fallback_sigma_m_, step_sigma);
-        failures_ = fallback_failures_;
-        state_ = fallback_state_;
-        lost = state_ == TrackState::lost;
-        track_md_comparable = false;
-        if (!lost) {
-          fixed = register_near(rectified, track, e);
-          track_md = e.md;
-          track_md_comparable = hop_scale;
-        }
-      }
-      e.times.search_ms = ms_since(t);
-      tentative_ = false;
-      if (!fixed) {
-        position_px_ = track;
-        ++failures_;
-        if (lost || failures_ >= options_.reinit_after_failures || sigma_m_ > options_.reinit_sigma_m) {
-          const double sigma_before = sigma_m_;
-          const int failures_before = failures_;
-          // Within the radius or three sigmas of the track, whichever is wider.
-          constexpr double kRadiusSigmas = 3.0;
-          const double radius =
-              options_.reinit_radius_m > 0.0 ? std::max(options_.reinit_radius_m, kRadiusSigmas * sigma_m_) : 0.0;
-          fixed = register_global(rectified, e, radius);
-          if (!fixed) {
-            position_px_ = track;
-            state_ = TrackState::lost;
-          } else {
-            ReinitCandidate c;
-            c.distance_px = cv::norm(position_px_ - track);
-            c.reach_px = std::max(config_.search.coarse_side / 2.0, kRadiusSigmas * sigma_before * map_.px_per_m());
-            c.md = e.md;
-            c.track_md_known = track_md_comparable;
-            c.track_md = track_md;
-            c.can_fall_back = held_by_flow_;
-            c.track_lost = lost;
-            const ReinitVerdict verdict = judge_reinit(c, options_);
-            if (verdict == ReinitVerdict::refused) {
-              // Not lost: the track stands and the next frame tries again.
-              count("reinit_not_better_than_track");
-              fixed = false;
-              position_px_ = track;
-            } else {
-              remember_md(e.md);
-            }
-            if (verdict == ReinitVerdict::tentative) {
-              tentative_ = true;
-              tentative_jump_ = is_jump(c);
-              fallback_state_ = lost ? TrackState::lost : TrackState::predicted;
-              fallback_px_ = track;
-              fallback_sigma_m_ = sigma_before;
-              fallback_failures_ = failures_before;
-            }
-          }
-        }
-      }
-    }
-    if (fixed) {
-      mark_fixed();
-    } else if (state_ != TrackState::lost) {
-      state_ = TrackState::predicted;
-    }
+    register_on_track(m, e);
   }
-  if (tentative_ && tentative_jump_) {
-    // An unconfirmed jump is not published: the track it may replace is,
-    // until the next frame's local search confirms it.
-    describe(e, fallback_state_, fallback_px_, fallback_sigma_m_);
-  } else {
-    describe_state(e);
-  }
+  // An unconfirmed jump is not published: the track it may replace is,
+  // until the next frame's local search confirms it.
+  describe(e, fallback_ && fallback_->jump ? fallback_->track : track_);
   e.times.total_ms = m.times.total_ms + ms_since(start);
   e.times.cpu_ms = m.times.cpu_ms + thread_cpu_ms() - cpu_start;
   return e;
+}
+
+void Localizer::lose_track_over_gap(double gap_s) {
+  // The vehicle may be anywhere it could fly in the gap.
+  fallback_.reset();
+  held_by_flow_ = false;
+  track_.sigma_m = grown_sigma(track_.sigma_m, options_.max_speed_mps * gap_s);
+  track_.state = TrackState::lost;
+  count(Reason::frame_gap_track_lost);
+}
+
+void Localizer::carry_by_flow(const FrameMotion& m) {
+  if (track_.state == TrackState::initialising) return;
+  carry(track_, m);
+  if (track_.state == TrackState::registered) track_.state = TrackState::predicted;
+  if (fallback_) carry(fallback_->track, m);
+}
+
+void Localizer::first_fix(const cv::Mat& rectified, Estimate& e) {
+  // The first fix comes from global search for every method, so that all
+  // start from the same place (optical flow alone needs one too).
+  cv::Point2d fix;
+  if (global_fix(rectified, track_.position_px, 0.0, e, &fix)) {
+    remember_md(e.md);
+    mark_fixed(fix);
+  }
+}
+
+void Localizer::register_on_track(const FrameMotion& m, Estimate& e) {
+  const cv::Mat& rectified = m.rectified.image;
+  carry(track_, m);
+  const auto t = Clock::now();
+  const NearTrack near = search_near_track(rectified, m, e);
+  e.times.search_ms = ms_since(t);
+  if (near.fixed) {
+    mark_fixed(near.fix_px);
+    return;
+  }
+  track_.position_px = near.track_px;
+  ++track_.failures;
+  if (needs_reinit(near) && reinitialise(rectified, near, e)) return;
+  if (track_.state != TrackState::lost) track_.state = TrackState::predicted;
+}
+
+Localizer::NearTrack Localizer::search_near_track(const cv::Mat& rectified, const FrameMotion& m, Estimate& e) {
+  NearTrack near;
+  near.track_px = track_.position_px;
+  near.lost = track_.state == TrackState::lost;
+  if (!near.lost) near.fixed = match_near(rectified, near.track_px, track_.sigma_m, e, &near.fix_px);
+  // The best MD the local search found near the track (its fix's, or the
+  // rejected one's); only the HOG matcher's is on the global scale.
+  near.md = e.md;
+  near.md_comparable = !near.lost && matcher_->on_global_md_scale();
+  if (fallback_ && !near.fixed) {
+    // The re-initialisation was not confirmed: back to the track before it,
+    // which gets its own local search (the one above was around the
+    // re-initialisation), so that the track can be fixed again and the next
+    // re-initialisation is held to the track's MD.
+    count(Reason::reinit_not_confirmed);
+    Track before = fallback_->track;
+    carry(before, m);
+    track_ = before;
+    near.track_px = before.position_px;
+    near.lost = before.state == TrackState::lost;
+    near.md_comparable = false;
+    if (!near.lost) {
+      near.fixed = match_near(rectified, near.track_px, track_.sigma_m, e, &near.fix_px);
+      near.md = e.md;
+      near.md_comparable = matcher_->on_global_md_scale();
+    }
+  }
+  fallback_.reset();
+  return near;
+}
+
+bool Localizer::needs_reinit(const NearTrack& near) const {
+  return near.lost || track_.failures >= options_.reinit_after_failures || track_.sigma_m > options_.reinit_sigma_m;
+}
+
+bool Localizer::reinitialise(const cv::Mat& rectified, const NearTrack& near, Estimate& e) {
+  const Track before = track_;
+  // Within the radius or three sigmas of the track, whichever is wider.
+  const double radius =
+      options_.reinit_radius_m > 0.0 ? std::max(options_.reinit_radius_m, kRadiusSigmas * before.sigma_m) : 0.0;
+  cv::Point2d fix;
+  if (!global_fix(rectified, before.position_px, radius, e, &fix)) {
+    track_.state = TrackState::lost;
+    return false;
+  }
+  ReinitCandidate c;
+  c.distance_px = cv::norm(fix - near.track_px);
+  c.reach_px = std::max(config_.search.coarse_side / 2.0, kRadiusSigmas * before.sigma_m * map_.px_per_m());
+  c.md = e.md;
+  c.track_md_known = near.md_comparable;
+  c.track_md = near.md;
+  c.can_fall_back = held_by_flow_;
+  c.track_lost = near.lost;
+  const ReinitVerdict verdict = judge_reinit(c, options_);
+  if (verdict == ReinitVerdict::refused) {
+    // Not lost: the track stands and the next frame tries again.
+    count(Reason::reinit_not_better_than_track);
+    return false;
+  }
+  remember_md(e.md);
+  if (verdict == ReinitVerdict::tentative) {
+    const TrackState state = near.lost ? TrackState::lost : TrackState::predicted;
+    fallback_ = Fallback{Track{state, near.track_px, before.sigma_m, before.failures}, is_jump(c)};
+  }
+  mark_fixed(fix);
+  return true;
 }
 
 }  // namespace hopnav

@@ -1,8 +1,11 @@
 #pragma once
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <array>
 #include <deque>
+#include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -14,6 +17,8 @@
 #include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/geo/map.hpp"
 #include "hopnav/localizer/localizer_options.hpp"
+#include "hopnav/localizer/matcher.hpp"
+#include "hopnav/localizer/reasons.hpp"
 #include "hopnav/localizer/sensor_buffer.hpp"
 #include "hopnav/motion/feature_tracker.hpp"
 #include "hopnav/search/registrar.hpp"
@@ -22,6 +27,15 @@ namespace hopnav {
 
 enum class TrackState { initialising, registered, predicted, lost };
 std::string to_string(TrackState state);
+
+// Where the localiser believes the vehicle is: one value, so that a
+// re-initialisation can keep the track it replaces whole.
+struct Track {
+  TrackState state = TrackState::initialising;
+  cv::Point2d position_px;  // the point below the camera, map pixels
+  double sigma_m = 0.0;     // horizontal 1-sigma
+  int failures = 0;         // local searches failed since the last fix
+};
 
 struct StageTimes {
   double rectify_ms = 0, flow_ms = 0, search_ms = 0, global_ms = 0, total_ms = 0;
@@ -32,15 +46,19 @@ struct StageTimes {
 struct Estimate {
   std::int64_t t_ns = 0;
   bool accepted = false;       // false: the frame was rejected, see reason
-  std::string reject_reason;
+  Reason reason = Reason::none;
   TrackState state = TrackState::initialising;
   bool has_position = false;   // false until the first fix
   SearchLevel level = SearchLevel::none;
   cv::Point2d map_px;          // the UAV's position (the point below the camera)
   LatLon position;
-  double md = 1.0, psr = 0.0;
+  double md = 1.0;             // the deciding search's distance (0 best)
+  // Its peak-to-sidelobe ratio; NaN when no search ran or the matcher has
+  // none (the NCC and feature baselines).
+  double psr = std::numeric_limits<double>::quiet_NaN();
   double sigma_m = 0.0;        // horizontal 1-sigma; covariance = sigma^2 I (east, north)
-  int evaluated = 0;
+  int evaluated = 0;           // particles scored (HOG)
+  int inliers = 0;             // RANSAC inliers (feature baselines)
   int tracks = 0;              // point pairs behind the prediction
   StageTimes times;
 };
@@ -51,8 +69,8 @@ struct Estimate {
 // the next frame's motion can be found while this one is registered.
 struct FrameMotion {
   std::int64_t t_ns = 0;
-  std::string reject_reason;  // not empty: the frame is rejected
-  std::vector<std::string> notes;  // counted reasons that do not reject it
+  Reason reject = Reason::none;  // not none: the frame is rejected
+  std::vector<Reason> notes;     // counted reasons that do not reject it
   RectifiedFrame rectified;
   bool can_register = false;  // the rectified frame covers the window
   bool gap = false;           // the previous frame is more than max_frame_gap_s old
@@ -66,17 +84,20 @@ struct FrameMotion {
 // HOP as one object: raw frame + attitude + altitude in, geo-position out.
 // Feed sensors in time order through feed_attitude/feed_altitude and frames
 // through feed_image; attitude and altitude are interpolated to the frame's
-// time. Single-threaded and deterministic: the same inputs give the same
-// outputs. Bad input is rejected with a reason and counted; it never changes
-// the state.
+// time. Deterministic: the same inputs give the same outputs. Bad input is
+// rejected with a reason and counted; it never changes the state.
 // feed_image is two stages: motion() (validation, rectification, optical
 // flow; owns the tracker and the sensor buffers) then register_motion() (the
-// search and the track's state). A pipeline may run them on two threads, one
+// search and the track). LocalizerPipeline may run them on two threads, one
 // frame apart: motion() of frame k+1 alongside register_motion() of frame k,
-// with the same results as in turn. Sensors are fed on motion()'s thread.
+// with the same results as in turn. Sensors are fed on motion()'s thread;
+// rejected() may be read from any thread.
 class Localizer {
  public:
   Localizer(const Map& map, const HopConfig& config, const LocalizerOptions& options, const CameraOptions& camera);
+  // The matcher refers to the registrar member: not copyable or movable.
+  Localizer(const Localizer&) = delete;
+  Localizer& operator=(const Localizer&) = delete;
 
   bool feed_attitude(std::int64_t t_ns, const Eigen::Quaterniond& attitude, const Eigen::Vector3d& body_rates);
   bool feed_altitude(std::int64_t t_ns, double altitude_m);
@@ -84,39 +105,64 @@ class Localizer {
   FrameMotion motion(std::int64_t t_ns, const cv::Mat& grey);
   Estimate register_motion(const FrameMotion& m);
 
-  // Counts by reason, so far (a copy: the stages count from their threads).
+  // Counts by reason name, so far (a copy: the stages count from their threads).
   std::map<std::string, int> rejected() const;
-  TrackState state() const { return state_; }
+  TrackState state() const { return track_.state; }
 
  private:
-  Estimate reject(Estimate e, const std::string& reason);
-  void count(const std::string& reason);
-  FrameMotion reject_motion(FrameMotion m, const std::string& reason) const;
-  bool register_near(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
-  bool register_by_ncc(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
-  bool register_by_features(const cv::Mat& rectified, cv::Point2d predicted, Estimate& e);
-  bool register_global(const cv::Mat& rectified, Estimate& e, double radius_m = 0.0);
-  // The current state, position and 1-sigma into an estimate.
-  void describe_state(Estimate& e) const;
-  void describe(Estimate& e, TrackState state, cv::Point2d position_px, double sigma_m) const;
-  bool md_rose(double md) const;
-  // The prediction's 1-sigma after one more flow step of 1-sigma step_sigma_m.
+  // What the local search of one frame found near the track.
+  struct NearTrack {
+    bool fixed = false;
+    cv::Point2d fix_px;
+    cv::Point2d track_px;         // the track's prediction it searched around
+    bool lost = false;            // the track was lost: no local search ran
+    double md = 1.0;              // the best MD it found (fix or not)
+    bool md_comparable = false;   // ... on the global search's MD scale
+  };
+  // A re-initialisation waiting for the next frame to confirm it, and the
+  // track it replaced.
+  struct Fallback {
+    Track track;
+    bool jump = false;  // it lies beyond the local search's reach of the track
+  };
+
+  void count(Reason reason);
+  Estimate reject(Estimate e, Reason reason);
+  FrameMotion reject_motion(FrameMotion m, Reason reason) const;
+
+  // The stages of register_motion.
+  void lose_track_over_gap(double gap_s);
+  void carry_by_flow(const FrameMotion& m);
+  void first_fix(const cv::Mat& rectified, Estimate& e);
+  void register_on_track(const FrameMotion& m, Estimate& e);
+  NearTrack search_near_track(const cv::Mat& rectified, const FrameMotion& m, Estimate& e);
+  bool needs_reinit(const NearTrack& near) const;
+  bool reinitialise(const cv::Mat& rectified, const NearTrack& near, Estimate& e);
+
+  // One local match with the localiser's own tests on top (MD rise, gate).
+  bool match_near(const cv::Mat& rectified, cv::Point2d predicted, double sigma_m, Estimate& e, cv::Point2d* fix);
+  // Global search (radius_m 0: the whole map) with the PSR test.
+  bool global_fix(const cv::Mat& rectified, cv::Point2d near, double radius_m, Estimate& e, cv::Point2d* fix);
+
+  // A track moved by one flow step, its 1-sigma grown by the step's.
+  void carry(Track& track, const FrameMotion& m) const;
   double grown_sigma(double sigma_m, double step_sigma_m) const;
-  void mark_fixed();
+  void mark_fixed(cv::Point2d position_px);
+  bool md_rose(double md) const;
   void remember_md(double md);
+  void describe(Estimate& e, const Track& track) const;
 
   const Map& map_;
   HopConfig config_;
   LocalizerOptions options_;
   CameraOptions camera_;
   Registrar registrar_;
-  cv::Mat map_signal_;  // the map as the gradient_ncc matcher compares it
-  std::optional<FeatureSearch> feature_search_;  // matcher "orb" / "sift"
+  std::unique_ptr<Matcher> matcher_;  // refers to registrar_
   FeatureTracker tracker_;
   AttitudeBuffer attitude_;
   ScalarBuffer altitude_;
-  mutable std::mutex rejected_mutex_;
-  std::map<std::string, int> rejected_;
+  mutable std::mutex counts_mutex_;
+  std::array<int, kReasonCount> counts_{};
 
   // The motion stage's own state.
   std::int64_t last_frame_ns_ = -1;
@@ -124,22 +170,13 @@ class Localizer {
   AttitudeReading previous_attitude_;
   double previous_altitude_ = 0.0;
 
-  // The registration stage's: the track.
-  TrackState state_ = TrackState::initialising;
-  cv::Point2d position_px_;
-  double sigma_m_ = 0.0;
-  int failures_ = 0;
+  // The registration stage's.
+  Track track_;
+  std::optional<Fallback> fallback_;
   std::deque<double> recent_md_;  // MDs of the last fixes
   // Since the last fix every frame's flow carried the track (no frame gap),
   // so even a lost track is a place to fall back to.
   bool held_by_flow_ = false;
-  // An unconfirmed re-initialisation and the track it replaced.
-  bool tentative_ = false;
-  bool tentative_jump_ = false;  // it lies beyond the local search's reach of the track
-  TrackState fallback_state_ = TrackState::predicted;
-  cv::Point2d fallback_px_;
-  double fallback_sigma_m_ = 0.0;
-  int fallback_failures_ = 0;
 };
 
 }  // namespace hopnav

@@ -52,7 +52,7 @@ TrackPoint track_point(const Estimate& e, double gps_distance_m) {
   p.position = e.position;
   p.sigma_m = e.sigma_m;
   p.state = e.accepted ? to_string(e.state) : "rejected";
-  p.reason = e.reject_reason;
+  p.reason = name_of(e.reason);
   p.md = e.md;
   p.psr = e.psr;
   p.level = to_string(e.level);

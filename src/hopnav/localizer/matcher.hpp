@@ -1,0 +1,56 @@
+#pragma once
+#include <limits>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "hopnav/config/hop_config.hpp"
+#include "hopnav/geo/map.hpp"
+#include "hopnav/localizer/localizer_options.hpp"
+#include "hopnav/search/registrar.hpp"
+
+namespace hopnav {
+
+// One local match of a rectified frame around the track's prediction.
+struct LocalMatch {
+  bool fixed = false;        // the matcher's own test passed: centre is a measurement
+  cv::Point2d centre;        // map pixel of the window's centre
+  SearchLevel level = SearchLevel::coarse;
+  // The matcher's distance, 0 best: HOG MD, 1 - NCC peak, or the share of
+  // feature matches the RANSAC homography rejects.
+  double md = 1.0;
+  double psr = std::numeric_limits<double>::quiet_NaN();  // peak-to-sidelobe ratio where the matcher has one
+  int evaluated = 0;         // particles the search scored (HOG)
+  int inliers = 0;           // RANSAC inliers (features)
+};
+
+// How the localiser registers a frame near its prediction: chosen once, from
+// LocalizerOptions::matcher ("hop", and the baselines "ncc", "gradient_ncc",
+// "orb", "sift"). The first fix and re-initialisations are always HOP's
+// global search, so that every method starts from the same place.
+class Matcher {
+ public:
+  virtual ~Matcher() = default;
+  virtual LocalMatch match_near(const cv::Mat& rectified, cv::Point2d predicted) = 0;
+  // Its md is the global search's HOG MD: comparable with a re-initialisation's
+  // and with the MD history, so the localiser's extra tests apply to it.
+  virtual bool on_global_md_scale() const = 0;
+};
+
+// The one `options.matcher` names. `map` and `registrar` outlive it (the
+// localiser owns both); `config` gives the window and search square.
+std::unique_ptr<Matcher> make_matcher(const Map& map, const HopConfig& config, const LocalizerOptions& options,
+                                      Registrar& registrar);
+
+// The matchers; make_matcher picks one.
+std::unique_ptr<Matcher> make_hop_matcher(Registrar& registrar);
+std::unique_ptr<Matcher> make_ncc_matcher(const Map& map, const HopConfig& config, const LocalizerOptions& options,
+                                          const Registrar& registrar);
+std::unique_ptr<Matcher> make_feature_matcher(const Map& map, const HopConfig& config,
+                                              const LocalizerOptions& options);
+
+// The matched window (side w) in the middle of the rectified frame, whose
+// margin holds the neighbours the window's edge gradients see.
+cv::Rect middle_window(const cv::Mat& rectified, int w);
+
+}  // namespace hopnav

@@ -1,0 +1,38 @@
+#include "hopnav/localizer/reasons.hpp"
+
+namespace hopnav {
+
+const char* name_of(Reason reason) {
+  switch (reason) {
+    case Reason::none: return "";
+    case Reason::attitude_invalid: return "attitude_invalid";
+    case Reason::attitude_out_of_order: return "attitude_out_of_order";
+    case Reason::altitude_invalid: return "altitude_invalid";
+    case Reason::altitude_out_of_order: return "altitude_out_of_order";
+    case Reason::frame_wrong_format: return "frame_wrong_format";
+    case Reason::frame_out_of_order: return "frame_out_of_order";
+    case Reason::frame_blank_or_saturated: return "frame_blank_or_saturated";
+    case Reason::no_attitude_at_frame_time: return "no_attitude_at_frame_time";
+    case Reason::no_altitude_at_frame_time: return "no_altitude_at_frame_time";
+    case Reason::registration_frame_does_not_cover_the_window: return "registration_frame_does_not_cover_the_window";
+    case Reason::flow_implausible_speed: return "flow_implausible_speed";
+    case Reason::frame_gap_track_lost: return "frame_gap_track_lost";
+    case Reason::registration_md_rise: return "registration_md_rise";
+    case Reason::registration_inconsistent_with_prediction: return "registration_inconsistent_with_prediction";
+    case Reason::global_fix_weak_psr: return "global_fix_weak_psr";
+    case Reason::reinit_not_confirmed: return "reinit_not_confirmed";
+    case Reason::reinit_not_better_than_track: return "reinit_not_better_than_track";
+  }
+  return "";
+}
+
+const std::array<Reason, kReasonCount - 1>& all_reasons() {
+  static const std::array<Reason, kReasonCount - 1> reasons = [] {
+    std::array<Reason, kReasonCount - 1> r{};
+    for (int k = 1; k < kReasonCount; ++k) r[k - 1] = static_cast<Reason>(k);
+    return r;
+  }();
+  return reasons;
+}
+
+}  // namespace hopnav

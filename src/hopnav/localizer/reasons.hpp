@@ -1,0 +1,42 @@
+#pragma once
+#include <array>
+#include <string>
+
+namespace hopnav {
+
+// Every reason the localiser counts: why a frame or sensor sample was
+// rejected, or what happened to an accepted frame that is worth counting.
+// Their names are what the status, metrics, flight logs and DDS messages
+// carry, so a name never changes once published.
+enum class Reason {
+  none,  // not a reason: an accepted frame's
+  // Sensor samples (rejected).
+  attitude_invalid,
+  attitude_out_of_order,
+  altitude_invalid,
+  altitude_out_of_order,
+  // Frames (rejected).
+  frame_wrong_format,
+  frame_out_of_order,
+  frame_blank_or_saturated,
+  no_attitude_at_frame_time,
+  no_altitude_at_frame_time,
+  // Accepted frames (counted).
+  registration_frame_does_not_cover_the_window,
+  flow_implausible_speed,
+  frame_gap_track_lost,
+  registration_md_rise,
+  registration_inconsistent_with_prediction,
+  global_fix_weak_psr,
+  reinit_not_confirmed,
+  reinit_not_better_than_track,
+};
+
+constexpr int kReasonCount = static_cast<int>(Reason::reinit_not_better_than_track) + 1;
+
+// "frame_out_of_order" and so on; "" for Reason::none.
+const char* name_of(Reason reason);
+// Every reason but none, in declaration order.
+const std::array<Reason, kReasonCount - 1>& all_reasons();
+
+}  // namespace hopnav
