@@ -14,8 +14,8 @@ add_library(hopnav_node STATIC
   dds/qos.cpp
   messages/input_messages.cpp
   messages/output_messages.cpp
-  messages/dataset_messages.cpp
   node_config.cpp
+  config_reference.cpp
   navigation_node.cpp
   http/http_options.cpp
   http/access.cpp
@@ -23,12 +23,14 @@ add_library(hopnav_node STATIC
   http/status_server.cpp
 )
 target_include_directories(hopnav_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hopnav_node PUBLIC hopnav_core hopnav_msgs PkgConfig::HTTPLIB)
+target_link_libraries(hopnav_node PUBLIC hopnav_core hopnav_maps hopnav_telemetry hopnav_msgs PkgConfig::HTTPLIB)
+
+# What the tools beside the node add: datasets as the messages a vehicle publishes.
+add_library(hopnav_node_tools STATIC messages/dataset_messages.cpp)
+target_link_libraries(hopnav_node_tools PUBLIC hopnav_node hopnav_sim)
 target_compile_definitions(hopnav_node PUBLIC HOPNAV_VERSION="${PROJECT_VERSION}")
 
-add_executable(hopnav-node apps/hopnav_node.cpp ${PROJECT_SOURCE_DIR}/src/apps/cli_args.cpp)
-target_link_libraries(hopnav-node PRIVATE hopnav_node)
-add_executable(hopnav-replay apps/hopnav_replay.cpp ${PROJECT_SOURCE_DIR}/src/apps/cli_args.cpp)
-target_link_libraries(hopnav-replay PRIVATE hopnav_node)
-add_executable(hopnav-echo apps/hopnav_echo.cpp ${PROJECT_SOURCE_DIR}/src/apps/cli_args.cpp)
-target_link_libraries(hopnav-echo PRIVATE hopnav_node)
+hopnav_program(hopnav-node apps/hopnav_node.cpp hopnav_node)
+hopnav_program(hopnav-replay apps/hopnav_replay.cpp hopnav_node_tools)
+hopnav_program(hopnav-echo apps/hopnav_echo.cpp hopnav_node_tools)
+hopnav_program(hopnav-config apps/hopnav_config.cpp hopnav_node)

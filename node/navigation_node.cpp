@@ -17,16 +17,16 @@ constexpr std::int64_t kGpsMatchNs = 500000000;  // a GPS fix this close in time
 NavigationNode::NavigationNode(const NodeConfig& config, const Map& map)
     : config_(config),
       imu_frame_(messages::imu_frame_from_string(config.node.imu_frame)),
-      localizer_(map, config.hop, config.hop.localizer, config.camera) {
-  if (config_.flight_log.enabled) {
+      localizer_(map, config.hop) {
+  if (config_.hop.flight_log.enabled) {
     flight_log_ = std::make_unique<FlightLog>(
-        config_.flight_log, nlohmann::json{{"namespace", config_.node.vehicle_namespace},
+        config_.hop.flight_log, nlohmann::json{{"namespace", config_.node.vehicle_namespace},
                                            {"domain_id", config_.node.domain_id},
                                            {"hopnav_version", HOPNAV_VERSION},
                                            {"preset", config_.hop.preset},
                                            {"map", config_.hop.map.rasters}});
   }
-  pipeline_ = std::make_unique<LocalizerPipeline>(localizer_, config_.pipeline,
+  pipeline_ = std::make_unique<LocalizerPipeline>(localizer_, config_.hop.pipeline,
                                                   [this](const PipelineOutput& out) { publish(out); });
   const NodeOptions& n = config_.node;
   const std::string& ns = n.vehicle_namespace;

@@ -9,7 +9,6 @@
 
 namespace hopnav {
 namespace {
-constexpr int kMaxDomainId = 232;  // DDS: port numbers overflow above it
 
 // ROS 2 names: letters, digits, underscores, separated by single slashes.
 void check_name(const std::string& key, const std::string& name, bool may_be_empty) {
@@ -85,37 +84,23 @@ NodeConfig NodeConfig::load(const std::string& file) {
 NodeConfig NodeConfig::from_json(nlohmann::json j, const std::string& base_dir) {
   if (!j.is_object()) throw Error("config: not a JSON object");
   NodeConfig c;
-  const nlohmann::json empty = nlohmann::json::object();
-  const nlohmann::json node = j.value("node", empty), camera = j.value("camera", empty),
-                       pipeline = j.value("pipeline", empty), http = j.value("http", empty),
-                       flight_log = j.value("flight_log", empty);
-  for (const char* section : {"node", "camera", "pipeline", "http", "flight_log"}) j.erase(section);
   c.hop = HopConfig::from_json(j, base_dir);
+  // JsonReader keeps a reference: the sections must outlive it.
+  const nlohmann::json empty = nlohmann::json::object();
+  const nlohmann::json node = j.value("node", empty), http = j.value("http", empty);
   JsonReader n(node, "node");
   c.node.read(n, base_dir);
   n.finish();
-  JsonReader cam(camera, "camera");
-  c.camera.read(cam);
-  cam.finish();
-  JsonReader p(pipeline, "pipeline");
-  c.pipeline.read(p);
-  p.finish();
   JsonReader h(http, "http");
   c.http.read(h, base_dir);
   h.finish();
-  JsonReader f(flight_log, "flight_log");
-  c.flight_log.read(f, base_dir);
-  f.finish();
   return c;
 }
 
 nlohmann::json NodeConfig::to_json() const {
   nlohmann::json j = hop.to_json();
-  j["camera"] = camera.to_json();
-  j["pipeline"] = pipeline.to_json();
   j["node"] = node.to_json();
   j["http"] = http.to_json();
-  j["flight_log"] = flight_log.to_json();
   return j;
 }
 

@@ -5,13 +5,12 @@
 
 #include "dds/dds_participant.hpp"
 #include "hopnav/config/hop_config.hpp"
-#include "hopnav/frame/camera_model.hpp"
-#include "hopnav/pipeline/pipeline_options.hpp"
-#include "hopnav/telemetry/flight_log_options.hpp"
 #include "http/http_options.hpp"
 
 namespace hopnav {
 class JsonReader;
+
+constexpr int kMaxDomainId = 232;  // DDS: port numbers overflow above it
 
 // Topic names relative to the vehicle namespace; the DDS name is
 // "rt/<namespace>/<name>", as ROS 2 maps "/<namespace>/<name>".
@@ -49,15 +48,12 @@ struct NodeOptions {
 // "rt/<namespace>/<relative>" (no namespace: "rt/<relative>").
 std::string dds_topic_name(const std::string& vehicle_namespace, const std::string& relative);
 
-// A node's whole configuration file: the registration (HopConfig keys),
-// "camera", "pipeline", "node" and "http".
+// A node's whole configuration file: the library's (HopConfig: registration,
+// localiser, camera, pipeline, flight log) plus "node" and "http".
 struct NodeConfig {
   HopConfig hop;
-  CameraOptions camera;
-  PipelineOptions pipeline;
   NodeOptions node;
   HttpOptions http;
-  FlightLogOptions flight_log;
 
   static NodeConfig load(const std::string& file);
   // The same from a parsed document; relative paths resolve from base_dir.

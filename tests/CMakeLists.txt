@@ -4,7 +4,7 @@ include(GoogleTest)
 # One executable per component; CTest sees every test case.
 function(hopnav_unit_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE hopnav_core GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE hopnav_eval hopnav_telemetry hopnav_cli GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -10,7 +10,7 @@
 #include <mutex>
 #include <thread>
 
-#include "../../src/apps/cli_args.hpp"
+#include "hopnav/cli/args.hpp"
 #include "dds/ros_endpoints.hpp"
 #include "dds/qos.hpp"
 #include "geographic_msgs/msg/GeoPoseWithCovarianceStampedPubSubTypes.h"
@@ -27,6 +27,8 @@ namespace {
 
 using hopnav::dds::GeoPoseReader;
 using hopnav::dds::StatusReader;
+constexpr std::int64_t kMaxCount = 1000000000;
+constexpr double kMaxSeconds = 86400.0;
 const char* kUsage = R"(usage: hopnav-echo [--ns NAMESPACE] [--domain N] [--config FILE] [--count N] [--timeout S]
                    [--truth DATASET]
 
@@ -53,8 +55,8 @@ int run(int argc, char** argv) {
   }
   hopnav::NodeConfig config = hopnav::cli::node_config_from(args);
   hopnav::NodeOptions& n = config.node;
-  const auto count = static_cast<std::uint64_t>(args.number("count", 0));
-  const double timeout_s = args.number("timeout", 0);
+  const auto count = static_cast<std::uint64_t>(args.integer("count", 0, 0, kMaxCount));
+  const double timeout_s = args.number("timeout", 0, 0, kMaxSeconds);
 
   std::map<std::int64_t, std::pair<double, double>> truth;  // stamp -> lat, lon
   if (args.has("truth")) {

@@ -7,7 +7,7 @@
 #include <memory>
 #include <thread>
 
-#include "../../src/apps/cli_args.hpp"
+#include "hopnav/cli/args.hpp"
 #include "hopnav/geo/map_builder.hpp"
 #include "http/status_server.hpp"
 #include "navigation_node.hpp"
@@ -15,6 +15,7 @@
 #include "stop_signal.hpp"
 
 namespace {
+constexpr std::int64_t kMaxPort = 65535;
 const char* kUsage = R"(usage: hopnav-node [--config FILE] [--domain N] [--ns NAMESPACE] [--http-port P] [--no-http]
                    [--flight-log DIR] [--no-flight-log] [--quiet]
 
@@ -51,11 +52,11 @@ int run(int argc, char** argv) {
     return 0;
   }
   hopnav::NodeConfig config = hopnav::cli::node_config_from(args);
-  config.http.port = static_cast<int>(args.number("http-port", config.http.port));
+  config.http.port = static_cast<int>(args.integer("http-port", config.http.port, 0, kMaxPort));
   if (args.has("no-http")) config.http.enabled = false;
   config.http.take_token_from_environment();
-  config.flight_log.directory = args.one("flight-log", config.flight_log.directory);
-  if (args.has("no-flight-log")) config.flight_log.enabled = false;
+  config.hop.flight_log.directory = args.one("flight-log", config.hop.flight_log.directory);
+  if (args.has("no-flight-log")) config.hop.flight_log.enabled = false;
   std::printf("hopnav-node: configuration %s\n", config.to_json().dump().c_str());
   const hopnav::Map map = hopnav::build_map(config.hop.map);
   std::printf("hopnav-node: map %d x %d px at %.3f px/m\n", map.width(), map.height(), map.px_per_m());
@@ -63,7 +64,7 @@ int run(int argc, char** argv) {
   hopnav::NavigationNode node(config, map);
   if (node.flight_log()) {
     std::printf("hopnav-node: flight log %s (fsync: %s)\n", node.flight_log()->path().c_str(),
-                config.flight_log.fsync.c_str());
+                config.hop.flight_log.fsync.c_str());
   } else {
     std::printf("hopnav-node: flight log off\n");
   }

@@ -6,7 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
 
-#include "../../src/apps/cli_args.hpp"
+#include "hopnav/cli/args.hpp"
 #include "dds/ros_endpoints.hpp"
 #include "dds/qos.hpp"
 #include "hopnav/sim/dataset_timeline.hpp"
@@ -25,6 +25,9 @@ using hopnav::dds::ImageWriter;
 using hopnav::dds::ImuWriter;
 using hopnav::dds::AltitudeWriter;
 using hopnav::dds::FixWriter;
+constexpr double kMinRate = 1e-3, kMaxRate = 1e4;        // times real time
+constexpr std::int64_t kMaxFrames = 1000000000, kMaxLaps = 100000;
+constexpr double kMaxSeconds = 3600.0;
 const char* kUsage = R"(usage: hopnav-replay DATASET [--rate R|max] [--ns NAMESPACE] [--domain N] [--gps]
                      [--config FILE] [--mono] [--start K] [--frames N] [--topics LIST]
                      [--loop N] [--wait S] [--linger S] [--settle S]
@@ -62,20 +65,12 @@ int run(int argc, char** argv) {
                                 "linger", "settle"});
   hopnav::NodeConfig config = hopnav::cli::node_config_from(args);
   hopnav::NodeOptions& n = config.node;
-  const std::string rate_text = args.one("rate", "1");
-  const bool max_rate = rate_text == "max";
-  const double rate = max_rate ? 0.0 : std::stod(rate_text);
-  if (!max_rate && !(rate > 0.0)) throw hopnav::Error("replay: --rate must be positive or 'max'");
-  const auto first_frame = static_cast<size_t>(args.number("start", 0));
-  const auto max_frames = static_cast<size_t>(args.number("frames", 1e18));
-  const std::string topics = "," + args.one("topics", "image,imu,altitude") + ",";
-  auto publishes = [&](const char* topic) { return topics.find(std::string(",") + topic + ",") != std::string::npos; };
-  for (size_t at = 1; at < topics.size();) {
-    const size_t next = topics.find(',', at);
-    const std::string t = topics.substr(at, next - at);
-    if (t != "image" && t != "imu" && t != "altitude") throw hopnav::Error("replay: unknown topic '" + t + "' in --topics");
-    at = next + 1;
-  }
+  const bool max_rate = args.one("rate", "1") == "max";
+  const double rate = max_rate ? 0.0 : args.number("rate", 1.0, kMinRate, kMaxRate);
+  const auto first_frame = static_cast<size_t>(args.integer("start", 0, 0, kMaxFrames));
+  const auto max_frames = static_cast<size_t>(args.integer("frames", kMaxFrames, 1, kMaxFrames));
+  const std::vector<std::string> topics = args.list("topics", "image,imu,altitude", {"image", "imu", "altitude"});
+  auto publishes = [&](const char* topic) { return std::find(topics.begin(), topics.end(), topic) != topics.end(); };
   const hopnav::messages::ImuFrame imu_frame = hopnav::messages::imu_frame_from_string(n.imu_frame);
 
   hopnav::Dataset d = hopnav::read_dataset(folder);
@@ -93,7 +88,7 @@ int run(int argc, char** argv) {
     gps = std::make_unique<FixWriter>(participant, hopnav::dds_topic_name(ns, n.topics.gps),
                                       hopnav::dds::sensor_data_writer_qos());
   }
-  const auto wait = std::chrono::milliseconds(static_cast<int>(1000 * args.number("wait", 20)));
+  const auto wait = std::chrono::milliseconds(static_cast<int>(1000 * args.number("wait", 20, 0, kMaxSeconds)));
   std::printf("hopnav-replay: %s, %zu frames, waiting for a subscriber of %s\n", folder.c_str(), d.frames.size(),
               hopnav::dds_topic_name(ns, n.topics.image).c_str());
   std::fflush(stdout);
@@ -106,13 +101,12 @@ int run(int argc, char** argv) {
   // Our writers learn of the node's readers before its readers learn of our
   // writers, and best-effort samples sent in between are dropped; DDS offers
   // the writer no signal for the reader's side, so give discovery a moment.
-  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(1000 * args.number("settle", 0.5))));
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(1000 * args.number("settle", 0.5, 0, kMaxSeconds))));
 
   hopnav::cli::install_stop_signals();
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t t0 = timeline.empty() ? 0 : timeline.front().t_ns;
-  const int laps = static_cast<int>(args.number("loop", 1));
-  if (laps < 1) throw hopnav::Error("replay: --loop must be at least 1");
+  const int laps = static_cast<int>(args.integer("loop", 1, 1, kMaxLaps));
   // A lap lasts the flight plus one frame interval, so stamps keep rising.
   const std::int64_t frame_interval = d.frames.size() > 1 ? d.frames[1].t_ns - d.frames[0].t_ns : 1000000000;
   const std::int64_t lap_ns = (timeline.empty() ? 0 : timeline.back().t_ns - t0) + frame_interval;
@@ -168,7 +162,7 @@ int run(int argc, char** argv) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("hopnav-replay: published %zu frames in %.1f s\n", frames, seconds);
   // Best-effort samples still in the transport when the writers go are lost.
-  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(1000 * args.number("linger", 1))));
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(1000 * args.number("linger", 1, 0, kMaxSeconds))));
   return 0;
 }
 }  // namespace

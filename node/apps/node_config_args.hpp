@@ -1,5 +1,5 @@
 #pragma once
-#include "../../src/apps/cli_args.hpp"
+#include "hopnav/cli/args.hpp"
 #include "node_config.hpp"
 
 namespace hopnav::cli {
@@ -8,7 +8,7 @@ namespace hopnav::cli {
 // repository's config/default.json), overridden by --domain N and --ns NS.
 inline NodeConfig node_config_from(const Args& args) {
   NodeConfig config = NodeConfig::load(args.one("config", source_dir() + "/config/default.json"));
-  config.node.domain_id = static_cast<int>(args.number("domain", config.node.domain_id));
+  config.node.domain_id = static_cast<int>(args.integer("domain", config.node.domain_id, 0, kMaxDomainId));
   config.node.vehicle_namespace = args.one("ns", config.node.vehicle_namespace);
   return config;
 }

@@ -122,7 +122,7 @@ nlohmann::json status(const FlightRecord::Snapshot& s, const NodeConfig& config,
                         {"motion", config.hop.localizer.motion},
                         {"window_px", config.hop.hog.window},
                         {"md_threshold", config.hop.search.distance_threshold},
-                        {"camera", config.camera.to_json()}};
+                        {"camera", config.hop.camera.to_json()}};
   return j;
 }
 

@@ -70,7 +70,7 @@ StatusServer::StatusServer(const NavigationNode& node, const Map& map, const Htt
       map_(map),
       options_(options),
       tiles_(map),
-      flights_(node.config().flight_log.directory, static_cast<size_t>(options.max_trajectory_points)),
+      flights_(node.config().hop.flight_log.directory, static_cast<size_t>(options.max_trajectory_points)),
       server_(std::make_unique<httplib::Server>()) {
   heartbeat();
   // httplib takes ownership of the queue it is given.
@@ -307,7 +307,7 @@ void StatusServer::routes() {
     return log ? std::filesystem::path(log->path()).stem().string() : std::string();
   };
   s.Get("/api/v1/flights", [this, current_flight](const httplib::Request&, httplib::Response& res) {
-    const auto list = flights_.list(static_cast<size_t>(node_.config().flight_log.max_listed_flights));
+    const auto list = flights_.list(static_cast<size_t>(node_.config().hop.flight_log.max_listed_flights));
     send_json(res, 200, api::flights(list, current_flight()));
   });
   s.Get(R"(/api/v1/flights/([^/]+))", [this, current_flight](const httplib::Request& req, httplib::Response& res) {

@@ -13,7 +13,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "cli_args.hpp"
+#include "hopnav/cli/args.hpp"
 #include "hopnav/config/hop_config.hpp"
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_builder.hpp"
@@ -85,9 +85,9 @@ int run(int argc, char** argv) {
   hopnav::MapOptions world_options = config.map;
   world_options.rasters = args.has("world") ? args.all("world")
                                             : std::vector<std::string>{root + "/data/demo/s2_tgt_2016-05-29.tif"};
-  const int frames = static_cast<int>(args.number("frames", 40));
-  const double shift = args.number("shift", 15);
-  const auto seed = static_cast<unsigned>(args.number("seed", 1));
+  const int frames = static_cast<int>(args.integer("frames", 40, 1, 100000));
+  const double shift = args.number("shift", 15, 0, 1000);
+  const auto seed = static_cast<unsigned>(args.integer("seed", 1, 0, UINT32_MAX));
   const std::string out_dir = args.one("out", "hop-demo-out");
   if (frames < 1 || shift < 0) throw hopnav::Error("--frames must be >= 1 and --shift >= 0");
 

@@ -5,7 +5,7 @@
 #include <opencv2/core/utility.hpp>
 #include <sstream>
 
-#include "cli_args.hpp"
+#include "hopnav/cli/args.hpp"
 #include "hopnav/eval/evaluator.hpp"
 #include "hopnav/eval/plots.hpp"
 
@@ -19,16 +19,6 @@ one thread, and prints a table of horizontal errors against ground truth
 (after the first fix), registration failures and time per frame.
 )";
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 int run(int argc, char** argv) {
   if (argc < 2 || std::string(argv[1]) == "--help") {
     std::cout << kUsage;
@@ -40,11 +30,10 @@ int run(int argc, char** argv) {
                                                 : hopnav::HopConfig::load(args.one("config", root + "/config/default.json"));
   if (args.has("window")) {
     // The window must fit in the frame's footprint at the flight's altitude.
-    config.hog.window = static_cast<int>(args.number("window", config.hog.window));
+    config.hog.window = static_cast<int>(args.integer("window", config.hog.window, 1, 100000));
     config.hog.validate();
   }
-  const std::vector<std::string> methods = split(args.one("methods", "hop,hop_no_of,of_only,ncc"));
-  for (const auto& m : methods) hopnav::method_options(m, config.localizer);  // validates names
+  const std::vector<std::string> methods = args.list("methods", "hop,hop_no_of,of_only,ncc", hopnav::method_names());
 
   // One thread, as documented: OpenCV would otherwise split its loops over
   // both cores, which times the machine rather than the method.

@@ -5,7 +5,7 @@
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 
-#include "cli_args.hpp"
+#include "hopnav/cli/args.hpp"
 #include "hopnav/config/hop_config.hpp"
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_builder.hpp"
@@ -35,21 +35,16 @@ decided. Without --near the whole map is searched (FFT correlation).
 exit codes: 0 fixed, 2 rejected as outlier, 1 error (message on stderr)
 )";
 
-hopnav::LatLon parse_lat_lon(const std::string& text) {
-  const size_t comma = text.find(',');
+hopnav::LatLon near_option(const hopnav::cli::Args& args) {
+  const std::string usage = "--near expects LAT,LON in degrees, got '" + args.one("near") + "'";
+  std::vector<double> v;
   try {
-    if (comma == std::string::npos) throw hopnav::Error("");
-    size_t a = 0, b = 0;
-    const std::string lat = text.substr(0, comma), lon = text.substr(comma + 1);
-    hopnav::LatLon p{std::stod(lat, &a), std::stod(lon, &b)};
-    if (a != lat.size() || b != lon.size() || !(std::abs(p.lat) <= 90.0) ||
-        !(std::abs(p.lon) <= 180.0)) {
-      throw hopnav::Error("");
-    }
-    return p;
-  } catch (...) {
-    throw hopnav::Error("--near expects LAT,LON in degrees, got '" + text + "'");
+    v = args.numbers("near", 2);
+  } catch (const hopnav::Error&) {
+    throw hopnav::Error(usage);
   }
+  if (!(std::abs(v[0]) <= 90.0) || !(std::abs(v[1]) <= 180.0)) throw hopnav::Error(usage);
+  return {v[0], v[1]};
 }
 
 // Table only what a local search can reach around the prediction.
@@ -86,7 +81,7 @@ int run(int argc, char** argv) {
   const hopnav::Map map = hopnav::build_map(config.map);
   hopnav::Registration r;
   if (args.has("near")) {
-    const cv::Point2d centre = map.latlon_to_pixel(parse_lat_lon(args.one("near")));
+    const cv::Point2d centre = map.latlon_to_pixel(near_option(args));
     const double half = (config.hog.window - 1) / 2.0;
     hopnav::Registrar registrar(map, config,
                                 search_area(map, config, {centre.x - half, centre.y - half}));

@@ -6,7 +6,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "cli_args.hpp"
+#include "hopnav/cli/args.hpp"
 #include "hopnav/config/hop_config.hpp"
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_builder.hpp"
@@ -62,8 +62,8 @@ int run(int argc, char** argv) {
   hopnav::MosaicOptions o;
   o.megapixels = args.number("megapixels", o.megapixels);
   o.px_per_m = args.number("px-per-m", o.px_per_m);
-  o.cell_px = static_cast<int>(args.number("cell", o.cell_px));
-  o.seed = static_cast<unsigned>(args.number("seed", o.seed));
+  o.cell_px = static_cast<int>(args.integer("cell", o.cell_px, 1, 100000));
+  o.seed = static_cast<unsigned>(args.integer("seed", o.seed, 0, UINT32_MAX));
   const std::filesystem::path data = args.one("data", hopnav::source_dir() + "/../shared/data");
   const std::filesystem::path out = args.one("out");
   std::filesystem::create_directories(out);

@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "cli_args.hpp"
+#include "hopnav/cli/args.hpp"
 #include "hopnav/sim/simulator.hpp"
 
 namespace {

@@ -5,7 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "cli_args.hpp"
+#include "hopnav/cli/args.hpp"
 #include "hopnav/core/error.hpp"
 #include "hopnav/eval/evaluator.hpp"
 #include "hopnav/frame/camera_model.hpp"
@@ -28,8 +28,8 @@ int run(int argc, char** argv) {
     return argc < 3 ? 1 : 0;
   }
   const hopnav::cli::Args args(argc - 2, argv + 2, {"footprints", "samples"});
-  const int footprints = static_cast<int>(args.number("footprints", 12));
-  const int samples = static_cast<int>(args.number("samples", 6));
+  const int footprints = static_cast<int>(args.integer("footprints", 12, 0, 10000));
+  const int samples = static_cast<int>(args.integer("samples", 6, 1, 1000));
   const hopnav::Dataset d = hopnav::read_dataset(argv[1]);
   if (d.frames.empty()) throw hopnav::Error("the dataset has no frames");
 

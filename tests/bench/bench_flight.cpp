@@ -53,7 +53,7 @@ void BM_DemoFlight(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     // The localiser's set-up (the HOG table) is not per frame.
-    hopnav::Localizer localizer(f.map, config, config.localizer, hopnav::dataset_camera(f.dataset));
+    hopnav::Localizer localizer(f.map, hopnav::with_dataset_camera(config, f.dataset));
     std::vector<hopnav::PipelineInput> inputs = f.inputs;
     state.ResumeTiming();
     hopnav::LocalizerPipeline pipeline(localizer, options, [&](const hopnav::PipelineOutput& o) {

@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "../../src/apps/cli_args.hpp"
+#include "hopnav/cli/args.hpp"
 #include "dds/ros_endpoints.hpp"
 #include "dds/qos.hpp"
 #include "geographic_msgs/msg/GeoPoseWithCovarianceStampedPubSubTypes.h"

@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "../../src/apps/cli_args.hpp"
+#include "hopnav/cli/args.hpp"
 #include "hopnav/config/hop_config.hpp"
 #include "hopnav/core/error.hpp"
 #include "hopnav/core/statistics.hpp"

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "../../src/apps/cli_args.hpp"
+#include "hopnav/cli/args.hpp"
 #include "hopnav/config/hop_config.hpp"
 #include "hopnav/eval/crop_trials.hpp"
 #include "hopnav/geo/map_builder.hpp"

@@ -14,10 +14,10 @@ foreach(target ${HOPNAV_FUZZ_TARGETS})
     add_executable(${target} ${target}.cpp replay_main.cpp)
     add_test(NAME FuzzCorpus.${target} COMMAND ${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
   endif()
-  target_link_libraries(${target} PRIVATE hopnav_node hopnav_core)
+  target_link_libraries(${target} PRIVATE hopnav_node_tools)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
 
 # Not a fuzzer: writes the DDS targets' binary seeds (scripts/fuzz.sh --write-seeds).
 add_executable(fuzz_write_seeds write_seeds.cpp)
-target_link_libraries(fuzz_write_seeds PRIVATE hopnav_node)
+target_link_libraries(fuzz_write_seeds PRIVATE hopnav_node_tools)

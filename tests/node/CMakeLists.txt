@@ -1,7 +1,7 @@
 # Tests across processes: the node, replay and a subscriber over DDS.
 function(hopnav_node_test name)
   hopnav_unit_test(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE hopnav_node)
+  target_link_libraries(${name} PRIVATE hopnav_node_tools)
   target_compile_definitions(${name} PRIVATE HOPNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(${name} hopnav-node hopnav-replay hopnav-echo)
 endfunction()

@@ -181,7 +181,7 @@ std::string write_config(const std::string& name, const std::string& text) {
 TEST(NodeConfig, LoadsEchoesAndRejectsBadValuesByName) {
   const hopnav::NodeConfig def = hopnav::NodeConfig::load(hopnav::test::repo_path("config/default.json"));
   EXPECT_EQ(def.node.vehicle_namespace, "uav0");
-  EXPECT_EQ(def.camera.width, 640);
+  EXPECT_EQ(def.hop.camera.width, 640);
   EXPECT_EQ(hopnav::dds_topic_name("uav0", def.node.topics.image), "rt/uav0/camera/image_raw");
   EXPECT_EQ(hopnav::dds_topic_name("", "hop/fix"), "rt/hop/fix");
   EXPECT_EQ(def.to_json()["node"]["namespace"], "uav0");

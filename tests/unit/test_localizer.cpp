@@ -64,7 +64,9 @@ void feed_sensors(hopnav::Localizer& loc, int k) {
 
 int frames_to_recover(const std::string& method, double jump_m) {
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
-  hopnav::Localizer loc(demo().map, config, hopnav::method_options(method, config.localizer), hopnav::CameraOptions{});
+  hopnav::HopConfig method_config = config;
+  method_config.localizer = hopnav::method_options(method, config.localizer);
+  hopnav::Localizer loc(demo().map, method_config);
   const int jump_at = 6;
   const Flight f = straight_flight(16, jump_at, jump_m);
   for (int k = 0; k < 16; ++k) {
@@ -144,7 +146,7 @@ TEST(Localizer, SameInputSameOutput) {
 
 TEST(Localizer, EachFrameCarriesItsCpuTimeBesideItsWallTime) {
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
-  hopnav::Localizer loc(demo().map, config, config.localizer, hopnav::CameraOptions{});
+  hopnav::Localizer loc(demo().map, config);
   const Flight f = straight_flight(4, 1000, 0.0);
   for (int k = 0; k < 4; ++k) {
     feed_sensors(loc, k);
@@ -167,7 +169,7 @@ TEST(Localizer, KidnappedUavIsFoundAgainWithinFiveFrames) {
 
 TEST(Localizer, AfterThirtySecondsWithoutFramesTheTrackIsFoundAgainByGlobalSearch) {
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
-  hopnav::Localizer loc(demo().map, config, config.localizer, hopnav::CameraOptions{});
+  hopnav::Localizer loc(demo().map, config);
   const Flight f = straight_flight(22, 1000, 0.0);
   auto error_m = [&](const hopnav::Estimate& e, int k) {
     return cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
@@ -194,7 +196,7 @@ TEST(Localizer, AfterThirtySecondsWithoutFramesTheTrackIsFoundAgainByGlobalSearc
 TEST(Localizer, BadInputIsRejectedWithACountedReason) {
   auto frame_time = [](int k) { return k * 2 * kSecond + 50000000; };
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
-  hopnav::Localizer loc(demo().map, config, config.localizer, hopnav::CameraOptions{});
+  hopnav::Localizer loc(demo().map, config);
   const Flight f = straight_flight(3, 100, 0.0);
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   EXPECT_FALSE(loc.feed_attitude(1, Eigen::Quaterniond(NAN, 0, 0, 0), zero));
@@ -240,7 +242,7 @@ TEST(Localizer, BadInputIsRejectedWithACountedReason) {
 // the frame of the global fix itself still reports the track.
 TEST(Localizer, AJumpIsPublishedOnlyOnceTheNextFrameConfirmsIt) {
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
-  hopnav::Localizer loc(demo().map, config, config.localizer, hopnav::CameraOptions{});
+  hopnav::Localizer loc(demo().map, config);
   const Flight f = straight_flight(16, 1000, 0.0);
   const Flight other = straight_flight(16, 0, 700.0);
   constexpr double kOtherShare = 0.6;
@@ -274,9 +276,9 @@ TEST(Localizer, EachMatcherReportsItsOwnScores) {
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   const Flight f = straight_flight(4, 100, 0.0);
   for (const std::string matcher : {"hop", "ncc", "sift"}) {
-    hopnav::LocalizerOptions options = config.localizer;
-    options.matcher = matcher;
-    hopnav::Localizer loc(demo().map, config, options, hopnav::CameraOptions{});
+    hopnav::HopConfig with_matcher = config;
+    with_matcher.localizer.matcher = matcher;
+    hopnav::Localizer loc(demo().map, with_matcher);
     int local = 0;  // frames fixed or tried by the local matcher
     for (int k = 0; k < 4; ++k) {
       feed_sensors(loc, k);

@@ -61,7 +61,7 @@ PipelineRun run_pipeline(const hopnav::Dataset& d, bool threaded, bool reorder, 
                          bool motion_thread = true) {
   const hopnav::Map map = hopnav::dataset_map(d);
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
-  hopnav::Localizer localizer(map, config, config.localizer, hopnav::dataset_camera(d));
+  hopnav::Localizer localizer(map, hopnav::with_dataset_camera(config, d));
   hopnav::PipelineOptions options;
   options.max_queued_images = 1000;  // no drops: outputs are compared frame by frame
   options.max_queued_sensor_samples = 100000;
@@ -139,7 +139,7 @@ TEST(LocalizerPipeline, ImagesWithoutSensorsAreReleasedAndRejected) {
   const hopnav::Dataset& d = demo_dataset();
   const hopnav::Map map = hopnav::dataset_map(d);
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
-  hopnav::Localizer localizer(map, config, config.localizer, hopnav::dataset_camera(d));
+  hopnav::Localizer localizer(map, hopnav::with_dataset_camera(config, d));
   hopnav::PipelineOptions options;
   options.max_held_images = 2;
   std::vector<hopnav::PipelineOutput> outs;

@@ -10,7 +10,7 @@ add_test(NAME WebModules.GeometryTrackAndFormatting
          COMMAND ${HOPNAV_NODEJS_EXECUTABLE} --test ${PROJECT_SOURCE_DIR}/web/tests/unit/)
 
 hopnav_unit_test(test_dashboard_browser test_dashboard_browser.cpp)
-target_link_libraries(test_dashboard_browser PRIVATE hopnav_node)
+target_link_libraries(test_dashboard_browser PRIVATE hopnav_node_tools)
 target_include_directories(test_dashboard_browser PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(test_dashboard_browser PRIVATE
   HOPNAV_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"

@@ -33,6 +33,11 @@ HopConfig HopConfig::from_preset(const std::string& name) {
   throw Error("config: 'preset' = \"" + name + "\" is not one of: paper, hopnav");
 }
 
+const std::vector<std::string>& HopConfig::node_sections() {
+  static const std::vector<std::string> sections = {"node", "http"};
+  return sections;
+}
+
 HopConfig HopConfig::from_json(const nlohmann::json& j, const std::string& base_dir) {
   JsonReader in(j, "");
   HopConfig c = from_preset(in.choice("preset", "hopnav", {"paper", "hopnav"}));
@@ -56,9 +61,16 @@ HopConfig HopConfig::from_json(const nlohmann::json& j, const std::string& base_
   JsonReader localizer = in.child("localizer");
   c.localizer.read(localizer);
   localizer.finish();
-  // Sections of the same file that other components read and validate (the
-  // node's NodeConfig): accepted here, not interpreted.
-  for (const char* other : {"camera", "pipeline", "node", "http", "flight_log"}) in.child(other);
+  JsonReader camera = in.child("camera");
+  c.camera.read(camera);
+  camera.finish();
+  JsonReader pipeline = in.child("pipeline");
+  c.pipeline.read(pipeline);
+  pipeline.finish();
+  JsonReader flight_log = in.child("flight_log");
+  c.flight_log.read(flight_log, base_dir);
+  flight_log.finish();
+  for (const auto& section : node_sections()) in.child(section);
   in.finish();
   return c;
 }
@@ -75,7 +87,10 @@ nlohmann::json HopConfig::to_json() const {
           {"hog_cache", hog_cache.to_json()},
           {"search", search.to_json()},
           {"global", global.to_json()},
-          {"localizer", localizer.to_json()}};
+          {"localizer", localizer.to_json()},
+          {"camera", camera.to_json()},
+          {"pipeline", pipeline.to_json()},
+          {"flight_log", flight_log.to_json()}};
 }
 
 std::string source_dir() { return HOPNAV_SOURCE_DIR; }

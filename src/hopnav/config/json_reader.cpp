@@ -12,7 +12,24 @@ const nlohmann::json& empty_object() {
   static const nlohmann::json empty = nlohmann::json::object();
   return empty;
 }
+
+thread_local JsonReader::Recording* recording = nullptr;
+
+std::string range_text(double min, double max) {
+  std::ostringstream r;
+  r << "[" << min << ", " << max << "]";
+  return r.str();
+}
 }  // namespace
+
+JsonReader::Recording::Recording() : outer_(recording) { recording = this; }
+JsonReader::Recording::~Recording() { recording = outer_; }
+
+void JsonReader::record(const std::string& key, std::string type, nlohmann::json value, std::string range,
+                        const char* meaning) const {
+  if (recording == nullptr) return;
+  recording->records.push_back({key_path(key), std::move(type), std::move(value), std::move(range), meaning});
+}
 
 JsonReader::JsonReader(const nlohmann::json& object, std::string path)
     : object_(object.is_null() ? empty_object() : object), path_(std::move(path)) {
@@ -34,9 +51,12 @@ const nlohmann::json* JsonReader::find(const std::string& key) {
   return it == object_.end() ? nullptr : &*it;
 }
 
-double JsonReader::number(const std::string& key, double current, double min, double max) {
+double JsonReader::number(const std::string& key, double current, double min, double max, const char* meaning) {
   const nlohmann::json* value = find(key);
-  if (value == nullptr) return current;
+  if (value == nullptr) {
+    record(key, "number", current, range_text(min, max), meaning);
+    return current;
+  }
   if (!value->is_number()) throw Error("config: '" + key_path(key) + "' must be a number");
   const double v = value->get<double>();
   if (!std::isfinite(v) || v < min || v > max) {
@@ -50,8 +70,12 @@ double JsonReader::number(const std::string& key, double current, double min, do
 
 std::optional<double> JsonReader::optional_number(const std::string& key,
                                                  std::optional<double> current, double min,
-                                                 double max) {
+                                                 double max, const char* meaning) {
   auto it = object_.find(key);
+  if (it == object_.end()) {
+    record(key, "number or null", current ? nlohmann::json(*current) : nlohmann::json(nullptr), range_text(min, max),
+           meaning);
+  }
   if (it != object_.end() && it->is_null()) {
     used_.insert(key);
     return std::nullopt;
@@ -63,9 +87,12 @@ std::optional<double> JsonReader::optional_number(const std::string& key,
   return number(key, 0.0, min, max);
 }
 
-int JsonReader::integer(const std::string& key, int current, int min, int max) {
+int JsonReader::integer(const std::string& key, int current, int min, int max, const char* meaning) {
   const nlohmann::json* value = find(key);
-  if (value == nullptr) return current;
+  if (value == nullptr) {
+    record(key, "integer", current, range_text(min, max), meaning);
+    return current;
+  }
   if (!value->is_number_integer()) {
     throw Error("config: '" + key_path(key) + "' must be an integer");
   }
@@ -80,9 +107,12 @@ int JsonReader::integer(const std::string& key, int current, int min, int max) {
 }
 
 std::array<double, 2> JsonReader::number_pair(const std::string& key, std::array<double, 2> current,
-                                              double min, double max) {
+                                              double min, double max, const char* meaning) {
   const nlohmann::json* value = find(key);
-  if (value == nullptr) return current;
+  if (value == nullptr) {
+    record(key, "[number, number]", current, range_text(min, max), meaning);
+    return current;
+  }
   if (!value->is_array() || value->size() != 2 || !(*value)[0].is_number() || !(*value)[1].is_number()) {
     throw Error("config: '" + key_path(key) + "' must be [low, high]");
   }
@@ -96,22 +126,35 @@ std::array<double, 2> JsonReader::number_pair(const std::string& key, std::array
   return v;
 }
 
-bool JsonReader::boolean(const std::string& key, bool current) {
+bool JsonReader::boolean(const std::string& key, bool current, const char* meaning) {
   const nlohmann::json* value = find(key);
-  if (value == nullptr) return current;
+  if (value == nullptr) {
+    record(key, "boolean", current, "", meaning);
+    return current;
+  }
   if (!value->is_boolean()) throw Error("config: '" + key_path(key) + "' must be true or false");
   return value->get<bool>();
 }
 
-std::string JsonReader::text(const std::string& key, const std::string& current) {
+std::string JsonReader::text(const std::string& key, const std::string& current, const char* meaning) {
   const nlohmann::json* value = find(key);
-  if (value == nullptr) return current;
+  if (value == nullptr) {
+    record(key, "string", current, "", meaning);
+    return current;
+  }
   if (!value->is_string()) throw Error("config: '" + key_path(key) + "' must be a string");
   return value->get<std::string>();
 }
 
 std::string JsonReader::choice(const std::string& key, const std::string& current,
-                               const std::vector<std::string>& allowed) {
+                               const std::vector<std::string>& allowed, const char* meaning) {
+  if (!has(key)) {
+    std::string names;
+    for (const auto& a : allowed) names += (names.empty() ? "" : ", ") + a;
+    record(key, "choice", current, names, meaning);
+    used_.insert(key);
+    return current;
+  }
   const std::string v = text(key, current);
   for (const auto& a : allowed) {
     if (a == v) return v;
@@ -122,9 +165,12 @@ std::string JsonReader::choice(const std::string& key, const std::string& curren
 }
 
 std::vector<std::string> JsonReader::texts(const std::string& key,
-                                           const std::vector<std::string>& current) {
+                                           const std::vector<std::string>& current, const char* meaning) {
   const nlohmann::json* value = find(key);
-  if (value == nullptr) return current;
+  if (value == nullptr) {
+    record(key, "strings", current, "", meaning);
+    return current;
+  }
   if (!value->is_array()) throw Error("config: '" + key_path(key) + "' must be an array of strings");
   std::vector<std::string> out;
   for (const auto& item : *value) {

@@ -28,16 +28,22 @@ Map dataset_map(const Dataset& d) {
 }
 
 CameraOptions dataset_camera(const Dataset& d) {
-  const nlohmann::json& c = d.meta.at("camera");
+  // The camera's own keys, validated as a configuration's; the dataset's
+  // meta.json adds descriptive ones (model, mounting, encoding).
+  JsonReader in(d.meta.at("camera"), "meta.json camera");
   CameraOptions camera;
-  camera.width = c.at("width");
-  camera.height = c.at("height");
-  camera.fx = c.at("fx");
-  camera.fy = c.at("fy");
-  camera.cx = c.at("cx");
-  camera.cy = c.at("cy");
-  camera.rate_hz = c.at("rate_hz");
+  camera.read(in);
   return camera;
+}
+
+HopConfig with_dataset_camera(HopConfig config, const Dataset& d) {
+  config.camera = dataset_camera(d);
+  return config;
+}
+
+const std::vector<std::string>& method_names() {
+  static const std::vector<std::string> names = {"hop", "hop_no_of", "of_only", "ncc", "gncc", "orb", "sift"};
+  return names;
 }
 
 LocalizerOptions method_options(const std::string& method, const LocalizerOptions& configured) {
@@ -66,10 +72,17 @@ LocalizerOptions method_options(const std::string& method, const LocalizerOption
   throw Error("eval: unknown method '" + method + "' (hop, hop_no_of, of_only, ncc, gncc, orb, sift)");
 }
 
+HopConfig method_config(const std::string& method, const Dataset& d, const HopConfig& config) {
+  HopConfig c = with_dataset_camera(config, d);
+  c.localizer = method_options(method, config.localizer);
+  return c;
+}
+
 MethodReport run_method(const std::string& method, const Dataset& d, const Map& map, const HopConfig& config,
                         const EvalProgress& progress) {
-  const LocalizerOptions options = method_options(method, config.localizer);
-  Localizer localizer(map, config, options, dataset_camera(d));
+  const HopConfig configured = method_config(method, d, config);
+  const LocalizerOptions& options = configured.localizer;
+  Localizer localizer(map, configured);
   MethodReport report;
   report.name = method;
   std::vector<double> errors, times, cpu_times, rectify, flow, search;

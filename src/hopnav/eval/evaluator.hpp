@@ -34,11 +34,17 @@ struct MethodReport {
 // The map of a dataset, on exactly the grid its ground truth uses.
 Map dataset_map(const Dataset& d);
 CameraOptions dataset_camera(const Dataset& d);
+// `config` with the dataset's camera.
+HopConfig with_dataset_camera(HopConfig config, const Dataset& d);
+// `config` with the dataset's camera and the localiser options of `method`.
+HopConfig method_config(const std::string& method, const Dataset& d, const HopConfig& config);
 
 // The localiser options of each method of the report: "hop" (as configured),
 // "hop_no_of" (no optical flow: search around the last position), "of_only"
 // (dead reckoning from the first fix), "ncc" (matchTemplate in the coarse square).
 LocalizerOptions method_options(const std::string& method, const LocalizerOptions& configured);
+// The methods method_options knows.
+const std::vector<std::string>& method_names();
 
 using EvalProgress = std::function<void(const std::string& method, int done, int total)>;
 

@@ -39,15 +39,14 @@ std::string to_string(TrackState s) {
   return "lost";
 }
 
-Localizer::Localizer(const Map& map, const HopConfig& config, const LocalizerOptions& options,
-                     const CameraOptions& camera)
+Localizer::Localizer(const Map& map, const HopConfig& config)
     : map_(map),
       config_(config),
-      options_(options),
-      camera_(camera),
+      options_(config.localizer),
+      camera_(config.camera),
       registrar_(map, config),
-      matcher_(make_matcher(map, config, options, registrar_)),
-      tracker_(options.tracker),
+      matcher_(make_matcher(map, config, config.localizer, registrar_)),
+      tracker_(config.localizer.tracker),
       attitude_(kSensorCapacity),
       altitude_(kSensorCapacity) {}
 

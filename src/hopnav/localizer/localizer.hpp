@@ -94,7 +94,9 @@ struct FrameMotion {
 // rejected() may be read from any thread.
 class Localizer {
  public:
-  Localizer(const Map& map, const HopConfig& config, const LocalizerOptions& options, const CameraOptions& camera);
+  // Configured by config.localizer (the method), config.camera (the frames'
+  // intrinsics) and the registration sections.
+  Localizer(const Map& map, const HopConfig& config);
   // The matcher refers to the registrar member: not copyable or movable.
   Localizer(const Localizer&) = delete;
   Localizer& operator=(const Localizer&) = delete;

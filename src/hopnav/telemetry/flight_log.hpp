@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hopnav/telemetry/flight_log_options.hpp"
+#include "hopnav/config/flight_log_options.hpp"
 #include "hopnav/telemetry/flight_record.hpp"
 
 namespace hopnav {

@@ -1,4 +1,4 @@
-#include "hopnav/telemetry/flight_log_options.hpp"
+#include "hopnav/config/flight_log_options.hpp"
 
 #include <filesystem>
 

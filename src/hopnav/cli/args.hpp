@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <string>
@@ -16,10 +17,22 @@ class Args {
   std::vector<std::string> all(const std::string& name) const;
   std::string one(const std::string& name, const std::string& fallback = "") const;
   double number(const std::string& name, double fallback) const;
+  // The same within [min, max], else an error naming the option and range.
+  double number(const std::string& name, double fallback, double min, double max) const;
+  std::int64_t integer(const std::string& name, std::int64_t fallback, std::int64_t min, std::int64_t max) const;
+  // "a,b,c" (one word) or "a b c" (several): the items, each one of `allowed`
+  // when that is not empty; `fallback` (comma-separated) when absent.
+  std::vector<std::string> list(const std::string& name, const std::string& fallback,
+                                const std::vector<std::string>& allowed = {}) const;
+  // Exactly `count` comma-separated numbers ("52.80,12.68").
+  std::vector<double> numbers(const std::string& name, size_t count) const;
 
  private:
   std::map<std::string, std::vector<std::string>> values_;
 };
+
+// `text` as a finite number, else an error naming `what`.
+double parse_number(const std::string& text, const std::string& what);
 
 // Runs a program's body; any exception becomes "NAME: message" on stderr
 // and `error_exit`, so no program dies with an uncaught exception.
