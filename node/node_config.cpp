@@ -21,9 +21,18 @@ void check_name(const std::string& key, const std::string& name, bool may_be_emp
 }  // namespace
 
 void TopicOptions::read(JsonReader& in) {
-  for (auto [key, value] : {std::pair{"image", &image}, {"imu", &imu}, {"altitude", &altitude}, {"gps", &gps},
-                            {"geopose", &geopose}, {"fix", &fix}, {"status", &status}}) {
-    *value = in.text(key, *value);
+  struct Topic {
+    const char* key;
+    std::string* name;
+    const char* meaning;
+  };
+  for (const Topic& t : {Topic{"image", &image, "input: sensor_msgs/Image"}, Topic{"imu", &imu, "input: sensor_msgs/Imu (attitude and body rates)"},
+                         Topic{"altitude", &altitude, "input: mavros_msgs/Altitude"}, Topic{"gps", &gps, "input, optional: sensor_msgs/NavSatFix, compared with the estimate, never used"},
+                         Topic{"geopose", &geopose, "output: geographic_msgs/GeoPoseWithCovarianceStamped"}, Topic{"fix", &fix, "output: sensor_msgs/NavSatFix"},
+                         Topic{"status", &status, "output: hopnav_msgs/RegistrationStatus"}}) {
+    const char* key = t.key;
+    std::string* value = t.name;
+    *value = in.text(key, *value, t.meaning);
     check_name(in.key_path(key), *value, false);
   }
 }
@@ -34,19 +43,19 @@ nlohmann::json TopicOptions::to_json() const {
 }
 
 void NodeOptions::read(JsonReader& in, const std::string& base_dir) {
-  domain_id = in.integer("domain_id", domain_id, 0, kMaxDomainId);
-  vehicle_namespace = in.text("namespace", vehicle_namespace);
+  domain_id = in.integer("domain_id", domain_id, 0, kMaxDomainId, "DDS domain");
+  vehicle_namespace = in.text("namespace", vehicle_namespace, "vehicle namespace: topics are rt/<namespace>/<topic>; empty = none");
   check_name(in.key_path("namespace"), vehicle_namespace, true);
   JsonReader t = in.child("topics");
   topics.read(t);
   t.finish();
-  profiles_file = resolve_path(in.text("profiles_file", profiles_file), base_dir);
-  participant_profile = in.text("participant_profile", participant_profile);
+  profiles_file = resolve_path(in.text("profiles_file", profiles_file, "Fast DDS XML profiles, relative to the config file (loaded explicitly)"), base_dir);
+  participant_profile = in.text("participant_profile", participant_profile, "the participant profile used from that file");
   altitude_field = in.choice("altitude_field", altitude_field,
-                             {"monotonic", "amsl", "local", "relative", "terrain", "bottom_clearance"});
-  imu_frame = in.choice("imu_frame", imu_frame, {"enu_flu", "ned_frd"});
-  subscribe_gps = in.boolean("subscribe_gps", subscribe_gps);
-  fleet = in.texts("fleet", fleet);
+                             {"monotonic", "amsl", "local", "relative", "terrain", "bottom_clearance"}, "the mavros_msgs/Altitude field used as height above ground");
+  imu_frame = in.choice("imu_frame", imu_frame, {"enu_flu", "ned_frd"}, "axes of the attitude: enu_flu (ROS, MAVROS) or ned_frd (PX4)");
+  subscribe_gps = in.boolean("subscribe_gps", subscribe_gps, "subscribe to the GPS topic (comparison only)");
+  fleet = in.texts("fleet", fleet, "other vehicles' namespaces whose geo-poses are followed");
   for (const auto& ns : fleet) check_name(in.key_path("fleet"), ns, false);
   JsonReader sec = in.child("security");
   security.read(sec, base_dir);

@@ -25,14 +25,26 @@ auto files_of(Options& s) {
                                                     {"permissions", &s.permissions}};
 }
 
+// What each file is (the configuration reference).
+const char* meaning_of_file(const std::string& key) {
+  if (key == "identity_ca") return "identity CA certificate (PEM)";
+  if (key == "identity_certificate") return "this participant's certificate (PEM)";
+  if (key == "private_key") return "this participant's private key (PEM)";
+  if (key == "permissions_ca") return "permissions CA certificate (PEM)";
+  if (key == "governance") return "signed governance document";
+  return "signed permissions document";
+}
+
 // Fast DDS takes the files as URIs.
 std::string file_uri(const std::string& path) { return "file://" + std::filesystem::absolute(path).string(); }
 
 }  // namespace
 
 void SecurityOptions::read(JsonReader& in, const std::string& base_dir) {
-  enabled = in.boolean("enabled", enabled);
-  for (auto& [key, value] : files_of(*this)) *value = resolve_path(in.text(key, *value), base_dir);
+  enabled = in.boolean("enabled", enabled, "DDS Security: authentication, access control, encryption");
+  for (auto& [key, value] : files_of(*this)) {
+    *value = resolve_path(in.text(key, *value, meaning_of_file(key)), base_dir);
+  }
   if (!enabled) return;
   for (const auto& [key, value] : files_of(*this)) {
     if (value->empty()) throw Error("config: " + in.key_path(key) + " must be set when security is enabled");

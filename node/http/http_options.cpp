@@ -36,20 +36,20 @@ void HttpOptions::take_token_from_environment() {
 }
 
 void HttpOptions::read(JsonReader& in, const std::string& base_dir) {
-  enabled = in.boolean("enabled", enabled);
-  bind_address = in.text("bind_address", bind_address);
-  port = in.integer("port", port, 0, kMaxPort);
-  max_frame_age_s = in.number("max_frame_age_s", max_frame_age_s, 0.0, kMaxSeconds);
-  max_fix_age_s = in.number("max_fix_age_s", max_fix_age_s, 0.0, kMaxSeconds);
-  threads = in.integer("threads", threads, 1, 64);
-  keep_alive_requests = in.integer("keep_alive_requests", keep_alive_requests, 1, 100000);
-  read_timeout_s = in.number("read_timeout_s", read_timeout_s, 0.1, 600.0);
-  write_timeout_s = in.number("write_timeout_s", write_timeout_s, 0.1, 600.0);
-  max_body_bytes = in.integer("max_body_bytes", max_body_bytes, 0, 1 << 20);
-  max_trajectory_points = in.integer("max_trajectory_points", max_trajectory_points, 1, 1000000);
-  token = in.text("token", token);
+  enabled = in.boolean("enabled", enabled, "serve the HTTP API and dashboard");
+  bind_address = in.text("bind_address", bind_address, "address to listen on (loopback by default)");
+  port = in.integer("port", port, 0, kMaxPort, "port; 0 = any free port (logged)");
+  max_frame_age_s = in.number("max_frame_age_s", max_frame_age_s, 0.0, kMaxSeconds, "/readyz fails when no frame arrived for this long");
+  max_fix_age_s = in.number("max_fix_age_s", max_fix_age_s, 0.0, kMaxSeconds, "/readyz fails when no fix for this long");
+  threads = in.integer("threads", threads, 1, 64, "HTTP worker threads (at nice 10)");
+  keep_alive_requests = in.integer("keep_alive_requests", keep_alive_requests, 1, 100000, "requests per kept-alive connection");
+  read_timeout_s = in.number("read_timeout_s", read_timeout_s, 0.1, 600.0, "request read timeout");
+  write_timeout_s = in.number("write_timeout_s", write_timeout_s, 0.1, 600.0, "response write timeout");
+  max_body_bytes = in.integer("max_body_bytes", max_body_bytes, 0, 1 << 20, "largest request body accepted");
+  max_trajectory_points = in.integer("max_trajectory_points", max_trajectory_points, 1, 1000000, "most points /api/v1/trajectory returns at once (and keeps)");
+  token = in.text("token", token, "bearer token required on every route but /livez; empty = none; HOPNAV_HTTP_TOKEN overrides");
   check_token("config: 'http.token'", token);
-  web_root = resolve_path(in.text("web_root", web_root), base_dir);
+  web_root = resolve_path(in.text("web_root", web_root, "the dashboard's folder, relative to the config file; empty = no dashboard"), base_dir);
 }
 
 nlohmann::json HttpOptions::to_json() const {

@@ -14,12 +14,12 @@ constexpr int kMaxSide = 4096;
 }  // namespace
 
 void HogOptions::read(JsonReader& in) {
-  cell = in.integer("cell", cell, 2, kMaxSide);
-  block = in.integer("block", block, 2, kMaxSide);
-  stride = in.integer("stride", stride, 1, kMaxSide);
-  bins = in.integer("bins", bins, 2, 180);
-  window = in.integer("window", window, 2, kMaxSide);
-  gamma_correction = in.boolean("gamma_correction", gamma_correction);
+  cell = in.integer("cell", cell, 2, kMaxSide, "HOG cell side, px (paper: 32)");
+  block = in.integer("block", block, 2, kMaxSide, "HOG block side, px (paper: 64)");
+  stride = in.integer("stride", stride, 1, kMaxSide, "HOG block stride, px (paper: 32)");
+  bins = in.integer("bins", bins, 2, 180, "orientation bins per cell (paper: 9)");
+  window = in.integer("window", window, 2, kMaxSide, "side of the frame window matched on the map, px (paper: s_i = 180; 192 fits the 32-px layout)");
+  gamma_correction = in.boolean("gamma_correction", gamma_correction, "OpenCV's square-root gamma before the gradients");
   try {
     validate();
   } catch (const Error& e) {

@@ -7,13 +7,13 @@ namespace hopnav {
 void CameraOptions::read(JsonReader& in) {
   constexpr int kMaxSide = 10000;
   constexpr double kMaxFocal = 1e6, kMaxCentre = 1e5, kMaxRate = 1000.0;
-  width = in.integer("width", width, 16, kMaxSide);
-  height = in.integer("height", height, 16, kMaxSide);
-  fx = in.number("fx", fx, 1.0, kMaxFocal);
-  fy = in.number("fy", fy, 1.0, kMaxFocal);
-  cx = in.number("cx", cx, -kMaxCentre, kMaxCentre);
-  cy = in.number("cy", cy, -kMaxCentre, kMaxCentre);
-  rate_hz = in.number("rate_hz", rate_hz, 0.01, kMaxRate);
+  width = in.integer("width", width, 16, kMaxSide, "frame width, px");
+  height = in.integer("height", height, 16, kMaxSide, "frame height, px");
+  fx = in.number("fx", fx, 1.0, kMaxFocal, "focal length, x, px");
+  fy = in.number("fy", fy, 1.0, kMaxFocal, "focal length, y, px");
+  cx = in.number("cx", cx, -kMaxCentre, kMaxCentre, "principal point, x, px");
+  cy = in.number("cy", cy, -kMaxCentre, kMaxCentre, "principal point, y, px");
+  rate_hz = in.number("rate_hz", rate_hz, 0.01, kMaxRate, "nominal frame rate");
 }
 
 nlohmann::json CameraOptions::to_json() const {
