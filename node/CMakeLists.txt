@@ -8,6 +8,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 include(msgs.cmake)
 
+# The OpenAPI document of the HTTP API, compiled in from docs/ (one source).
+set(HOPNAV_OPENAPI_SOURCE ${PROJECT_SOURCE_DIR}/docs/openapi.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${HOPNAV_OPENAPI_SOURCE})
+file(READ ${HOPNAV_OPENAPI_SOURCE} OPENAPI_JSON)
+configure_file(http/openapi_json.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/openapi_json.cpp @ONLY)
+
 add_library(hopnav_node STATIC
   dds/dds_participant.cpp
   dds/dds_security.cpp
@@ -21,6 +27,8 @@ add_library(hopnav_node STATIC
   http/access.cpp
   http/api_documents.cpp
   http/status_server.cpp
+  http/api_routes.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/openapi_json.cpp
 )
 target_include_directories(hopnav_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hopnav_node PUBLIC hopnav_core hopnav_maps hopnav_telemetry hopnav_msgs PkgConfig::HTTPLIB)

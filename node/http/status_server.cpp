@@ -5,10 +5,12 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <map>
 
 #include "hopnav/core/error.hpp"
 #include "http/access.hpp"
 #include "http/api_documents.hpp"
+#include "http/api_routes.hpp"
 // Last: it pulls in <resolv.h>, whose _res macro breaks Eigen headers after it.
 #include <httplib.h>
 
@@ -265,24 +267,25 @@ void StatusServer::routes() {
     }
     return Handled::Unhandled;
   });
-  s.Get("/livez", [this](const httplib::Request&, httplib::Response& res) {
+  std::map<std::string, httplib::Server::Handler> handlers;
+  handlers["/livez"] = [this](const httplib::Request&, httplib::Response& res) {
     const auto age = std::chrono::steady_clock::now().time_since_epoch() -
                      std::chrono::steady_clock::duration(last_beat_ns_.load());
     const bool alive = age < kLivenessTimeout;
     send_json(res, alive ? 200 : 503,
               {{"alive", alive}, {"seconds_since_loop", std::chrono::duration<double>(age).count()}});
-  });
+  };
   auto ready = [this](const httplib::Request&, httplib::Response& res) {
     bool ok = false;
     const nlohmann::json body = api::readiness(snapshot(), options_, &ok);
     send_json(res, ok ? 200 : 503, body);
   };
-  s.Get("/readyz", ready);
-  s.Get("/healthz", ready);
-  s.Get("/api/v1/status", [this](const httplib::Request&, httplib::Response& res) {
+  handlers["/readyz"] = ready;
+  handlers["/healthz"] = ready;
+  handlers["/api/v1/status"] = [this](const httplib::Request&, httplib::Response& res) {
     send_json(res, 200, api::status(snapshot(), node_.config(), map_));
-  });
-  s.Get("/api/v1/map", [this](const httplib::Request&, httplib::Response& res) {
+  };
+  handlers["/api/v1/map"] = [this](const httplib::Request&, httplib::Response& res) {
     nlohmann::json j = api::map_info(node_.config(), map_);
     j["tiles"] = {{"url", "/tiles/{z}/{x}/{y}.png"},
                   {"min_zoom", tiles_.min_zoom()},
@@ -290,48 +293,63 @@ void StatusServer::routes() {
                   {"native_zoom", tiles_.native_zoom()},
                   {"tile_size", TileRenderer::kTileSize}};
     send_json(res, 200, j);
-  });
-  s.Get(R"(/tiles/(.*))", [this](const httplib::Request& req, httplib::Response& res) { tile(req.matches[1], res); });
-  s.Get("/api/v1/events", [this](const httplib::Request&, httplib::Response& res) { events(res); });
-  s.Get("/api/v1/vehicles", [this](const httplib::Request&, httplib::Response& res) {
+  };
+  handlers["/tiles/{z}/{x}/{y}.png"] = [this](const httplib::Request& req, httplib::Response& res) { tile(req.matches[1], res); };
+  handlers["/api/v1/events"] = [this](const httplib::Request&, httplib::Response& res) { events(res); };
+  handlers["/api/v1/vehicles"] = [this](const httplib::Request&, httplib::Response& res) {
     send_json(res, 200, api::vehicles(node_.vehicles(), node_.config().node.vehicle_namespace));
-  });
-  s.Get("/api/v1/trajectory", [this](const httplib::Request& req, httplib::Response& res) {
+  };
+  handlers["/api/v1/trajectory"] = [this](const httplib::Request& req, httplib::Response& res) {
     const api::TrajectoryQuery q = api::parse_trajectory_query(req.params, options_.max_trajectory_points);
     if (!q.error.empty()) return send_error(res, 400, q.error);
     const std::int64_t since = q.since, limit = q.limit;
     res.set_content(trajectory_document(since, limit), "application/geo+json");
-  });
+  };
   auto current_flight = [this] {
     const FlightLog* log = node_.flight_log();
     return log ? std::filesystem::path(log->path()).stem().string() : std::string();
   };
-  s.Get("/api/v1/flights", [this, current_flight](const httplib::Request&, httplib::Response& res) {
+  handlers["/api/v1/flights"] = [this, current_flight](const httplib::Request&, httplib::Response& res) {
     const auto list = flights_.list(static_cast<size_t>(node_.config().hop.flight_log.max_listed_flights));
     send_json(res, 200, api::flights(list, current_flight()));
-  });
-  s.Get(R"(/api/v1/flights/([^/]+))", [this, current_flight](const httplib::Request& req, httplib::Response& res) {
+  };
+  handlers["/api/v1/flights/{id}"] = [this, current_flight](const httplib::Request& req, httplib::Response& res) {
     const std::string id = req.matches[1];
     if (!valid_flight_id(id)) return send_error(res, 400, "not a flight id: " + id);
     const auto contents = flights_.read(id);
     if (!contents) return send_error(res, 404, "no flight " + id);
     res.set_content(api::flight(*contents, id == current_flight()).dump(), "application/geo+json");
-  });
-  s.Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
+  };
+  handlers["/metrics"] = [this](const httplib::Request&, httplib::Response& res) {
     res.set_content(api::metrics(snapshot()), "text/plain; version=0.0.4");
-  });
+  };
+  handlers["/api/v1/openapi.json"] = [](const httplib::Request&, httplib::Response& res) {
+    res.set_content(api::openapi_document(), "application/json");
+  };
   // Only GET/HEAD exist; anything else on a known path is 405, unknown paths 404.
   auto not_allowed = [](const httplib::Request&, httplib::Response& res) {
     res.set_header("Allow", "GET, HEAD");
     send_error(res, 405, "method not allowed");
   };
-  for (const char* path : {"/livez", "/readyz", "/healthz", "/api/v1/status", "/api/v1/map", "/api/v1/vehicles",
-                           "/api/v1/trajectory", "/api/v1/events", "/api/v1/flights", R"(/api/v1/flights/([^/]+))",
-                           "/metrics", R"(/tiles/(.*))"}) {
-    s.Post(path, not_allowed);
-    s.Put(path, not_allowed);
-    s.Delete(path, not_allowed);
-    s.Patch(path, not_allowed);
+  // The route table decides what is served: a route without a handler, or a
+  // handler without a route, is a programming error caught at start-up.
+  for (const api::Route& r : api::routes()) {
+    const auto it = handlers.find(r.path);
+    if (it == handlers.end()) throw Error(std::string("http: no handler for ") + r.path);
+    s.Get(r.pattern, it->second);
+    s.Post(r.pattern, not_allowed);
+    s.Put(r.pattern, not_allowed);
+    s.Delete(r.pattern, not_allowed);
+    s.Patch(r.pattern, not_allowed);
+    handlers.erase(it);
+  }
+  if (!handlers.empty()) throw Error("http: handler for " + handlers.begin()->first + " is not in the route table");
+  // The dashboard's files are GET only too.
+  for (const char* pattern : {"/", "/index.html", "/dashboard.css", R"(/js/.*)", R"(/vendor/leaflet/.*)"}) {
+    s.Post(pattern, not_allowed);
+    s.Put(pattern, not_allowed);
+    s.Delete(pattern, not_allowed);
+    s.Patch(pattern, not_allowed);
   }
   // Errors without a body of their own (no route, an oversized request) get one.
   s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {

@@ -311,7 +311,8 @@ TEST(NodeHttp, ServesTheDashboardAndNothingOutsideWeb) {
   }
   const auto post = c.Post("/", "x", "text/plain");
   ASSERT_TRUE(post);
-  EXPECT_EQ(post->status, 404);  // nothing takes a POST
+  EXPECT_EQ(post->status, 405);  // the page is GET only, as every route
+  EXPECT_EQ(post->get_header_value("Allow"), "GET, HEAD");
 
   node.signal(SIGTERM);
   EXPECT_EQ(node.wait(scaled(20s)), 0);
