@@ -31,5 +31,10 @@ endforeach()
 add_library(hopnav_msgs STATIC ${HOPNAV_MSG_SOURCES})
 target_include_directories(hopnav_msgs SYSTEM PUBLIC ${HOPNAV_GENERATED_DIR})
 target_link_libraries(hopnav_msgs PUBLIC fastrtps fastcdr)
-target_compile_options(hopnav_msgs PRIVATE -w)  # generated code: not ours to lint
+# Generated code: not ours to lint. Its serialisation is copies and byte
+# swaps, so -O1 costs nothing measurable and halves its compile time.
+target_compile_options(hopnav_msgs PRIVATE -w)
+if(NOT HOPNAV_SANITIZE AND NOT HOPNAV_FUZZ)
+  target_compile_options(hopnav_msgs PRIVATE -O1)
+endif()
 set_target_properties(hopnav_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -7,7 +7,7 @@
 # build-fuzz/findings/<target>/. Prints one line per target with the
 # executions done.
 #   bash scripts/fuzz.sh [--seconds S] [--write-seeds] [TARGET...]
-# CI's smoke run (scripts/test.sh) is `--seconds 10` over every target.
+# CI's smoke run (scripts/test.sh) is `--seconds 6` over every target.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_EACH=60

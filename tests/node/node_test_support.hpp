@@ -1,7 +1,7 @@
 #pragma once
 // What the node tests share: paths of the built programs, a subscriber of a
 // node's outputs that counts and keeps what it heard, and a unique DDS domain
-// per test (tests run in parallel).
+// per test process (support/dds_domain.hpp).
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
@@ -33,8 +33,11 @@ inline std::string default_config() { return repo_path("config/default.json"); }
 
 // Where the running test's nodes keep their flight logs (never the repository's).
 inline std::string flight_log_dir() {
-  const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+  const auto* unit = testing::UnitTest::GetInstance();
+  const auto* info = unit->current_test_info();
+  // In SetUpTestSuite there is a suite but no test yet: the suite's folder.
+  std::string name = info ? std::string(info->test_suite_name()) + "_" + info->name()
+                          : std::string(unit->current_test_suite()->name());
   for (char& c : name) {
     if (c == '/') c = '_';
   }

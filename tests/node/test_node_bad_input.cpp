@@ -21,6 +21,7 @@
 #include "sensor_msgs/msg/ImagePubSubTypes.h"
 #include "sensor_msgs/msg/ImuPubSubTypes.h"
 #include "support/child_process.hpp"
+#include "support/dds_domain.hpp"
 #include "support/demo_dataset.hpp"
 #include "support/time_scale.hpp"
 
@@ -35,7 +36,7 @@ using hopnav::test::ChildProcess;
 using hopnav::test::program;
 using hopnav::test::scaled;
 
-constexpr int kDomain = 62;
+const int kDomain = hopnav::test::test_domain();
 
 // Sends bytes as they are under another type's name: what a broken or
 // hostile peer puts on the wire.

@@ -11,6 +11,7 @@
 #include "hopnav/eval/evaluator.hpp"
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
+#include "support/dds_domain.hpp"
 #include "support/demo_dataset.hpp"
 #include "support/time_scale.hpp"
 
@@ -22,7 +23,7 @@ using hopnav::test::program;
 using hopnav::test::scaled;
 using hopnav::test::scaled_rate;
 
-constexpr int kDomain = 68;
+const int kDomain = hopnav::test::test_domain();
 constexpr int kFrames = 20;
 constexpr double kMetresPerDegree = 111320.0;
 

@@ -16,6 +16,7 @@
 #include "hopnav/telemetry/flight_log.hpp"
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
+#include "support/dds_domain.hpp"
 #include "support/demo_dataset.hpp"
 #include "support/time_scale.hpp"
 // Last: it pulls in <resolv.h>, whose _res macro breaks Eigen headers after it.
@@ -32,7 +33,9 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 // Unique among the node tests.
-constexpr int kKillDomain = 72, kTermDomain = 73, kGapDomain = 74, kSensorDomain = 75, kMapDomain = 76;
+// One test case a process (CTest): they share the process's domain.
+const int kKillDomain = hopnav::test::test_domain(), kTermDomain = kKillDomain, kGapDomain = kKillDomain,
+          kSensorDomain = kKillDomain, kMapDomain = kKillDomain;
 
 std::string log_of(const std::string& name) { return testing::TempDir() + "faults_" + name + ".log"; }
 

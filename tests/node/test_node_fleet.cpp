@@ -10,6 +10,7 @@
 
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
+#include "support/dds_domain.hpp"
 #include "support/demo_dataset.hpp"
 #include "support/time_scale.hpp"
 
@@ -21,8 +22,8 @@ using hopnav::test::program;
 using hopnav::test::scaled;
 using hopnav::test::scaled_rate;
 
-constexpr int kFleetDomain = 64;
-constexpr int kServerDomain = 65;
+const int kFleetDomain = hopnav::test::test_domain();
+const int kServerDomain = hopnav::test::test_domain();
 constexpr int kFramesPerVehicle = 20;
 // Two nodes make their first fixes (whole-map searches) at once while other
 // tests run: at a frame per 200 ms the bounded queue (4 frames) never has to

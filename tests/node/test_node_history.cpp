@@ -10,6 +10,7 @@
 #include "dds/qos.hpp"
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
+#include "support/dds_domain.hpp"
 #include "support/demo_dataset.hpp"
 #include "support/time_scale.hpp"
 
@@ -21,7 +22,7 @@ using hopnav::test::program;
 using hopnav::test::scaled;
 using hopnav::test::scaled_rate;
 
-constexpr int kDomain = 79;  // unique among the node tests
+const int kDomain = hopnav::test::test_domain();
 constexpr size_t kFrames = 30;
 
 std::string read_file(const std::string& path) {

@@ -15,6 +15,7 @@
 #include "hopnav/geo/tile_renderer.hpp"
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
+#include "support/dds_domain.hpp"
 #include "support/demo_dataset.hpp"
 #include "support/time_scale.hpp"
 // Last: it pulls in <resolv.h>, whose _res macro breaks Eigen headers after it.
@@ -29,7 +30,7 @@ using hopnav::test::scaled;
 using hopnav::test::scaled_rate;
 using nlohmann::json;
 
-constexpr int kDomain = 69;
+const int kDomain = hopnav::test::test_domain();
 constexpr int kFrames = 20;
 
 json get_json(httplib::Client& c, const std::string& path, int expected_status) {
@@ -40,65 +41,129 @@ json get_json(httplib::Client& c, const std::string& path, int expected_status) 
   return json::parse(r->body);
 }
 
-TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
-  const hopnav::Dataset& d = hopnav::test::demo_dataset();
-  const std::string log = testing::TempDir() + "node_http.log";
-  std::filesystem::remove_all(hopnav::test::flight_log_dir());
-  ChildProcess node(hopnav::test::node_command({"--domain", std::to_string(kDomain), "--http-port", "0", "--quiet"}), log);
-  const int port = hopnav::test::port_from_log(log, scaled(30s));
-  ASSERT_GT(port, 0) << "the node never said where it listens";
-  httplib::Client c("127.0.0.1", port);
-  c.set_read_timeout(10, 0);
-
-  // Before any frame: alive, not ready, and why.
-  EXPECT_TRUE(get_json(c, "/livez", 200).at("alive").get<bool>());
-  const json not_ready = get_json(c, "/readyz", 503);
-  EXPECT_FALSE(not_ready.at("ready").get<bool>());
-  EXPECT_EQ(not_ready.at("failing"), json({"fix_recent", "frames_recent"}));
-  EXPECT_EQ(get_json(c, "/healthz", 503).at("failing").size(), 2u);
-  EXPECT_EQ(get_json(c, "/api/v1/status", 200).at("state"), "initialising");
-  EXPECT_TRUE(get_json(c, "/api/v1/trajectory", 200).at("features").empty());
-
-  // A live event stream, open before the flight: every fix and state change.
-  std::string stream;
-  std::atomic<int> stream_fixes{0};
-  const auto stream_deadline = std::chrono::steady_clock::now() + scaled(120s);
-  std::thread listener_thread([&] {
-    httplib::Client sse("127.0.0.1", port);
-    sse.set_read_timeout(60, 0);
-    sse.Get("/api/v1/events", [&](const char* data, size_t length) {
-      stream.append(data, length);
-      size_t count = 0;
-      for (size_t at = stream.find("event: fix"); at != std::string::npos; at = stream.find("event: fix", at + 1)) ++count;
-      stream_fixes = static_cast<int>(count);
-      // Hang up when all fixes are in, or at the deadline: the node's
-      // heartbeats keep the stream alive, so a missing fix must not hang the test.
-      return stream_fixes < kFrames - 1 && std::chrono::steady_clock::now() < stream_deadline;
-    });
-  });
-  // Joined however the test ends: a failed ASSERT must not leave it running.
-  struct JoinOnExit {
-    std::thread& t;
-    ~JoinOnExit() {
-      if (t.joinable()) t.join();
+// One flight through a node with HTTP, shared by the tests of this suite (they
+// run in one process: see tests/node/CMakeLists.txt): the answers before the
+// first frame, a live event stream open through the flight, then the API.
+class NodeHttpFlight : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    flight_ = std::make_unique<Flight>();
+    try {
+      flight_->fly();
+    } catch (const std::exception& e) {
+      flight_->failure = e.what();
     }
-  } listener{listener_thread};
+  }
+  static void TearDownTestSuite() { flight_.reset(); }
+  void SetUp() override {
+    ASSERT_TRUE(flight_->flown) << "the flight did not complete: " << flight_->failure;
+  }
 
-  ChildProcess replay({program("hopnav-replay"), d.folder, "--domain", std::to_string(kDomain), "--rate", scaled_rate(20),
-                       "--frames", std::to_string(kFrames), "--gps", "--linger", "0.2"},
-                      testing::TempDir() + "node_http_replay.log");
-  ASSERT_EQ(replay.wait(scaled(60s)), 0);
-  // The status counts what the node localised; poll until all frames are in.
-  json status;
-  const auto until = std::chrono::steady_clock::now() + scaled(30s);
-  do {
-    std::this_thread::sleep_for(100ms);  // polling the API
-    status = get_json(c, "/api/v1/status", 200);
-  } while (status.at("counts").at("frames_localised") < kFrames && std::chrono::steady_clock::now() < until);
-  ASSERT_EQ(status.at("counts").at("frames_localised"), kFrames);
+  struct Flight {
+    std::unique_ptr<ChildProcess> node;
+    int port = 0;
+    json livez_before, readyz_before, healthz_before, status_before, trajectory_before;
+    std::string stream;  // the event stream, as received
+    int stream_fixes = 0;
+    json status;         // after the flight
+    bool flown = false;
+    std::string failure;
 
-  EXPECT_TRUE(get_json(c, "/readyz", 200).at("ready").get<bool>());
-  listener_thread.join();
+    void fly() {
+      const hopnav::Dataset& d = hopnav::test::demo_dataset();
+      const std::string log = testing::TempDir() + "node_http.log";
+      std::filesystem::remove_all(hopnav::test::flight_log_dir());
+      node = std::make_unique<ChildProcess>(
+          hopnav::test::node_command({"--domain", std::to_string(kDomain), "--http-port", "0", "--quiet"}), log);
+      port = hopnav::test::port_from_log(log, scaled(30s));
+      if (port <= 0) {
+        failure = "the node never said where it listens";
+        return;
+      }
+      httplib::Client c("127.0.0.1", port);
+      c.set_read_timeout(10, 0);
+      livez_before = get(c, "/livez");
+      readyz_before = get(c, "/readyz");
+      healthz_before = get(c, "/healthz");
+      status_before = get(c, "/api/v1/status");
+      trajectory_before = get(c, "/api/v1/trajectory");
+
+      // A live event stream, open before the flight: every fix and state change.
+      std::atomic<int> fixes{0};
+      const auto stream_deadline = std::chrono::steady_clock::now() + scaled(120s);
+      std::thread listener([&] {
+        httplib::Client sse("127.0.0.1", port);
+        sse.set_read_timeout(60, 0);
+        sse.Get("/api/v1/events", [&](const char* data, size_t length) {
+          stream.append(data, length);
+          int count = 0;
+          for (size_t at = stream.find("event: fix"); at != std::string::npos; at = stream.find("event: fix", at + 1)) ++count;
+          fixes = count;
+          // Hang up when all fixes are in, or at the deadline: the node's
+          // heartbeats keep the stream alive, so a missing fix must not hang the test.
+          return fixes < kFrames - 1 && std::chrono::steady_clock::now() < stream_deadline;
+        });
+      });
+      ChildProcess replay({program("hopnav-replay"), d.folder, "--domain", std::to_string(kDomain), "--rate",
+                           scaled_rate(20), "--frames", std::to_string(kFrames), "--gps", "--linger", "0.2"},
+                          testing::TempDir() + "node_http_replay.log");
+      const std::optional<int> replayed = replay.wait(scaled(60s));
+      // The status counts what the node localised; poll until all frames are in.
+      const auto until = std::chrono::steady_clock::now() + scaled(30s);
+      do {
+        std::this_thread::sleep_for(100ms);  // polling the API
+        status = get(c, "/api/v1/status").value("body", json::object());
+      } while (status.value("counts", json::object()).value("frames_localised", 0) < kFrames &&
+               std::chrono::steady_clock::now() < until);
+      listener.join();
+      stream_fixes = fixes;
+      if (replayed != 0) {  // also when it did not end in time (no value)
+        failure = "the replay failed";
+      } else if (status.value("counts", json::object()).value("frames_localised", 0) != kFrames) {
+        failure = "frames localised: " + status.dump().substr(0, 300);
+      } else {
+        flown = true;
+      }
+    }
+
+    static json get(httplib::Client& c, const std::string& path) {
+      const auto r = c.Get(path.c_str());
+      return r ? json{{"status", r->status}, {"body", json::parse(r->body, nullptr, false)}} : json();
+    }
+
+    ~Flight() {
+      if (!node) return;
+      node->signal(SIGTERM);
+      EXPECT_EQ(node->wait(scaled(20s)), 0) << "the node did not stop cleanly";
+    }
+  };
+
+  static httplib::Client client() {
+    httplib::Client c("127.0.0.1", flight_->port);
+    c.set_read_timeout(10, 0);
+    return c;
+  }
+
+  static std::unique_ptr<Flight> flight_;
+};
+std::unique_ptr<NodeHttpFlight::Flight> NodeHttpFlight::flight_;
+
+TEST_F(NodeHttpFlight, BeforeTheFirstFrameTheNodeIsAliveAndSaysWhyItIsNotReady) {
+  const Flight& f = *flight_;
+  EXPECT_EQ(f.livez_before.at("status"), 200);
+  EXPECT_TRUE(f.livez_before.at("body").at("alive").get<bool>());
+  EXPECT_EQ(f.readyz_before.at("status"), 503);
+  EXPECT_FALSE(f.readyz_before.at("body").at("ready").get<bool>());
+  EXPECT_EQ(f.readyz_before.at("body").at("failing"), json({"fix_recent", "frames_recent"}));
+  EXPECT_EQ(f.healthz_before.at("status"), 503);
+  EXPECT_EQ(f.healthz_before.at("body").at("failing").size(), 2u);
+  EXPECT_EQ(f.status_before.at("body").at("state"), "initialising");
+  EXPECT_TRUE(f.trajectory_before.at("body").at("features").empty());
+}
+
+TEST_F(NodeHttpFlight, TheEventStreamCarriesEveryFixStateChangeAndGpsFix) {
+  const std::string& stream = flight_->stream;
+  const int stream_fixes = flight_->stream_fixes;
   EXPECT_EQ(stream_fixes, kFrames - 1);
   EXPECT_NE(stream.find("event: state\ndata: {\"from\":\"\",\"t_ns\""), std::string::npos) << stream.substr(0, 300);
   EXPECT_NE(stream.find("\"to\":\"registered\""), std::string::npos);
@@ -116,6 +181,12 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
     const json event = json::parse(stream.substr(begin, stream.find('\n', begin) - begin));
     EXPECT_TRUE(event.contains("lat") && event.contains("md") && event.contains("state"));
   }
+}
+
+TEST_F(NodeHttpFlight, WhileTrackingTheNodeIsReadyAndTheStatusSaysWhatItDid) {
+  httplib::Client c = client();
+  EXPECT_TRUE(get_json(c, "/readyz", 200).at("ready").get<bool>());
+  const json& status = flight_->status;
   EXPECT_EQ(status.at("counts").at("frames_received"), kFrames);
   EXPECT_EQ(status.at("counts").at("gps_fixes"), kFrames);
   EXPECT_EQ(status.at("version"), HOPNAV_VERSION);
@@ -132,6 +203,11 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   EXPECT_LT(fix.at("gps_distance_m").get<double>(), 100.0);  // the replay's GPS is the truth
   EXPECT_GT(status.at("latency_ms").at("p50").get<double>(), 0.0);
 
+}
+
+TEST_F(NodeHttpFlight, TheTrajectoryIsGeoJsonAndPages) {
+  httplib::Client c = client();
+  const json bounds = flight_->status.at("map").at("bounds");
   // GeoJSON: [lon, lat], one estimate point per frame with a position, the
   // tracks as LineStrings, GPS points.
   const auto r = c.Get("/api/v1/trajectory");
@@ -175,7 +251,10 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   EXPECT_EQ(estimates, 3);
   EXPECT_EQ(page.at("next_since"), stamps[12]);
 
-  // Bad requests: JSON errors with the right codes.
+}
+
+TEST_F(NodeHttpFlight, BadRequestsAreJsonErrorsWithTheRightCodes) {
+  httplib::Client c = client();
   EXPECT_NE(get_json(c, "/api/v1/trajectory?since=abc", 400).at("error").get<std::string>().find("since"), std::string::npos);
   EXPECT_NE(get_json(c, "/api/v1/trajectory?limit=0", 400).at("error").get<std::string>().find("limit"), std::string::npos);
   get_json(c, "/api/v1/trajectory?limit=99999999999999999999", 400);
@@ -186,7 +265,10 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   EXPECT_EQ(post->status, 405);
   EXPECT_EQ(post->get_header_value("Allow"), "GET, HEAD");
 
-  // The flight log: this flight, listed and readable.
+}
+
+TEST_F(NodeHttpFlight, TheFlightLogIsListedAndReadable) {
+  httplib::Client c = client();
   const json flights = get_json(c, "/api/v1/flights", 200).at("flights");
   ASSERT_EQ(flights.size(), 1u);
   EXPECT_TRUE(flights[0].at("current").get<bool>());
@@ -201,7 +283,10 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   get_json(c, "/api/v1/flights/..%2f..%2fetc", 404);  // decoded to a path: no such route
   get_json(c, "/api/v1/flights/not-a-flight", 400);
 
-  // Vehicles, map, metrics.
+}
+
+TEST_F(NodeHttpFlight, VehiclesMapAndMetricsCountTheFlight) {
+  httplib::Client c = client();
   const json vehicles = get_json(c, "/api/v1/vehicles", 200).at("vehicles");
   ASSERT_EQ(vehicles.size(), 1u);
   EXPECT_EQ(vehicles[0].at("namespace"), "uav0");
@@ -216,7 +301,11 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
             std::string::npos)
       << metrics->body;
 
-  // Tiles: XYZ, 256 px PNG, the map's own pixels where it has data.
+}
+
+// XYZ, 256 px PNG, the map's own pixels where it has data.
+TEST_F(NodeHttpFlight, TilesAreTheMapsOwnPixels) {
+  httplib::Client c = client();
   const json map_doc = get_json(c, "/api/v1/map", 200);
   const json tiles = map_doc.at("tiles");
   const int zoom = tiles.at("native_zoom");
@@ -261,14 +350,12 @@ TEST(NodeHttp, EveryEndpointAnswersWithTheRightCodeAndContent) {
   get_json(c, "/tiles/" + std::to_string(zoom) + "/" + std::to_string(1 << zoom) + "/0.png", 400);
   get_json(c, "/tiles/1/-1/0.png", 400);
 
-  node.signal(SIGTERM);
-  EXPECT_EQ(node.wait(scaled(20s)), 0);
 }
 
 // The dashboard's files, with the security headers, and nothing outside
 // web/: no parent folders however spelled, no directory listings.
 TEST(NodeHttp, ServesTheDashboardAndNothingOutsideWeb) {
-  constexpr int kStaticDomain = 71;  // no DDS traffic; its own domain all the same
+  const int kStaticDomain = hopnav::test::test_domain();
   const std::string log = testing::TempDir() + "node_http_static.log";
   ChildProcess node(hopnav::test::node_command({"--domain", std::to_string(kStaticDomain), "--http-port", "0", "--quiet"}),
                     log);
@@ -321,7 +408,7 @@ TEST(NodeHttp, ServesTheDashboardAndNothingOutsideWeb) {
 // With a token configured, only the probes answer without it; scripts send
 // it as a bearer header, browsers log in once and carry a cookie.
 TEST(NodeHttp, WithATokenOnlyTheProbesAnswerWithoutIt) {
-  constexpr int kTokenDomain = 77;
+  const int kTokenDomain = hopnav::test::test_domain();
   const std::string token = "s3cret-token-0123456789";
   const std::string config =
       hopnav::test::write_node_config("node_http_token", [&](json& j) { j["http"]["token"] = token; });

@@ -10,6 +10,7 @@
 #include "node_test_support.hpp"
 #include "sensor_msgs/msg/ImagePubSubTypes.h"
 #include "support/child_process.hpp"
+#include "support/dds_domain.hpp"
 #include "support/time_scale.hpp"
 
 namespace {
@@ -21,10 +22,11 @@ using hopnav::test::ChildProcess;
 using hopnav::test::program;
 using hopnav::test::scaled;
 
-class LargeImages : public testing::TestWithParam<std::pair<const char*, int>> {};
+class LargeImages : public testing::TestWithParam<const char*> {};
 
 TEST_P(LargeImages, ReachTheNode) {
-  const auto [profile, domain] = GetParam();
+  const std::string profile = GetParam();
+  const int domain = hopnav::test::test_domain();
   const std::string config_file = hopnav::test::write_node_config(
       std::string("large_images_") + profile, [&](nlohmann::json& j) { j["node"]["participant_profile"] = profile; });
   hopnav::NodeConfig config = hopnav::NodeConfig::load(config_file);
@@ -63,7 +65,7 @@ TEST_P(LargeImages, ReachTheNode) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Transports, LargeImages,
-                         testing::Values(std::pair{"hopnav_participant", 66}, std::pair{"hopnav_participant_udp", 67}),
-                         [](const auto& info) { return std::string(info.param.second == 66 ? "SharedMemory" : "Udp"); });
+                         testing::Values("hopnav_participant", "hopnav_participant_udp"),
+                         [](const auto& info) { return std::string(info.param == std::string("hopnav_participant") ? "SharedMemory" : "Udp"); });
 
 }  // namespace

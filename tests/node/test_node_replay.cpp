@@ -8,6 +8,7 @@
 #include "hopnav/eval/evaluator.hpp"
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
+#include "support/dds_domain.hpp"
 #include "support/demo_dataset.hpp"
 #include "support/time_scale.hpp"
 
@@ -19,7 +20,7 @@ using hopnav::test::program;
 using hopnav::test::scaled;
 using hopnav::test::scaled_rate;
 
-constexpr int kDomain = 61;  // unique among the node tests
+const int kDomain = hopnav::test::test_domain();
 constexpr double kDegreesPerMetre = 1.0 / 111320.0;  // of latitude, near enough for millimetres
 constexpr double kSameWithinM = 0.02;
 

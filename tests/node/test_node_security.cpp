@@ -21,6 +21,7 @@
 
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
+#include "support/dds_domain.hpp"
 #include "support/demo_dataset.hpp"
 #include "support/time_scale.hpp"
 
@@ -33,7 +34,7 @@ using hopnav::test::scaled;
 using hopnav::test::scaled_rate;
 using hopnav::test::scaled_seconds;
 
-constexpr int kDomain = 78;
+const int kDomain = hopnav::test::test_domain();
 constexpr int kFrames = 10;
 
 std::string temp(const std::string& name) { return testing::TempDir() + "node_security_" + name; }

@@ -15,6 +15,7 @@
 #include "http/api_routes.hpp"
 #include "node_test_support.hpp"
 #include "support/child_process.hpp"
+#include "support/dds_domain.hpp"
 #include "support/demo_dataset.hpp"
 #include "support/time_scale.hpp"
 // Last: it pulls in <resolv.h>, whose _res macro breaks Eigen headers after it.
@@ -29,7 +30,7 @@ using hopnav::test::scaled;
 using hopnav::test::scaled_rate;
 using nlohmann::json;
 
-constexpr int kDomain = 80;  // unique among the node tests
+const int kDomain = hopnav::test::test_domain();
 constexpr int kFrames = 12;
 
 json document() { return json::parse(hopnav::api::openapi_document()); }

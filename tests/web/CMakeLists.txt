@@ -8,8 +8,9 @@ endif()
 
 add_test(NAME WebModules.GeometryTrackAndFormatting
          COMMAND ${HOPNAV_NODEJS_EXECUTABLE} --test ${PROJECT_SOURCE_DIR}/web/tests/unit/)
+set_tests_properties(WebModules.GeometryTrackAndFormatting PROPERTIES LABELS unit)
 
-hopnav_unit_test(test_dashboard_browser test_dashboard_browser.cpp)
+hopnav_test(test_dashboard_browser browser REALTIME test_dashboard_browser.cpp)
 target_link_libraries(test_dashboard_browser PRIVATE hopnav_node_tools)
 target_include_directories(test_dashboard_browser PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(test_dashboard_browser PRIVATE

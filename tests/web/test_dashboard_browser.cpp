@@ -16,6 +16,7 @@
 #include "hopnav/geo/map_builder.hpp"
 #include "node/node_test_support.hpp"
 #include "support/child_process.hpp"
+#include "support/dds_domain.hpp"
 #include "support/demo_dataset.hpp"
 #include "support/time_scale.hpp"
 
@@ -28,7 +29,7 @@ using hopnav::test::scaled;
 using hopnav::test::scaled_rate;
 namespace fs = std::filesystem;
 
-constexpr int kDomain = 70;  // unique among the node tests
+const int kDomain = hopnav::test::test_domain();
 constexpr const char* kChromium = "/usr/bin/chromium";
 
 std::string text_of(const std::string& file) {
