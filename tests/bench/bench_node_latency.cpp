@@ -52,18 +52,15 @@ const char* kUsage = R"(usage: hopnav-bench-latency [--frames N] [--domain D] [-
   --quick         one run: 640 x 480, shared memory, 30 Hz
 )";
 
-// Keeps the entries whose key is among the comma-separated `wanted` words
-// (all of them when the option is absent); an unknown word is an error.
+// Keeps the entries whose key the option lists (all of them when it is
+// absent); Args::list refuses an unknown key.
 template <typename T>
-std::vector<T> select(const std::vector<T>& all, const std::vector<std::string>& keys, const std::string& wanted,
+std::vector<T> select(const std::vector<T>& all, const std::vector<std::string>& keys, const hopnav::cli::Args& args,
                       const char* option) {
-  if (wanted.empty()) return all;
+  if (!args.has(option)) return all;
   std::vector<T> kept;
-  std::stringstream words(wanted);
-  for (std::string word; std::getline(words, word, ',');) {
-    const auto at = std::find(keys.begin(), keys.end(), word);
-    if (at == keys.end()) throw std::invalid_argument(std::string("--") + option + ": unknown value '" + word + "'");
-    kept.push_back(all[static_cast<std::size_t>(at - keys.begin())]);
+  for (const auto& word : args.list(option, "", keys)) {
+    kept.push_back(all[static_cast<std::size_t>(std::find(keys.begin(), keys.end(), word) - keys.begin())]);
   }
   return kept;
 }
@@ -237,7 +234,7 @@ int bench(int argc, char** argv) {
     return 0;
   }
   const int frames = static_cast<int>(args.number("frames", 150));
-  const int domain = static_cast<int>(args.number("domain", 90));
+  const int domain = static_cast<int>(args.integer("domain", 90, 0, hopnav::kMaxDomainId));
   hopnav::MapOptions o;
   o.rasters = {hopnav::source_dir() + "/data/demo/s2_tgt_2016-05-29.tif"};
   o.nodata = 0.0;
@@ -246,9 +243,9 @@ int bench(int argc, char** argv) {
   std::vector<std::pair<std::string, std::string>> transports = {{"shared memory", "hopnav_participant"},
                                                                  {"UDP", "hopnav_participant_udp"}};
   std::vector<std::pair<std::string, double>> rates = {{"5 Hz", 5.0}, {"30 Hz", 30.0}, {"max", 0.0}};
-  sizes = select(sizes, {"640", "1280"}, args.one("sizes"), "sizes");
-  transports = select(transports, {"shm", "udp"}, args.one("transports"), "transports");
-  rates = select(rates, {"5", "30", "max"}, args.one("rates"), "rates");
+  sizes = select(sizes, {"640", "1280"}, args, "sizes");
+  transports = select(transports, {"shm", "udp"}, args, "transports");
+  rates = select(rates, {"5", "30", "max"}, args, "rates");
   if (args.has("quick")) {
     sizes.resize(1);
     transports.resize(1);

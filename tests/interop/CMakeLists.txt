@@ -11,6 +11,6 @@ idlc_generate(TARGET hopnav_cyclone_types
   NO_TYPE_INFO)
 
 add_executable(hopnav-cyclone-peer cyclone_peer.cpp)
-target_link_libraries(hopnav-cyclone-peer PRIVATE hopnav_cyclone_types CycloneDDS::ddsc hopnav_sim)
+target_link_libraries(hopnav-cyclone-peer PRIVATE hopnav_cyclone_types CycloneDDS::ddsc hopnav_sim hopnav_cli)
 target_include_directories(hopnav-cyclone-peer PRIVATE ${PROJECT_SOURCE_DIR}/node)
 target_compile_options(hopnav-cyclone-peer PRIVATE -Wno-missing-field-initializers)

@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "geographic_msgs/msg/GeoPoseWithCovarianceStamped.h"
+#include "hopnav/cli/args.hpp"
 #include "hopnav/sim/dataset.hpp"
 #include "hopnav/sim/dataset_timeline.hpp"
 #include "mavros_msgs/msg/Altitude.h"
@@ -198,16 +199,34 @@ int main(int argc, char** argv) {
     return 1;
   }
   const std::string mode = argv[1];
-  const dds_entity_t participant = dds_create_participant(static_cast<dds_domainid_t>(std::stoi(argv[2])), nullptr, nullptr);
-  if (participant < 0) return 2;
+  // Positional arguments, numbers checked as every program's are.
+  auto whole = [&](int at, const char* what) {
+    const double v = hopnav::cli::parse_number(argv[at], what);
+    if (v < 0 || v != std::floor(v) || v > 1e9) throw std::invalid_argument(std::string(what) + " must be a whole number");
+    return static_cast<long>(v);
+  };
   int rc = 1;
   try {
-    if (mode == "listen" && argc == 7) rc = listen(participant, argv[3], std::stoi(argv[4]), argv[5], std::stod(argv[6]));
-    if (mode == "publish" && argc == 7) rc = publish(participant, argv[3], argv[4], std::stoul(argv[5]), std::stod(argv[6]));
+    const auto domain = static_cast<dds_domainid_t>(whole(2, "DOMAIN"));
+    const dds_entity_t participant = dds_create_participant(domain, nullptr, nullptr);
+    if (participant < 0) return 2;
+    try {
+      if (mode == "listen" && argc == 7) {
+        rc = listen(participant, argv[3], static_cast<int>(whole(4, "COUNT")), argv[5],
+                    hopnav::cli::parse_number(argv[6], "TIMEOUT_S"));
+      }
+      if (mode == "publish" && argc == 7) {
+        rc = publish(participant, argv[3], argv[4], static_cast<unsigned long>(whole(5, "FRAMES")),
+                     hopnav::cli::parse_number(argv[6], "RATE"));
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hopnav-cyclone-peer: %s\n", e.what());
+      rc = 1;
+    }
+    dds_delete(participant);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hopnav-cyclone-peer: %s\n", e.what());
-    rc = 1;
+    return 1;
   }
-  dds_delete(participant);
   return rc;
 }

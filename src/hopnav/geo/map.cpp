@@ -25,7 +25,6 @@ bool MapGrid::operator==(const MapGrid& o) const {
          origin_north == o.origin_north;
 }
 
-// OGR transforms are not thread-safe; a Map is used from one thread at a time.
 // OGR coordinate transformations are not thread-safe; the map is shared by
 // the localiser and the HTTP threads, so every use takes the lock.
 struct Map::Projection {

@@ -12,11 +12,6 @@ namespace {
 // leaves the source's data.
 constexpr int kDrawsPerPatch = 100;
 
-struct Placement {
-  const MosaicSource* source;
-  cv::Mat to_source;  // 2x3, patch pixel -> source pixel
-};
-
 // Patch pixel (x, y), relative to the patch centre, maps to
 // source centre + R(angle) * mirror * (x, y).
 cv::Mat patch_to_source(cv::Point2d source_centre, double angle, bool mirror, int cell) {
