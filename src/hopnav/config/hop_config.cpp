@@ -38,38 +38,30 @@ const std::vector<std::string>& HopConfig::node_sections() {
   return sections;
 }
 
+namespace {
+// One section: its options read, then any key nobody asked for refused.
+template <typename Options, typename... Context>
+void read_section(JsonReader& in, const char* name, Options& options, const Context&... context) {
+  JsonReader section = in.child(name);
+  options.read(section, context...);
+  section.finish();
+}
+}  // namespace
+
 HopConfig HopConfig::from_json(const nlohmann::json& j, const std::string& base_dir) {
   JsonReader in(j, "");
   HopConfig c = from_preset(in.choice("preset", "hopnav", {"paper", "hopnav"}));
-  JsonReader map = in.child("map");
-  c.map.read(map);
-  map.finish();
+  read_section(in, "map", c.map);
   for (auto& r : c.map.rasters) r = resolve_path(r, base_dir);
   if (!c.map.cache_file.empty()) c.map.cache_file = resolve_path(c.map.cache_file, base_dir);
-  JsonReader hog = in.child("hog");
-  c.hog.read(hog);
-  hog.finish();
-  JsonReader hog_cache = in.child("hog_cache");
-  c.hog_cache.read(hog_cache);
-  hog_cache.finish();
-  JsonReader search = in.child("search");
-  c.search.read(search);
-  search.finish();
-  JsonReader global = in.child("global");
-  c.global.read(global);
-  global.finish();
-  JsonReader localizer = in.child("localizer");
-  c.localizer.read(localizer);
-  localizer.finish();
-  JsonReader camera = in.child("camera");
-  c.camera.read(camera);
-  camera.finish();
-  JsonReader pipeline = in.child("pipeline");
-  c.pipeline.read(pipeline);
-  pipeline.finish();
-  JsonReader flight_log = in.child("flight_log");
-  c.flight_log.read(flight_log, base_dir);
-  flight_log.finish();
+  read_section(in, "hog", c.hog);
+  read_section(in, "hog_cache", c.hog_cache);
+  read_section(in, "search", c.search);
+  read_section(in, "global", c.global);
+  read_section(in, "localizer", c.localizer);
+  read_section(in, "camera", c.camera);
+  read_section(in, "pipeline", c.pipeline);
+  read_section(in, "flight_log", c.flight_log, base_dir);
   for (const auto& section : node_sections()) in.child(section);
   in.finish();
   return c;
