@@ -153,8 +153,10 @@ TEST(Localizer, EachFrameCarriesItsCpuTimeBesideItsWallTime) {
     const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
     ASSERT_TRUE(e.accepted) << hopnav::name_of(e.reason);
     // One thread did all of it: its CPU time is real work, and no more than
-    // the wall time it took (clocks read a few microseconds apart).
-    constexpr double kClockSkewMs = 0.05;
+    // the wall time it took. Each stage reads both clocks a few microseconds
+    // apart, and under load the thread clock advances in steps: 0.06 ms over
+    // was seen on a busy two-core machine, so the bound allows a quarter ms.
+    constexpr double kClockSkewMs = 0.25;
     EXPECT_GT(e.times.cpu_ms, 0.1) << k;
     EXPECT_LE(e.times.cpu_ms, e.times.total_ms + kClockSkewMs) << k;
   }
