@@ -6,17 +6,19 @@
 # the first crash, leak or timeout; the input that caused it is kept in
 # build-fuzz/findings/<target>/. Prints one line per target with the
 # executions done.
-#   bash scripts/fuzz.sh [--seconds S] [--write-seeds] [TARGET...]
-# CI's smoke run (scripts/test.sh) is `--seconds 6` over every target.
+#   bash scripts/fuzz.sh [--seconds S] [--smoke] [--write-seeds] [TARGET...]
+# CI's smoke run (scripts/test.sh) is `--smoke --seconds 6` over every target.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_EACH=60
 WRITE_SEEDS=0
+SMOKE=0
 TARGETS=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) SECONDS_EACH="$2"; shift 2 ;;
     --write-seeds) WRITE_SEEDS=1; shift ;;
+    --smoke) SMOKE=1; shift ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) TARGETS+=("$1"); shift ;;
   esac
@@ -26,11 +28,15 @@ ALL=(fuzz_image_message fuzz_sensor_messages fuzz_config_json fuzz_scenario_json
 [ ${#TARGETS[@]} -eq 0 ] && TARGETS=("${ALL[@]}")
 
 bash scripts/setup.sh > /dev/null
-OUT=build-fuzz
 # -O1 with line tables: libFuzzer's usual build (readable stacks, half the
-# compile time of -O2 -g, which matters when CI builds it from scratch).
+# compile time of -O2 -g). --smoke (CI's few seconds a target, built from
+# scratch every time) compiles at -O0 in its own folder: 2.6 instead of 4 min
+# on two cores, for fewer executions a second, which a smoke run can spare.
+OUT=build-fuzz
+OPT=-O1
+if [ "$SMOKE" = 1 ]; then OUT=build-fuzz-smoke; OPT=-O0; fi
 CC=clang CXX=clang++ cmake -S . -B "$OUT" -G Ninja -DCMAKE_BUILD_TYPE=Fuzz \
-  -DCMAKE_C_FLAGS_FUZZ="-O1 -gline-tables-only" -DCMAKE_CXX_FLAGS_FUZZ="-O1 -gline-tables-only" -DHOPNAV_FUZZ=ON \
+  -DCMAKE_C_FLAGS_FUZZ="$OPT -gline-tables-only" -DCMAKE_CXX_FLAGS_FUZZ="$OPT -gline-tables-only" -DHOPNAV_FUZZ=ON \
   -DHOPNAV_SANITIZE=address,undefined -DHOPNAV_BUILD_TESTS=OFF -DHOPNAV_BUILD_BENCHMARKS=OFF > "$OUT.log" 2>&1 \
   || { cat "$OUT.log"; exit 1; }
 echo "fuzz: building ${TARGETS[*]} (clang, ASan, UBSan)"
