@@ -17,7 +17,8 @@ option(HOPNAV_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(HOPNAV_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 # Unity builds: each library's sources compiled a few at a time, so the heavy
 # headers (OpenCV, Fast DDS, nlohmann-json) are parsed once per batch instead
-# of once per file; about 40 % less build time on two cores.
+# of once per file. Measured on a clean clone with two cores: set-up and build
+# 6 min 51 s -> 6 min 18 s (the tests, one file each, gain nothing).
 option(HOPNAV_UNITY_BUILD "Compile each target's sources in batches" ON)
 set(CMAKE_UNITY_BUILD ${HOPNAV_UNITY_BUILD})
 set(HOPNAV_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined or thread (scripts/sanitize.sh)")
