@@ -13,15 +13,8 @@
 
 namespace {
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(ConfigurationReference, DocumentIsTheCodes) {
-  const std::string doc = read_text(hopnav::test::repo_path("docs/configuration.md"));
+  const std::string doc = hopnav::test::text_of(hopnav::test::repo_path("docs/configuration.md"));
   ASSERT_FALSE(doc.empty());
   const std::string expected = hopnav::with_reference_table(doc, hopnav::configuration_reference_table());
   EXPECT_EQ(doc, expected) << "docs/configuration.md differs from the option structs: run\n"

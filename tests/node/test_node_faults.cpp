@@ -18,6 +18,7 @@
 #include "support/child_process.hpp"
 #include "support/dds_domain.hpp"
 #include "support/demo_dataset.hpp"
+#include "support/test_data.hpp"
 #include "support/time_scale.hpp"
 // Last: it pulls in <resolv.h>, whose _res macro breaks Eigen headers after it.
 #include <httplib.h>
@@ -39,12 +40,7 @@ const int kKillDomain = hopnav::test::test_domain(), kTermDomain = kKillDomain, 
 
 std::string log_of(const std::string& name) { return testing::TempDir() + "faults_" + name + ".log"; }
 
-std::string text_of(const std::string& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using hopnav::test::text_of;
 
 // The one flight log the test's node wrote.
 hopnav::FlightLogContents the_flight_log() {

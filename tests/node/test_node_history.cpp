@@ -25,13 +25,6 @@ using hopnav::test::scaled_rate;
 const int kDomain = hopnav::test::test_domain();
 constexpr size_t kFrames = 30;
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 size_t lines_starting(const std::string& text, const std::string& prefix) {
   size_t n = 0;
   std::istringstream in(text);
@@ -67,7 +60,7 @@ TEST(NodeHistory, AnEchoStartedAfterTheFlightGetsEveryRecentPose) {
   ChildProcess echo({program("hopnav-echo"), "--domain", domain, "--timeout", hopnav::test::scaled_seconds(3)},
                     echo_log);
   EXPECT_EQ(echo.wait(scaled(60s)), 0);
-  const std::string out = read_file(echo_log);
+  const std::string out = hopnav::test::text_of(echo_log);
   EXPECT_EQ(lines_starting(out, "hopnav-echo: matched rt/uav0/hop/geopose and rt/uav0/hop/status"), 1u) << out;
   EXPECT_EQ(lines_starting(out, "pose "), poses) << out;
   EXPECT_EQ(lines_starting(out, "status "), kFrames) << out;

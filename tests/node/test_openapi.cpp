@@ -94,10 +94,7 @@ TEST(OpenApi, DescribesEveryRouteTheServerHas) {
   for (const auto& p : hopnav::api::dashboard_paths()) served.insert(p);
   EXPECT_EQ(documented, served);
   // The document in the binary is the one in docs/.
-  std::ifstream in(hopnav::test::repo_path("docs/openapi.json"));
-  std::stringstream file;
-  file << in.rdbuf();
-  EXPECT_EQ(json::parse(file.str()), doc);
+  EXPECT_EQ(json::parse(hopnav::test::text_of(hopnav::test::repo_path("docs/openapi.json"))), doc);
 }
 
 TEST(OpenApi, EveryDocumentedResponseIsWhatTheServerSends) {

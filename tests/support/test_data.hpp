@@ -6,11 +6,21 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "hopnav/config/hop_config.hpp"
 
 namespace hopnav::test {
+
+// A whole text file (a log, a document); empty when it cannot be read.
+inline std::string text_of(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 inline std::string repo_path(const std::string& relative) {
   return (std::filesystem::path(hopnav::source_dir()) / relative).string();

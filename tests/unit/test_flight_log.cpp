@@ -9,6 +9,7 @@
 
 #include "hopnav/core/error.hpp"
 #include "hopnav/telemetry/flight_log.hpp"
+#include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
 
@@ -41,12 +42,7 @@ hopnav::FlightLogOptions options_in(const std::string& dir, const std::string& f
   return o;
 }
 
-std::string text_of(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using hopnav::test::text_of;
 
 }  // namespace
 

@@ -18,6 +18,7 @@
 #include "support/child_process.hpp"
 #include "support/dds_domain.hpp"
 #include "support/demo_dataset.hpp"
+#include "support/test_data.hpp"
 #include "support/time_scale.hpp"
 
 namespace {
@@ -32,12 +33,7 @@ namespace fs = std::filesystem;
 const int kDomain = hopnav::test::test_domain();
 constexpr const char* kChromium = "/usr/bin/chromium";
 
-std::string text_of(const std::string& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using hopnav::test::text_of;
 
 TEST(DashboardBrowser, ShowsTheLiveFlightAndReconnectsAfterTheNodeRestarts) {
   const std::string web = hopnav::test::repo_path("web");
