@@ -14,6 +14,10 @@ include(GoogleTest)
 function(hopnav_test name label)
   cmake_parse_arguments(TEST "REALTIME" "" "ONE_PROCESS" ${ARGN})
   add_executable(${name} ${TEST_UNPARSED_ARGUMENTS})
+  # One source file: a unity build gains nothing, and it makes GCC warn about
+  # fixtures in anonymous namespaces (-Wsubobject-linkage: the file is then an
+  # included one).
+  set_target_properties(${name} PROPERTIES UNITY_BUILD OFF)
   target_link_libraries(${name} PRIVATE hopnav_eval hopnav_telemetry hopnav_cli GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   # Tests that drive processes: their own code does little but its headers
