@@ -9,6 +9,7 @@ add_library(hopnav_core
   hopnav/config/flight_log_options.cpp
   hopnav/config/hop_config.cpp
   hopnav/config/json_reader.cpp
+  hopnav/features/cfog.cpp
   hopnav/features/descriptor_distance.cpp
   hopnav/features/hog_cache_options.cpp
   hopnav/features/hog_lookup.cpp
@@ -25,6 +26,8 @@ add_library(hopnav_core
   hopnav/localizer/localizer.cpp
   hopnav/localizer/localizer_options.cpp
   hopnav/localizer/matcher.cpp
+  hopnav/localizer/matching_geometry.cpp
+  hopnav/localizer/matchers/cfog_matcher.cpp
   hopnav/localizer/matchers/feature_matcher.cpp
   hopnav/localizer/matchers/hop_matcher.cpp
   hopnav/localizer/matchers/ncc_matcher.cpp

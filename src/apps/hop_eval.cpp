@@ -12,11 +12,13 @@
 namespace {
 
 const char* kUsage = R"(usage: hop-eval DATASET [--methods hop,hop_no_of,of_only,ncc,gncc,orb,sift] [--config FILE | --preset P]
-                [--window PX] [--json REPORT] [--plots DIR]
+                [--window PX] [--json REPORT] [--plots DIR] [--frames-csv FILE]
 
 Runs each method over the dataset folder (made by hop-sim) in one process, on
 one thread, and prints a table of horizontal errors against ground truth
-(after the first fix), registration failures and time per frame.
+(after the first fix), registration failures, wrong fixes and time per frame.
+--frames-csv writes one row per method and frame (state, level, window, MD,
+PSR, error) for reading the failures behind a figure.
 )";
 
 int run(int argc, char** argv) {
@@ -24,14 +26,16 @@ int run(int argc, char** argv) {
     std::cout << kUsage;
     return argc < 2 ? 1 : 0;
   }
-  const hopnav::cli::Args args(argc - 1, argv + 1, {"methods", "config", "json", "plots", "window", "preset"});
+  const hopnav::cli::Args args(argc - 1, argv + 1, {"methods", "config", "json", "plots", "window", "preset", "frames-csv"});
   const std::string root = hopnav::source_dir();
   hopnav::HopConfig config = args.has("preset") ? hopnav::HopConfig::from_preset(args.one("preset"))
                                                 : hopnav::HopConfig::load(args.one("config", root + "/config/default.json"));
   if (args.has("window")) {
-    // The window must fit in the frame's footprint at the flight's altitude.
+    // One fixed window instead of the per-frame choice; it must fit in the
+    // frame's footprint at the flight's altitude.
     config.hog.window = static_cast<int>(args.integer("window", config.hog.window, 1, 100000));
     config.hog.validate();
+    config.localizer.geometry.windows.clear();
   }
   const std::vector<std::string> methods = args.list("methods", "hop,hop_no_of,of_only,ncc", hopnav::method_names());
 
@@ -56,15 +60,16 @@ int run(int argc, char** argv) {
   for (const auto& r : reports) {
     if (r.name == "hop") hop = &r;
   }
-  std::printf("\n%-10s %9s %9s %9s %9s %9s %9s %9s %8s", "method", "rmse m", "mean m", "p95 m", "max m", "failures",
-              "ms med", "ms p99", "Hz");
+  std::printf("\n%-10s %9s %9s %9s %9s %9s %9s %9s %9s %8s", "method", "rmse m", "mean m", "p95 m", "max m",
+              "failures", "wrong", "ms med", "ms p99", "Hz");
   if (hop) std::printf(" %9s %9s", "rmse/hop", "ms/hop");
   std::printf("\n");
   nlohmann::json report = {{"dataset", d.meta.value("name", "")}, {"frames", d.frames.size()},
                            {"config", config.to_json()}};
   for (const auto& r : reports) {
-    std::printf("%-10s %9.2f %9.2f %9.2f %9.2f %8.1f%% %9.2f %9.2f %8.0f", r.name.c_str(), r.rmse_m, r.mean_m,
-                r.p95_m, r.max_m, 100 * r.failure_rate, r.ms_median, r.ms_p99, r.hz);
+    std::printf("%-10s %9.2f %9.2f %9.2f %9.2f %8.1f%% %8.1f%% %9.2f %9.2f %8.0f", r.name.c_str(), r.rmse_m,
+                r.mean_m, r.p95_m, r.max_m, 100 * r.failure_rate, 100 * r.wrong_fix_rate, r.ms_median, r.ms_p99,
+                r.hz);
     if (hop) std::printf(" %9.2f %9.2f", r.rmse_m / hop->rmse_m, r.ms_median / hop->ms_median);
     std::printf("\n");
     report["methods"][r.name] = r.to_json();
@@ -76,11 +81,29 @@ int run(int argc, char** argv) {
   }
   std::printf("\n");
   for (const auto& r : reports) {
+    std::printf("%s: frames per window (px):", r.name.c_str());
+    for (const auto& [side, n] : r.windows) std::printf(" %d: %d", side, n);
+    std::printf("\n");
     for (const auto& [reason, count] : r.rejected) std::printf("%s: rejected %d (%s)\n", r.name.c_str(), count, reason.c_str());
   }
   if (args.has("json")) {
     std::ofstream(args.one("json")) << report.dump(2) << "\n";
     std::printf("report: %s\n", args.one("json").c_str());
+  }
+  if (args.has("frames-csv")) {
+    std::ofstream csv(args.one("frames-csv"));
+    csv << "method,frame,t_s,accepted,reason,state,level,window_px,md,psr,sigma_m,error_m,truth_x,truth_y,x,y\n";
+    for (const auto& r : reports) {
+      for (size_t k = 0; k < r.frames.size(); ++k) {
+        const hopnav::FrameOutcome& f = r.frames[k];
+        const hopnav::Estimate& e = f.estimate;
+        csv << r.name << ',' << k << ',' << e.t_ns * 1e-9 << ',' << e.accepted << ',' << hopnav::name_of(e.reason)
+            << ',' << hopnav::to_string(e.state) << ',' << hopnav::to_string(e.level) << ',' << e.window_px << ','
+            << e.md << ',' << e.psr << ',' << e.sigma_m << ',' << (e.has_position ? f.error_m : -1.0) << ','
+            << f.truth_px.x << ',' << f.truth_px.y << ',' << e.map_px.x << ',' << e.map_px.y << '\n';
+      }
+    }
+    std::printf("frames: %s\n", args.one("frames-csv").c_str());
   }
   if (args.has("plots")) {
     for (const auto& file : hopnav::write_plots(map, reports, args.one("plots"))) std::printf("plot: %s\n", file.c_str());

@@ -23,12 +23,16 @@ const char* kUsage = R"(usage: hop-bench-accuracy --map RASTER... [--world RASTE
   --global            also measure the whole-map search
   --blur SIGMA        global search pre-smoothing
   --signal S          global search signal (grey | gradient | orientation | orientation2)
+  --matcher M         local matcher: hop (HOG particle search, default) | cfog | ncc | gradient_ncc
+  --window PX         window side (cells scale with it: 12 across)
+  --min-psr P         cfog: the PSR a match needs    --min-score S   cfog: the score it needs
 )";
 
 int run(int argc, char** argv) {
   const hopnav::cli::Args args(argc, argv, {"map", "world", "px-per-m", "preset", "config", "cell",
                                             "refine", "count", "shift", "min-texture", "global",
-                                            "signal", "seed", "particles", "tau", "blur", "verbose", "help"});
+                                            "signal", "seed", "particles", "tau", "blur", "verbose", "help",
+                                            "matcher", "window", "min-psr", "min-score"});
   if (args.has("help") || !args.has("map")) {
     std::cout << kUsage;
     return args.has("help") ? 0 : 1;
@@ -43,6 +47,16 @@ int run(int argc, char** argv) {
     c.hog.stride = c.hog.cell;
     c.hog.validate();
   }
+  if (args.has("window")) {
+    c.hog.window = args.integer("window", c.hog.window, 24, 4096);
+    c.hog.cell = c.hog.window / 12;
+    c.hog.block = 2 * c.hog.cell;
+    c.hog.stride = c.hog.cell;
+    c.hog.validate();
+  }
+  c.localizer.matcher = args.one("matcher", "hop");
+  c.localizer.cfog.min_psr = args.number("min-psr", c.localizer.cfog.min_psr);
+  c.localizer.cfog.min_score = args.number("min-score", c.localizer.cfog.min_score);
   c.search.refine = args.one("refine", c.search.refine);
   c.search.particles = static_cast<int>(args.number("particles", c.search.particles));
   c.search.distance_threshold = args.number("tau", c.search.distance_threshold);
@@ -65,11 +79,13 @@ int run(int argc, char** argv) {
   o.max_shift_px = args.number("shift", 15);
   o.min_texture = args.number("min-texture", 0);
   o.seed = static_cast<unsigned>(args.number("seed", 1));
-  const auto right = hopnav::run_crop_trials(map, world, registrar, o, false);
+  const auto matcher = hopnav::make_matcher(map, c, c.localizer, registrar);
+  const hopnav::LocateNear locate = hopnav::locate_by(*matcher);
+  const auto right = hopnav::run_crop_trials(map, world, registrar, o, locate);
   hopnav::CropTrialOptions wrong_o = o;
   wrong_o.wrong_offset_px = 120.0;
   wrong_o.seed = o.seed + 1;
-  const auto wrong = hopnav::run_crop_trials(map, world, registrar, wrong_o, false);
+  const auto wrong = hopnav::run_crop_trials(map, world, registrar, wrong_o, locate);
 
   std::vector<double> md_right, md_wrong, psr_right, psr_wrong;
   double ms = 0;
@@ -100,6 +116,25 @@ int run(int argc, char** argv) {
               -median(psr_right), -median(psr_wrong),
               hopnav::auc_lower_is_positive(psr_right, psr_wrong),
               100 * hopnav::fraction_within(wrong, 1e9, true));
+  // Scores of the right searches that found the truth and of the wrong
+  // ones, for choosing an acceptance test.
+  std::vector<double> psr_found, md_found;
+  for (const auto& t : right) {
+    if (t.error_px <= 3.0) psr_found.push_back(t.result.psr), md_found.push_back(t.result.md);
+  }
+  std::vector<double> psr_w, md_w;
+  for (const auto& t : wrong) psr_w.push_back(t.result.psr), md_w.push_back(t.result.md);
+  const auto quantiles = [](std::vector<double> v) {
+    std::string out;
+    for (double q : {5.0, 25.0, 50.0, 75.0, 95.0}) {
+      out += " " + std::to_string(hopnav::percentile(v, q)).substr(0, 5);
+    }
+    return out;
+  };
+  if (!psr_found.empty() && !psr_w.empty()) {
+    std::printf("quantiles 5/25/50/75/95: within 3 px PSR%s MD%s; wrong PSR%s MD%s\n", quantiles(psr_found).c_str(),
+                quantiles(md_found).c_str(), quantiles(psr_w).c_str(), quantiles(md_w).c_str());
+  }
   if (args.has("global")) {
     hopnav::CropTrialOptions g = o;
     g.count = std::min(o.count, 60);

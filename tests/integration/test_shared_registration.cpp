@@ -8,6 +8,7 @@
 
 #include "hopnav/eval/crop_trials.hpp"
 #include "hopnav/geo/map_builder.hpp"
+#include "hopnav/localizer/matcher.hpp"
 #include "hopnav/search/global_search.hpp"
 #include "support/test_data.hpp"
 
@@ -43,6 +44,11 @@ hopnav::HopConfig config(const std::string& preset, int window, const std::strin
   c.search.refine = refine;
   return c;
 }
+
+// Measured on LEVIR's two dates by the tests below (values printed there).
+constexpr double kCfogFloorWithin3px = 0.33;       // measured 40 %
+constexpr double kCfogFloorFixedWithin3px = 0.18;  // measured 24 %
+constexpr int kCfogMostWrongAccepted = 3;          // of 100; measured 0
 
 // Crops whose mean gradient is below this are blank fields (README, "Accuracy").
 constexpr double kTextured = 4.0;
@@ -122,6 +128,51 @@ TEST_F(TwoDates, LocalSearchSuccessRate) {
     EXPECT_GE(ok3, c.floor_within_3px) << c.preset;
     EXPECT_GE(ok10, c.floor_within_10px) << c.preset;
   }
+}
+
+// The CFOG matcher (the default's) on the same second-date crops as HOG
+// above, with the same 192-px window and search square. Measured (100 crops,
+// seed 21): the best place within 3 px of the georeference for 40 % of the
+// crops against HOG's 21 %, and within 3 px with its own test passed 24 %
+// against 21 % (LEVIR's two dates are themselves displaced by 1-9 px).
+TEST_F(TwoDates, CfogFindsSecondDateCropsFarMoreOftenThanHog) {
+  HOPNAV_REQUIRE_SHARED_DATA();
+  hopnav::HopConfig c = hopnav::HopConfig::from_preset("hopnav");
+  hopnav::Registrar r(*map_, c);
+  c.localizer.matcher = "cfog";
+  const auto cfog = hopnav::make_matcher(*map_, c, c.localizer, r);
+  const auto by_cfog = hopnav::run_crop_trials(*map_, *world_, r, crops(100, 21), hopnav::locate_by(*cfog));
+  const auto by_hog = hopnav::run_crop_trials(*map_, *world_, r, crops(100, 21), false);
+  for (double px : {1.5, 3.0, 5.0, 10.0}) {
+    std::printf("levir two dates, within %.1f px: cfog %.0f %% (fixed %.0f %%), hog %.0f %% (fixed %.0f %%)\n", px,
+                100 * hopnav::fraction_within(by_cfog, px, false), 100 * hopnav::fraction_within(by_cfog, px, true),
+                100 * hopnav::fraction_within(by_hog, px, false), 100 * hopnav::fraction_within(by_hog, px, true));
+  }
+  const double cfog3 = hopnav::fraction_within(by_cfog, 3.0, false);
+  const double cfog3_fixed = hopnav::fraction_within(by_cfog, 3.0, true);
+  EXPECT_GE(cfog3, kCfogFloorWithin3px);
+  EXPECT_GE(cfog3, 1.5 * hopnav::fraction_within(by_hog, 3.0, false));
+  EXPECT_GE(cfog3_fixed, kCfogFloorFixedWithin3px);
+  EXPECT_GE(cfog3_fixed, hopnav::fraction_within(by_hog, 3.0, true));
+  EXPECT_LT(hopnav::median_error_px(by_cfog), 0.6 * hopnav::median_error_px(by_hog));
+}
+
+// A prediction 120 px from the truth leaves the right place outside the
+// search square: whatever the matcher finds there is wrong, and must fail
+// its own test (the wrong fixes the localiser would otherwise accept).
+TEST_F(TwoDates, CfogRefusesWrongPlacesOnASecondDatePatch) {
+  HOPNAV_REQUIRE_SHARED_DATA();
+  hopnav::HopConfig c = hopnav::HopConfig::from_preset("hopnav");
+  hopnav::Registrar r(*map_, c);
+  c.localizer.matcher = "cfog";
+  const auto cfog = hopnav::make_matcher(*map_, c, c.localizer, r);
+  hopnav::CropTrialOptions o = crops(100, 22);
+  o.wrong_offset_px = 120.0;
+  const auto trials = hopnav::run_crop_trials(*map_, *world_, r, o, hopnav::locate_by(*cfog));
+  int accepted = 0;
+  for (const auto& t : trials) accepted += t.result.fixed;
+  std::printf("levir two dates, searches that cannot hold the truth: %d of %zu accepted\n", accepted, trials.size());
+  EXPECT_LE(accepted, kCfogMostWrongAccepted);
 }
 
 TEST_F(TwoDates, MinimumDistanceSeparatesRightFromWrongBetterThanPsr) {

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "hopnav/config/json_reader.hpp"
+#include "hopnav/eval/evaluator.hpp"
 #include "hopnav/sim/dataset.hpp"
 #include "hopnav/sim/simulator.hpp"
 #include "hopnav/sim/trajectory.hpp"
@@ -71,4 +72,34 @@ TEST(SharedScenarios, TurkuFlightIsPlacedOnTheMapAndRendered) {
     EXPECT_NEAR(g.lon, 22.466, 0.004);
   }
   fs::remove_all(out);
+}
+
+// The paper's own altitudes (60-90 m) over LEVIR's two dates on a 2 px/m map,
+// with the default configuration and nothing else: the window follows each
+// frame's footprint, so no frame goes unregistered for its window (before,
+// every frame held too little ground for the one 192-px window), a good
+// share of the frames is registered, and no fix is far off. (Optical flow
+// alone from the same first fix barely drifts over 12 s of a rendered flight,
+// so it is no yardstick here; the whole flight's is in docs/evaluation.md.)
+// Measured: 40 % of the frames registered, largest error 4.7 m.
+TEST(SharedScenarios, LowAltitudeTwoDateFlightRegistersWithTheDefaultConfig) {
+  HOPNAV_REQUIRE_SHARED_DATA();
+  nlohmann::json j = hopnav::read_json_file(hopnav::test::repo_path("config/scenarios/levir-2date.json"));
+  j["max_frames"] = 60;
+  j["trajectory"]["from_index"] = 3200;  // cruising over the first tile
+  j["trajectory"]["to_index"] = 3600;
+  const hopnav::Scenario s = hopnav::Scenario::from_json(j, hopnav::test::repo_path("config/scenarios"));
+  const fs::path out = fs::temp_directory_path() / ("hopnav_levir_low_" + std::to_string(::getpid()));
+  const auto summary = hopnav::simulate(s, out.string(), nullptr);
+  EXPECT_LT(summary.mean_altitude_m, 95.0);
+  const hopnav::Dataset d = hopnav::read_dataset(out.string());
+  const hopnav::Map map = hopnav::dataset_map(d);
+  const hopnav::MethodReport hop = hopnav::run_method("hop", d, map, hopnav::HopConfig::from_preset("hopnav"), nullptr);
+  fs::remove_all(out);
+  std::printf("levir at %.0f m: %d of %d frames registered, RMSE %.2f m, largest %.2f m, wrong fixes %d\n",
+              summary.mean_altitude_m, hop.registered, hop.scored, hop.rmse_m, hop.max_m, hop.wrong_fixes);
+  EXPECT_EQ(hop.rejected.count("registration_frame_does_not_cover_the_window"), 0u);
+  EXPECT_EQ(hop.windows.count(0), 0u) << "a frame was not matched for its window";
+  EXPECT_GE(hop.registered, hop.scored / 4) << "registered " << hop.registered << " of " << hop.scored;
+  EXPECT_LT(hop.max_m, 8.0);
 }

@@ -60,7 +60,9 @@ TEST(ConfigurationReference, ValuesAreThePresets) {
       EXPECT_EQ(k.paper, 0.0);
     }
     if (k.option.key == "localizer.matcher") {
-      EXPECT_EQ(k.option.range, "hop, ncc, gradient_ncc, orb, sift");
+      EXPECT_EQ(k.option.range, "hop, cfog, ncc, gradient_ncc, orb, sift");
+      EXPECT_EQ(k.option.value, "cfog");
+      EXPECT_EQ(k.paper, "hop");
     }
   }
 }

@@ -243,7 +243,9 @@ TEST(Localizer, BadInputIsRejectedWithACountedReason) {
 // That jump is published only from the frame whose local search confirms it;
 // the frame of the global fix itself still reports the track.
 TEST(Localizer, AJumpIsPublishedOnlyOnceTheNextFrameConfirmsIt) {
-  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  // The MD rise and the jump's MD margin are the HOG matcher's tests.
+  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  config.localizer.matcher = "hop";
   hopnav::Localizer loc(demo().map, config);
   const Flight f = straight_flight(16, 1000, 0.0);
   const Flight other = straight_flight(16, 0, 700.0);

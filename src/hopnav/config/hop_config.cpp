@@ -18,6 +18,9 @@ HopConfig HopConfig::from_preset(const std::string& name) {
     c.localizer.confirm_reinit = false;
     c.localizer.reinit_jump_md_margin = -1.0;  // off
     c.localizer.reinit_radius_m = 0.0;  // the paper: global search over the whole map
+    // The paper's one fixed window, centred below the camera.
+    c.localizer.geometry.windows.clear();
+    c.localizer.geometry.placement = "nadir";
     return c;
   }
   if (name == "hopnav") {
@@ -28,6 +31,11 @@ HopConfig HopConfig::from_preset(const std::string& name) {
     c.hog.block = 32;
     c.hog.stride = 16;
     c.search.refine = "subpixel";
+    // Across dates the CFOG channels register where HOG's MD refuses or
+    // misleads (docs/evaluation.md: levir-2date 2.8 m against 137 m with
+    // HOG on the same per-frame windows; sentinel-2date 26.3 m at 0.5 %
+    // failures against 28.1 m at 9.1 %).
+    c.localizer.matcher = "cfog";
     return c;
   }
   throw Error("config: 'preset' = \"" + name + "\" is not one of: paper, hopnav");

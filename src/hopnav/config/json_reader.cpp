@@ -180,6 +180,25 @@ std::vector<std::string> JsonReader::texts(const std::string& key,
   return out;
 }
 
+std::vector<int> JsonReader::integers(const std::string& key, const std::vector<int>& current, int min, int max,
+                                      const char* meaning) {
+  const nlohmann::json* value = find(key);
+  if (value == nullptr) {
+    record(key, "integers", current, range_text(min, max), meaning);
+    return current;
+  }
+  const std::string wanted = "config: '" + key_path(key) + "' must be an array of integers in " + range_text(min, max);
+  if (!value->is_array()) throw Error(wanted);
+  std::vector<int> out;
+  for (const auto& item : *value) {
+    if (!item.is_number_integer()) throw Error(wanted);
+    const auto v = item.get<long long>();
+    if (v < min || v > max) throw Error(wanted);
+    out.push_back(static_cast<int>(v));
+  }
+  return out;
+}
+
 JsonReader JsonReader::child(const std::string& key) {
   const nlohmann::json* value = find(key);
   return JsonReader(value == nullptr ? empty_object() : *value, key_path(key));

@@ -42,6 +42,9 @@ class JsonReader {
   std::string text(const std::string& key, const std::string& current, const char* meaning = "");
   std::vector<std::string> texts(const std::string& key, const std::vector<std::string>& current,
                                  const char* meaning = "");
+  // An array of integers, each in [min, max].
+  std::vector<int> integers(const std::string& key, const std::vector<int>& current, int min, int max,
+                            const char* meaning = "");
 
   // While a Recording is alive, every reader on its thread appends each key
   // it is asked for (the reference reads an empty configuration).

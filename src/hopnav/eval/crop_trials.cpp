@@ -25,6 +25,31 @@ double texture_of(const cv::Mat& grey) {
 
 std::vector<CropTrial> run_crop_trials(const Map& map, const Map& world, Registrar& registrar,
                                        const CropTrialOptions& o, bool global) {
+  return run_crop_trials(map, world, registrar, o, [&](const cv::Mat& frame, cv::Point2d predicted) {
+    return global ? registrar.locate_global(frame) : registrar.locate_near(frame, predicted);
+  });
+}
+
+LocateNear locate_by(Matcher& matcher) {
+  return [&matcher](const cv::Mat& frame, cv::Point2d predicted) {
+    RectifiedFrame f;
+    f.image = frame;
+    f.covered = cv::Mat(frame.size(), CV_8U, cv::Scalar(255));
+    const LocalMatch m = matcher.match_near(f, predicted);
+    Registration r;
+    r.fixed = m.fixed;
+    r.level = m.level;
+    r.centre = m.centre;
+    r.best_centre = m.centre;
+    r.md = m.md;
+    r.psr = m.psr;
+    r.evaluated = m.evaluated;
+    return r;
+  };
+}
+
+std::vector<CropTrial> run_crop_trials(const Map& map, const Map& world, Registrar& registrar,
+                                       const CropTrialOptions& o, const LocateNear& locate) {
   if (!(map.grid() == world.grid())) throw Error("trials: world and map must share one grid");
   const int window = registrar.table().window();
   const int side = window + 2 * o.frame_margin;
@@ -60,7 +85,7 @@ std::vector<CropTrial> run_crop_trials(const Map& map, const Map& world, Registr
       t.predicted += o.wrong_offset_px * cv::Point2d(std::cos(a), std::sin(a));
     }
     const auto start = std::chrono::steady_clock::now();
-    t.result = global ? registrar.locate_global(frame) : registrar.locate_near(frame, t.predicted);
+    t.result = locate(frame, t.predicted);
     t.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     t.error_px = cv::norm(t.result.centre - t.truth);
     trials.push_back(t);

@@ -1,8 +1,10 @@
 #pragma once
+#include <functional>
 #include <opencv2/core.hpp>
 #include <vector>
 
 #include "hopnav/geo/map.hpp"
+#include "hopnav/localizer/matcher.hpp"
 #include "hopnav/search/registrar.hpp"
 
 namespace hopnav {
@@ -39,6 +41,14 @@ double texture_of(const cv::Mat& grey);
 // instead of a local search around the (shifted) truth.
 std::vector<CropTrial> run_crop_trials(const Map& map, const Map& world, Registrar& registrar,
                                        const CropTrialOptions& options, bool global);
+
+// The same crops, registered by `locate` (frame, predicted window centre);
+// the registrar gives the window and the map area it may use.
+using LocateNear = std::function<Registration(const cv::Mat& frame, cv::Point2d predicted)>;
+std::vector<CropTrial> run_crop_trials(const Map& map, const Map& world, Registrar& registrar,
+                                       const CropTrialOptions& options, const LocateNear& locate);
+// A localiser matcher as a LocateNear: the crop is a fully covered frame.
+LocateNear locate_by(Matcher& matcher);
 
 // Probability that a random positive scores below a random negative (ties
 // count half): the ROC area of "lower score = right match".

@@ -42,7 +42,7 @@ HopConfig with_dataset_camera(HopConfig config, const Dataset& d) {
 }
 
 const std::vector<std::string>& method_names() {
-  static const std::vector<std::string> names = {"hop", "hop_no_of", "of_only", "ncc", "gncc", "orb", "sift"};
+  static const std::vector<std::string> names = {"hop", "hop_no_of", "of_only", "hog", "cfog", "ncc", "gncc", "orb", "sift"};
   return names;
 }
 
@@ -61,6 +61,14 @@ LocalizerOptions method_options(const std::string& method, const LocalizerOption
     o.matcher = "ncc";
     return o;
   }
+  if (method == "hog") {
+    o.matcher = "hop";
+    return o;
+  }
+  if (method == "cfog") {
+    o.matcher = "cfog";
+    return o;
+  }
   if (method == "gncc") {
     o.matcher = "gradient_ncc";
     return o;
@@ -69,7 +77,7 @@ LocalizerOptions method_options(const std::string& method, const LocalizerOption
     o.matcher = method;
     return o;
   }
-  throw Error("eval: unknown method '" + method + "' (hop, hop_no_of, of_only, ncc, gncc, orb, sift)");
+  throw Error("eval: unknown method '" + method + "' (hop, hop_no_of, of_only, hog, cfog, ncc, gncc, orb, sift)");
 }
 
 HopConfig method_config(const std::string& method, const Dataset& d, const HopConfig& config) {
@@ -96,6 +104,7 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
     out.estimate = o.estimate;
     out.truth_px = {d.groundtruth[k].map_x_px, d.groundtruth[k].map_y_px};
     if (out.estimate.accepted) {
+      ++report.windows[out.estimate.window_px];
       const StageTimes& st = out.estimate.times;
       times.push_back(st.total_ms);
       cpu_times.push_back(st.cpu_ms);
@@ -108,7 +117,14 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
       out.error_m = cv::norm(out.estimate.map_px - out.truth_px) / map.px_per_m();
       if (fixed_once) {
         errors.push_back(out.error_m);
-        failures += out.estimate.state != TrackState::registered;
+        const bool registered = out.estimate.state == TrackState::registered;
+        failures += !registered;
+        if (registered && options.register_frames) {
+          ++report.registered;
+          const double limit_m = std::max(MethodReport::kWrongFixPx / map.px_per_m(),
+                                          MethodReport::kWrongFixSigmas * out.estimate.sigma_m);
+          report.wrong_fixes += out.error_m > limit_m;
+        }
       }
       fixed_once = true;
     }
@@ -123,6 +139,7 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
   pipeline.flush();
   report.rejected = localizer.rejected();
   report.scored = static_cast<int>(errors.size());
+  if (report.registered > 0) report.wrong_fix_rate = report.wrong_fixes / static_cast<double>(report.registered);
   if (!errors.empty()) {
     double sum = 0, sum2 = 0;
     for (double e : errors) sum += e, sum2 += e * e;
@@ -148,12 +165,18 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
 }
 
 nlohmann::json MethodReport::to_json() const {
+  nlohmann::json windows_json = nlohmann::json::object();
+  for (const auto& [side, n] : windows) windows_json[std::to_string(side)] = n;
   return {{"rmse_m", rmse_m},        {"mean_m", mean_m},           {"p95_m", p95_m},
           {"max_m", max_m},          {"failure_rate", failure_rate}, {"ms_per_frame_median", ms_median},
           {"ms_per_frame_p99", ms_p99}, {"cpu_ms_per_frame_median", cpu_ms_median}, {"hz", hz},                 {"frames_scored", scored},
           {"stage_ms", {{"rectify_median", rectify_ms}, {"flow_median", flow_ms}, {"search_median", search_ms},
                         {"global_mean_per_frame", global_ms_mean}}},
-          {"rejected", rejected}};
+          {"rejected", rejected},
+          {"registered", registered},
+          {"wrong_fixes", wrong_fixes},
+          {"wrong_fix_rate", wrong_fix_rate},
+          {"frames_per_window_px", windows_json}};
 }
 
 }  // namespace hopnav

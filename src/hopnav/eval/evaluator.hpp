@@ -24,6 +24,13 @@ struct MethodReport {
   // Over the frames after the first fix (evaluation.md):
   int scored = 0;
   double rmse_m = 0, mean_m = 0, p95_m = 0, max_m = 0, failure_rate = 0;
+  // Frames the matcher fixed, and of them the wrong ones: error beyond both
+  // kWrongFixPx map px and kWrongFixSigmas of the fix's own 1-sigma.
+  int registered = 0, wrong_fixes = 0;
+  double wrong_fix_rate = 0;
+  static constexpr double kWrongFixPx = 3.0;
+  static constexpr double kWrongFixSigmas = 3.0;
+  std::map<int, int> windows;  // frames matched per window side, map px (0: none matched)
   double ms_median = 0, ms_p99 = 0, hz = 0;
   double cpu_ms_median = 0;  // the frame's CPU time (ms_* are wall time)
   // Median per stage over the accepted frames, ms.

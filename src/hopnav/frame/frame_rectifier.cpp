@@ -27,8 +27,9 @@ cv::Point2f distort(double u, double v, const CameraOptions& c, const std::vecto
 cv::Mat covered_by(const Eigen::Matrix3d& frame_from_out, cv::Size raw, int side) {
   cv::Mat covered = cv::Mat::zeros(side, side, CV_8U);
   const Eigen::Matrix3d out_from_frame = frame_from_out.inverse();
-  // The homography's overall sign is arbitrary: the nadir point, always in
-  // view, says which sign "in front of the camera" has.
+  // The homography's overall sign is arbitrary: the output's centre (the
+  // nadir point or a ground point the frame sees) says which sign "in front
+  // of the camera" has.
   const double c = (side - 1) / 2.0;
   const double front = (frame_from_out * Eigen::Vector3d(c, c, 1.0)).z() > 0.0 ? 1.0 : -1.0;
   // Sub-pixel vertices: fillConvexPoly takes fixed-point coordinates; far
@@ -65,7 +66,8 @@ cv::Mat covered_by(const Eigen::Matrix3d& frame_from_out, cv::Size raw, int side
 }  // namespace
 
 RectifiedFrame rectify_frame(const cv::Mat& raw, const CameraOptions& camera, const Eigen::Quaterniond& attitude,
-                             double altitude_m, double px_per_m, int side, const std::vector<double>& distortion) {
+                             double altitude_m, double px_per_m, int side, const std::vector<double>& distortion,
+                             cv::Point2d centre_m) {
   if (raw.type() != CV_8UC1 || raw.cols != camera.width || raw.rows != camera.height) {
     throw Error("frame: expected " + std::to_string(camera.width) + "x" + std::to_string(camera.height) +
                 " 8-bit grey");
@@ -75,10 +77,11 @@ RectifiedFrame rectify_frame(const cv::Mat& raw, const CameraOptions& camera, co
   }
   const CameraPose pose{{0.0, 0.0}, altitude_m, attitude};
   const Eigen::Matrix3d ground_from_frame_h = ground_from_frame(camera, pose);
-  // Output pixel (a, b) -> ground (east, north) metres around the nadir point.
+  // Output pixel (a, b) -> ground (east, north) metres from the nadir point.
   const double c = (side - 1) / 2.0;
   Eigen::Matrix3d ground_from_out;
-  ground_from_out << 1.0 / px_per_m, 0, -c / px_per_m, 0, -1.0 / px_per_m, c / px_per_m, 0, 0, 1;
+  ground_from_out << 1.0 / px_per_m, 0, centre_m.x - c / px_per_m, 0, -1.0 / px_per_m, centre_m.y + c / px_per_m, 0,
+      0, 1;
   Eigen::Matrix3d frame_from_out = ground_from_frame_h.inverse() * ground_from_out;
 
   // Raw pixels per output pixel at the centre: choose the pyramid level.

@@ -9,7 +9,8 @@ namespace hopnav {
 
 // A frame made to look like the map: north-up, at the map's pixels per
 // metre, seen straight down, and centred on the ground point below the
-// camera (so the map position of its centre IS the UAV's position).
+// camera (so the map position of its centre IS the UAV's position), or on a
+// ground point offset from it.
 struct RectifiedFrame {
   cv::Mat image;          // 8-bit grey, side x side
   cv::Mat covered;        // 255 where the raw frame covers the output
@@ -21,9 +22,10 @@ struct RectifiedFrame {
 // compensates the full attitude (not only yaw: roll and pitch too, by the
 // flat-ground homography), scales to px_per_m and crops side x side. Where
 // the raw frame is finer than the map, a Gaussian-pyramid level of it is
-// sampled (area averaging, not aliasing).
+// sampled (area averaging, not aliasing). `centre_m`: the output's centre,
+// (east, north) metres from the nadir point.
 RectifiedFrame rectify_frame(const cv::Mat& raw_grey, const CameraOptions& camera,
                              const Eigen::Quaterniond& attitude, double altitude_m, double px_per_m, int side,
-                             const std::vector<double>& distortion = {});
+                             const std::vector<double>& distortion = {}, cv::Point2d centre_m = {});
 
 }  // namespace hopnav

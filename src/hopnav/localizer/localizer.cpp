@@ -44,11 +44,21 @@ Localizer::Localizer(const Map& map, const HopConfig& config)
       config_(config),
       options_(config.localizer),
       camera_(config.camera),
-      registrar_(map, config),
-      matcher_(make_matcher(map, config, config.localizer, registrar_)),
+      global_(std::make_shared<SharedGlobalSearch>(map, config.global)),
       tracker_(config.localizer.tracker),
       attitude_(kSensorCapacity),
-      altitude_(kSensorCapacity) {}
+      altitude_(kSensorCapacity) {
+  // Every layout's HOG tiles are built when a frame first needs them.
+  for (const HogOptions& hog : matching_layouts(config.hog, config.localizer.geometry)) {
+    auto layout = std::make_unique<Layout>();
+    layout->config = config;
+    layout->config.hog = hog;
+    layout->registrar = std::make_unique<Registrar>(map, layout->config, cv::Rect(), global_);
+    layout->matcher = make_matcher(map, layout->config, config.localizer, *layout->registrar);
+    largest_window_ = std::max(largest_window_, hog.window);
+    layouts_.push_back(std::move(layout));
+  }
+}
 
 bool Localizer::feed_attitude(std::int64_t t_ns, const Eigen::Quaterniond& q, const Eigen::Vector3d& rates) {
   const double norm = q.norm();
@@ -122,60 +132,85 @@ void Localizer::mark_fixed(cv::Point2d position_px) {
   held_by_flow_ = true;
 }
 
-bool Localizer::md_rose(double md) const {
-  if (options_.md_rise_limit <= 0.0 || recent_md_.size() < kMinMdHistory) return false;
-  return md > median(std::vector<double>(recent_md_.begin(), recent_md_.end())) + options_.md_rise_limit;
+bool Localizer::md_rose(const Layout& layout, double md, const LocalizerOptions& options) {
+  const std::deque<double>& recent = layout.recent_md;
+  if (options.md_rise_limit <= 0.0 || recent.size() < kMinMdHistory) return false;
+  return md > median(std::vector<double>(recent.begin(), recent.end())) + options.md_rise_limit;
 }
 
-void Localizer::remember_md(double md) {
-  recent_md_.push_back(md);
-  while (static_cast<int>(recent_md_.size()) > options_.md_history) recent_md_.pop_front();
+void Localizer::remember_md(Layout& layout, double md) const {
+  layout.recent_md.push_back(md);
+  while (static_cast<int>(layout.recent_md.size()) > options_.md_history) layout.recent_md.pop_front();
 }
 
-bool Localizer::match_near(const cv::Mat& rectified, cv::Point2d predicted, double sigma_m, Estimate& e,
+// Positions in and out are the vehicle's (below the camera); the matchers see
+// the window's centre, offset_px from it.
+bool Localizer::match_near(FrameView& view, cv::Point2d predicted, double sigma_m, Estimate& e,
                            cv::Point2d* fix) {
-  const LocalMatch r = matcher_->match_near(rectified, predicted);
+  Matcher& matcher = *view.layout.matcher;
+  const LocalMatch r = matcher.match_near(view.frame, predicted + view.offset_px);
   e.level = r.level;
+  e.window_px = view.layout.config.hog.window;
   e.md = r.md;
   e.psr = r.psr;
   e.evaluated = r.evaluated;
   e.inliers = r.inliers;
   if (!r.fixed) return false;
+  const cv::Point2d position = r.centre - view.offset_px;
   // The baselines are held only to what their own matcher confirms; HOP's
   // fixes also to the MD history and the flow's prediction.
-  if (matcher_->on_global_md_scale()) {
-    if (md_rose(r.md)) {
+  if (matcher.on_global_md_scale()) {
+    if (md_rose(view.layout, r.md, options_)) {
       count(Reason::registration_md_rise);
       return false;
     }
     if (options_.gate_sigmas > 0.0 && options_.motion != "none") {
       const double fix_sigma = options_.fix_sigma_px / map_.px_per_m();
       const double limit = options_.gate_sigmas * std::sqrt(sigma_m * sigma_m + fix_sigma * fix_sigma);
-      if (cv::norm(r.centre - predicted) / map_.px_per_m() > limit) {
+      if (cv::norm(position - predicted) / map_.px_per_m() > limit) {
         count(Reason::registration_inconsistent_with_prediction);
         return false;
       }
     }
-    remember_md(r.md);
+    remember_md(view.layout, r.md);
   }
-  *fix = r.centre;
+  *fix = position;
   return true;
 }
 
-bool Localizer::global_fix(const cv::Mat& rectified, cv::Point2d near, double radius_m, Estimate& e,
-                           cv::Point2d* fix) {
+bool Localizer::global_fix(FrameView& view, cv::Point2d near, double radius_m, Estimate& e, cv::Point2d* fix) {
   const auto start = Clock::now();
-  const Registration r = registrar_.locate_global(rectified, near, radius_m * map_.px_per_m());
-  e.times.global_ms = ms_since(start);
+  const Registration r =
+      view.layout.registrar->locate_global(view.frame.image, near + view.offset_px, radius_m * map_.px_per_m());
   e.level = SearchLevel::global;
+  e.window_px = view.layout.config.hog.window;
   e.md = r.md;
   e.psr = r.psr;
-  if (!r.fixed) return false;
-  if (r.psr < options_.global_min_psr) {
-    count(Reason::global_fix_weak_psr);
+  Matcher& matcher = *view.layout.matcher;
+  if (!(matcher.verifies_global_peaks() ? r.found : r.fixed)) {
+    e.times.global_ms = ms_since(start);
     return false;
   }
-  *fix = r.centre;
+  if (r.psr < options_.global_min_psr) {
+    count(Reason::global_fix_weak_psr);
+    e.times.global_ms = ms_since(start);
+    return false;
+  }
+  cv::Point2d centre = r.centre;
+  if (matcher.verifies_global_peaks()) {
+    // The matcher's own test at the peak decides, and its place is the fix.
+    const LocalMatch check = matcher.match_near(view.frame, r.centre);
+    e.md = check.md;
+    e.psr = check.psr;
+    if (!check.fixed) {
+      count(Reason::global_peak_not_verified);
+      e.times.global_ms = ms_since(start);
+      return false;
+    }
+    centre = check.centre;
+  }
+  e.times.global_ms = ms_since(start);
+  *fix = centre - view.offset_px;
   return true;
 }
 
@@ -219,12 +254,20 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   }
 
   auto t = Clock::now();
-  const int side = config_.hog.window + 2 * options_.frame_margin_px;
-  m.rectified = rectify_frame(grey, camera_, attitude->attitude, *altitude, map_.px_per_m(), side, options_.distortion);
+  // Rectified around where the window goes, large enough for the largest
+  // layout; the largest window the frame covers is matched.
+  const int side = largest_window_ + 2 * options_.frame_margin_px;
+  const cv::Point2d offset_m = window_offset_m(camera_, attitude->attitude, *altitude, options_.geometry);
+  m.window_offset_px = {offset_m.x * map_.px_per_m(), -offset_m.y * map_.px_per_m()};
+  m.rectified = rectify_frame(grey, camera_, attitude->attitude, *altitude, map_.px_per_m(), side,
+                              options_.distortion, offset_m);
   m.times.rectify_ms = ms_since(t);
-  // A frame too small for the window (low altitude, steep tilt) still
-  // carries the optical flow; it is only not registered.
-  m.can_register = m.rectified.coverage(config_.hog.window) >= options_.min_coverage;
+  std::vector<HogOptions> layouts;
+  for (const auto& layout : layouts_) layouts.push_back(layout->config.hog);
+  m.layout = choose_layout(m.rectified, layouts, options_.min_coverage);
+  // A frame too small for every window (very low altitude, steep tilt)
+  // still carries the optical flow; it is only not registered.
+  m.can_register = m.layout >= 0;
   if (!m.can_register) m.notes.push_back(Reason::registration_frame_does_not_cover_the_window);
 
   // The optical-flow translation since the previous frame.
@@ -278,10 +321,13 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
 
   if (!m.can_register || (track_.state != TrackState::initialising && !options_.register_frames)) {
     carry_by_flow(m);
-  } else if (track_.state == TrackState::initialising) {
-    first_fix(m.rectified.image, e);
   } else {
-    register_on_track(m, e);
+    FrameView view{m.rectified, *layouts_.at(static_cast<size_t>(m.layout)), m.window_offset_px};
+    if (track_.state == TrackState::initialising) {
+      first_fix(view, e);
+    } else {
+      register_on_track(view, m, e);
+    }
   }
   // An unconfirmed jump is not published: the track it may replace is,
   // until the next frame's local search confirms it.
@@ -307,21 +353,20 @@ void Localizer::carry_by_flow(const FrameMotion& m) {
   if (fallback_) carry(fallback_->track, m);
 }
 
-void Localizer::first_fix(const cv::Mat& rectified, Estimate& e) {
+void Localizer::first_fix(FrameView& view, Estimate& e) {
   // The first fix comes from global search for every method, so that all
   // start from the same place (optical flow alone needs one too).
   cv::Point2d fix;
-  if (global_fix(rectified, track_.position_px, 0.0, e, &fix)) {
-    remember_md(e.md);
+  if (global_fix(view, track_.position_px, 0.0, e, &fix)) {
+    remember_md(view.layout, e.md);
     mark_fixed(fix);
   }
 }
 
-void Localizer::register_on_track(const FrameMotion& m, Estimate& e) {
-  const cv::Mat& rectified = m.rectified.image;
+void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimate& e) {
   carry(track_, m);
   const auto t = Clock::now();
-  const NearTrack near = search_near_track(rectified, m, e);
+  const NearTrack near = search_near_track(view, m, e);
   e.times.search_ms = ms_since(t);
   if (near.fixed) {
     mark_fixed(near.fix_px);
@@ -329,19 +374,27 @@ void Localizer::register_on_track(const FrameMotion& m, Estimate& e) {
   }
   track_.position_px = near.track_px;
   ++track_.failures;
-  if (needs_reinit(near) && reinitialise(rectified, near, e)) return;
+  if (needs_reinit(near) && reinitialise(view, near, e)) return;
   if (track_.state != TrackState::lost) track_.state = TrackState::predicted;
 }
 
-Localizer::NearTrack Localizer::search_near_track(const cv::Mat& rectified, const FrameMotion& m, Estimate& e) {
+Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMotion& m, Estimate& e) {
+  // The local search's distance can be held against a re-initialisation's
+  // when both are the same matcher's: HOG MD for HOP, or the matcher's own
+  // for one that verifies the global peaks itself.
+  const bool on_global_scale =
+      view.layout.matcher->on_global_md_scale() || view.layout.matcher->verifies_global_peaks();
   NearTrack near;
   near.track_px = track_.position_px;
   near.lost = track_.state == TrackState::lost;
-  if (!near.lost) near.fixed = match_near(rectified, near.track_px, track_.sigma_m, e, &near.fix_px);
+  // A lost track the flow still carries is searched around all the same: the
+  // flow keeps it near the truth far longer than the failed searches suggest.
+  bool searched = !near.lost || held_by_flow_;
+  if (searched) near.fixed = match_near(view, near.track_px, track_.sigma_m, e, &near.fix_px);
   // The best MD the local search found near the track (its fix's, or the
-  // rejected one's); only the HOG matcher's is on the global scale.
+  // rejected one's).
   near.md = e.md;
-  near.md_comparable = !near.lost && matcher_->on_global_md_scale();
+  near.md_comparable = searched && on_global_scale;
   if (fallback_ && !near.fixed) {
     // The re-initialisation was not confirmed: back to the track before it,
     // which gets its own local search (the one above was around the
@@ -354,10 +407,11 @@ Localizer::NearTrack Localizer::search_near_track(const cv::Mat& rectified, cons
     near.track_px = before.position_px;
     near.lost = before.state == TrackState::lost;
     near.md_comparable = false;
-    if (!near.lost) {
-      near.fixed = match_near(rectified, near.track_px, track_.sigma_m, e, &near.fix_px);
+    searched = !near.lost || held_by_flow_;
+    if (searched) {
+      near.fixed = match_near(view, near.track_px, track_.sigma_m, e, &near.fix_px);
       near.md = e.md;
-      near.md_comparable = matcher_->on_global_md_scale();
+      near.md_comparable = on_global_scale;
     }
   }
   fallback_.reset();
@@ -368,13 +422,13 @@ bool Localizer::needs_reinit(const NearTrack& near) const {
   return near.lost || track_.failures >= options_.reinit_after_failures || track_.sigma_m > options_.reinit_sigma_m;
 }
 
-bool Localizer::reinitialise(const cv::Mat& rectified, const NearTrack& near, Estimate& e) {
+bool Localizer::reinitialise(FrameView& view, const NearTrack& near, Estimate& e) {
   const Track before = track_;
   // Within the radius or three sigmas of the track, whichever is wider.
   const double radius =
       options_.reinit_radius_m > 0.0 ? std::max(options_.reinit_radius_m, kRadiusSigmas * before.sigma_m) : 0.0;
   cv::Point2d fix;
-  if (!global_fix(rectified, before.position_px, radius, e, &fix)) {
+  if (!global_fix(view, before.position_px, radius, e, &fix)) {
     track_.state = TrackState::lost;
     return false;
   }
@@ -392,7 +446,7 @@ bool Localizer::reinitialise(const cv::Mat& rectified, const NearTrack& near, Es
     count(Reason::reinit_not_better_than_track);
     return false;
   }
-  remember_md(e.md);
+  remember_md(view.layout, e.md);
   if (verdict == ReinitVerdict::tentative) {
     const TrackState state = near.lost ? TrackState::lost : TrackState::predicted;
     fallback_ = Fallback{Track{state, near.track_px, before.sigma_m, before.failures}, is_jump(c)};

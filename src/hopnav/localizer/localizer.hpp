@@ -50,6 +50,7 @@ struct Estimate {
   TrackState state = TrackState::initialising;
   bool has_position = false;   // false until the first fix
   SearchLevel level = SearchLevel::none;
+  int window_px = 0;           // side of the matched window, map px (0: none matched)
   cv::Point2d map_px;          // the UAV's position (the point below the camera)
   LatLon position;
   double md = 1.0;             // the deciding search's distance (0 best)
@@ -71,8 +72,11 @@ struct FrameMotion {
   std::int64_t t_ns = 0;
   Reason reject = Reason::none;  // not none: the frame is rejected
   std::vector<Reason> notes;     // counted reasons that do not reject it
+  // Centred where the window goes: window_offset_px from the point below the camera.
   RectifiedFrame rectified;
-  bool can_register = false;  // the rectified frame covers the window
+  cv::Point2d window_offset_px;  // map px (east, south)
+  int layout = -1;            // index of the HOG layout whose window the frame covers; -1: none
+  bool can_register = false;  // the rectified frame covers a window
   bool gap = false;           // the previous frame is more than max_frame_gap_s old
   double gap_s = 0.0;
   cv::Point2d step_px;        // map pixels (0 without a previous frame)
@@ -97,7 +101,7 @@ class Localizer {
   // Configured by config.localizer (the method), config.camera (the frames'
   // intrinsics) and the registration sections.
   Localizer(const Map& map, const HopConfig& config);
-  // The matcher refers to the registrar member: not copyable or movable.
+  // The matchers refer to registrars it owns: not copyable or movable.
   Localizer(const Localizer&) = delete;
   Localizer& operator=(const Localizer&) = delete;
 
@@ -112,6 +116,20 @@ class Localizer {
   TrackState state() const { return track_.state; }
 
  private:
+  // One HOG layout (matching_geometry.hpp) and what matches with it.
+  struct Layout {
+    HopConfig config;                   // the localiser's, with this layout as hog
+    std::unique_ptr<Registrar> registrar;
+    std::unique_ptr<Matcher> matcher;   // refers to registrar
+    std::deque<double> recent_md;       // MDs of the last fixes with this layout
+  };
+  // A frame as the searches see it: the rectified image, centred on the
+  // window, its layout, and where the vehicle is relative to the window.
+  struct FrameView {
+    const RectifiedFrame& frame;
+    Layout& layout;
+    cv::Point2d offset_px;  // window centre minus the point below the camera
+  };
   // What the local search of one frame found near the track.
   struct NearTrack {
     bool fixed = false;
@@ -135,31 +153,32 @@ class Localizer {
   // The stages of register_motion.
   void lose_track_over_gap(double gap_s);
   void carry_by_flow(const FrameMotion& m);
-  void first_fix(const cv::Mat& rectified, Estimate& e);
-  void register_on_track(const FrameMotion& m, Estimate& e);
-  NearTrack search_near_track(const cv::Mat& rectified, const FrameMotion& m, Estimate& e);
+  void first_fix(FrameView& view, Estimate& e);
+  void register_on_track(FrameView& view, const FrameMotion& m, Estimate& e);
+  NearTrack search_near_track(FrameView& view, const FrameMotion& m, Estimate& e);
   bool needs_reinit(const NearTrack& near) const;
-  bool reinitialise(const cv::Mat& rectified, const NearTrack& near, Estimate& e);
+  bool reinitialise(FrameView& view, const NearTrack& near, Estimate& e);
 
   // One local match with the localiser's own tests on top (MD rise, gate).
-  bool match_near(const cv::Mat& rectified, cv::Point2d predicted, double sigma_m, Estimate& e, cv::Point2d* fix);
+  bool match_near(FrameView& view, cv::Point2d predicted, double sigma_m, Estimate& e, cv::Point2d* fix);
   // Global search (radius_m 0: the whole map) with the PSR test.
-  bool global_fix(const cv::Mat& rectified, cv::Point2d near, double radius_m, Estimate& e, cv::Point2d* fix);
+  bool global_fix(FrameView& view, cv::Point2d near, double radius_m, Estimate& e, cv::Point2d* fix);
 
   // A track moved by one flow step, its 1-sigma grown by the step's.
   void carry(Track& track, const FrameMotion& m) const;
   double grown_sigma(double sigma_m, double step_sigma_m) const;
   void mark_fixed(cv::Point2d position_px);
-  bool md_rose(double md) const;
-  void remember_md(double md);
+  static bool md_rose(const Layout& layout, double md, const LocalizerOptions& options);
+  void remember_md(Layout& layout, double md) const;
   void describe(Estimate& e, const Track& track) const;
 
   const Map& map_;
   HopConfig config_;
   LocalizerOptions options_;
   CameraOptions camera_;
-  Registrar registrar_;
-  std::unique_ptr<Matcher> matcher_;  // refers to registrar_
+  std::shared_ptr<SharedGlobalSearch> global_;  // one for every layout
+  std::vector<std::unique_ptr<Layout>> layouts_;  // largest window first
+  int largest_window_ = 0;
   FeatureTracker tracker_;
   AttitudeBuffer attitude_;
   ScalarBuffer altitude_;
@@ -175,7 +194,6 @@ class Localizer {
   // The registration stage's.
   Track track_;
   std::optional<Fallback> fallback_;
-  std::deque<double> recent_md_;  // MDs of the last fixes
   // Since the last fix every frame's flow carried the track (no frame gap),
   // so even a lost track is a place to fall back to.
   bool held_by_flow_ = false;

@@ -9,16 +9,22 @@ namespace hopnav {
 void LocalizerOptions::read(JsonReader& in) {
   motion = in.choice("motion", motion, {"homography", "motion_field", "none"}, "inter-frame translation: homography or motion_field (the paper's two), none (search around the last position: the paper's ablation)");
   register_frames = in.boolean("register_frames", register_frames, "false: optical flow only from the first fix (dead reckoning)");
-  matcher = in.choice("matcher", matcher, {"hop", "ncc", "gradient_ncc", "orb", "sift"}, "local search: hop (HOG particle search), ncc (grey matchTemplate), gradient_ncc, orb / sift (keypoints + RANSAC homography); baselines for hop-eval");
+  matcher = in.choice("matcher", matcher, {"hop", "cfog", "ncc", "gradient_ncc", "orb", "sift"}, "local search: hop (HOG particle search), cfog (oriented-gradient channels, also verifying global peaks), ncc (grey matchTemplate), gradient_ncc, orb / sift (keypoints + RANSAC homography); baselines for hop-eval");
   ncc_min_score = in.number("ncc_min_score", ncc_min_score, -1.0, 1.0, "ncc and gradient_ncc: the correlation peak a fix needs");
   gradient_signal = in.choice("gradient_signal", gradient_signal, correlation_signal_names(), "gradient_ncc: the signal it correlates (as global.signal)");
   gradient_blur_px = in.number("gradient_blur_px", gradient_blur_px, 0.0, 20.0, "gradient_ncc: Gaussian before the gradients, px");
+  JsonReader cf = in.child("cfog");
+  cfog.read(cf);
+  cf.finish();
   JsonReader f = in.child("features");
   features.features = f.integer("count", features.features, 10, 100000, "orb / sift: keypoints kept per image");
   features.ratio = f.number("ratio", features.ratio, 0.1, 1.0, "orb / sift: Lowe's ratio test, best over second-best distance");
   features.ransac_px = f.number("ransac_px", features.ransac_px, 0.1, 100.0, "orb / sift: homography inlier reprojection error, map px");
   features.min_inliers = f.integer("min_inliers", features.min_inliers, 4, 100000, "orb / sift: inliers a fix needs");
   f.finish();
+  JsonReader g = in.child("geometry");
+  geometry.read(g);
+  g.finish();
   frame_margin_px = in.integer("frame_margin_px", frame_margin_px, 0, 256, "rectified frame = window + 2 margins: the neighbours the window's edge gradients see");
   min_coverage = in.number("min_coverage", min_coverage, 0.0, 1.0, "share of the window the raw frame must cover for registration; below it the frame only carries the flow");
   min_contrast = in.number("min_contrast", min_contrast, 0.0, 128.0, "grey-level standard deviation below which a frame is blank (rejected)");
@@ -54,6 +60,7 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"register_frames", register_frames},
           {"matcher", matcher},
           {"ncc_min_score", ncc_min_score},
+          {"cfog", cfog.to_json()},
           {"gradient_signal", gradient_signal},
           {"gradient_blur_px", gradient_blur_px},
           {"features",
@@ -61,6 +68,7 @@ nlohmann::json LocalizerOptions::to_json() const {
             {"ratio", features.ratio},
             {"ransac_px", features.ransac_px},
             {"min_inliers", features.min_inliers}}},
+          {"geometry", geometry.to_json()},
           {"frame_margin_px", frame_margin_px},
           {"min_coverage", min_coverage},
           {"min_contrast", min_contrast},

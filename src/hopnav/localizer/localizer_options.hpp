@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "hopnav/features/cfog.hpp"
+#include "hopnav/localizer/matching_geometry.hpp"
 #include "hopnav/motion/feature_tracker.hpp"
 #include "hopnav/search/feature_search.hpp"
 
@@ -23,10 +25,12 @@ struct LocalizerOptions {
   // feature baseline of the side-by-side benchmark, `features` below).
   std::string matcher = "hop";
   double ncc_min_score = 0.3;
+  CfogOptions cfog;                 // matcher "cfog"
   std::string gradient_signal = "orientation";  // correlation_signal.hpp
   double gradient_blur_px = 2.0;
   FeatureSearchOptions features;    // matcher "orb"/"sift" (its detector follows the matcher)
-  int frame_margin_px = 8;          // rectified frame = window + 2 margin
+  MatchingGeometryOptions geometry;  // the window and layout, chosen per frame
+  int frame_margin_px = 8;          // rectified frame = largest window + 2 margin
   // Share of the matched window the raw frame must cover for registration
   // (below it the frame only carries the flow): at 80 m a 640 x 480 frame
   // holds a 61 m window at every yaw only to about 93 %.

@@ -13,8 +13,9 @@ std::unique_ptr<Matcher> make_matcher(const Map& map, const HopConfig& config, c
   const std::string& name = options.matcher;
   if (name == "hop") return make_hop_matcher(registrar);
   if (name == "ncc" || name == "gradient_ncc") return make_ncc_matcher(map, config, options, registrar);
+  if (name == "cfog") return make_cfog_matcher(map, config, options, registrar);
   if (name == "orb" || name == "sift") return make_feature_matcher(map, config, options);
-  throw Error("localizer: matcher \"" + name + "\" is not one of: hop, ncc, gradient_ncc, orb, sift");
+  throw Error("localizer: matcher \"" + name + "\" is not one of: hop, cfog, ncc, gradient_ncc, orb, sift");
 }
 
 }  // namespace hopnav

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "hopnav/config/hop_config.hpp"
+#include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/geo/map.hpp"
 #include "hopnav/localizer/localizer_options.hpp"
 #include "hopnav/search/registrar.hpp"
@@ -31,10 +32,15 @@ struct LocalMatch {
 class Matcher {
  public:
   virtual ~Matcher() = default;
-  virtual LocalMatch match_near(const cv::Mat& rectified, cv::Point2d predicted) = 0;
+  // `predicted`: the window centre's map pixel; the window is the middle of
+  // the rectified frame.
+  virtual LocalMatch match_near(const RectifiedFrame& frame, cv::Point2d predicted) = 0;
   // Its md is the global search's HOG MD: comparable with a re-initialisation's
   // and with the MD history, so the localiser's extra tests apply to it.
   virtual bool on_global_md_scale() const = 0;
+  // A global search's peak is accepted by this matcher's own test around it
+  // (a local match there) instead of the HOG MD at the peak.
+  virtual bool verifies_global_peaks() const { return false; }
 };
 
 // The one `options.matcher` names. `map` and `registrar` outlive it (the
@@ -46,6 +52,8 @@ std::unique_ptr<Matcher> make_matcher(const Map& map, const HopConfig& config, c
 std::unique_ptr<Matcher> make_hop_matcher(Registrar& registrar);
 std::unique_ptr<Matcher> make_ncc_matcher(const Map& map, const HopConfig& config, const LocalizerOptions& options,
                                           const Registrar& registrar);
+std::unique_ptr<Matcher> make_cfog_matcher(const Map& map, const HopConfig& config, const LocalizerOptions& options,
+                                           const Registrar& registrar);
 std::unique_ptr<Matcher> make_feature_matcher(const Map& map, const HopConfig& config,
                                               const LocalizerOptions& options);
 

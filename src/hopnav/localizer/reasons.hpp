@@ -30,9 +30,10 @@ enum class Reason {
   global_fix_weak_psr,
   reinit_not_confirmed,
   reinit_not_better_than_track,
+  global_peak_not_verified,
 };
 
-constexpr int kReasonCount = static_cast<int>(Reason::reinit_not_better_than_track) + 1;
+constexpr int kReasonCount = static_cast<int>(Reason::global_peak_not_verified) + 1;
 
 // "frame_out_of_order" and so on; "" for Reason::none.
 const char* name_of(Reason reason);

@@ -7,12 +7,14 @@
 
 namespace hopnav {
 
-Registrar::Registrar(const Map& map, const HopConfig& config, cv::Rect table_area)
+Registrar::Registrar(const Map& map, const HopConfig& config, cv::Rect table_area,
+                     std::shared_ptr<SharedGlobalSearch> global)
     : map_(map),
       config_(config),
       table_(map.grey(), config.hog, config.hog_cache, table_area),
       frame_hog_(config.hog),
-      search_(table_, config.search) {}
+      search_(table_, config.search),
+      global_(global ? std::move(global) : std::make_shared<SharedGlobalSearch>(map, config.global)) {}
 
 cv::Point2d Registrar::top_left_of(cv::Point2d centre) const {
   const double half = (config_.hog.window - 1) / 2.0;  // pixel centres: 0 .. window-1
@@ -57,7 +59,6 @@ Registration Registrar::locate_near(const cv::Mat& frame, cv::Point2d predicted_
 
 Registration Registrar::locate_global(const cv::Mat& frame, cv::Point2d near, double radius_px) {
   const cv::Mat window = frame_window(frame);
-  if (!global_) global_ = std::make_unique<GlobalSearch>(map_.grey(), map_.valid(), config_.global);
   cv::Rect allowed;
   if (radius_px > 0.0) {
     const cv::Point2d tl = top_left_of(near);
@@ -65,10 +66,11 @@ Registration Registrar::locate_global(const cv::Mat& frame, cv::Point2d near, do
                        static_cast<int>(2 * radius_px) + 1, static_cast<int>(2 * radius_px) + 1);
     if ((allowed & cv::Rect(0, 0, map_.width(), map_.height())).area() == 0) return Registration{};
   }
-  const GlobalResult g = global_->locate(window, allowed);
+  const GlobalResult g = global_->get().locate(window, allowed);
   Registration out;
   out.level = SearchLevel::global;
   if (!g.found) return out;
+  out.found = true;
   out.centre = centre_of(g.top_left);
   out.best_centre = out.centre;
   out.position = map_.pixel_to_latlon(out.centre);

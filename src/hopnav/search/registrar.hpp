@@ -15,6 +15,7 @@ namespace hopnav {
 // One registered frame, in map pixels and geographic coordinates.
 struct Registration {
   bool fixed = false;        // MD <= tau_d: the position is a measurement
+  bool found = false;        // global: the correlation had a peak (centre is it)
   SearchLevel level = SearchLevel::none;
   cv::Point2d centre;        // map pixel of the frame window's centre
   LatLon position;           // the same, lat/lon
@@ -24,13 +25,31 @@ struct Registration {
   int evaluated = 0;         // particles (0 for global)
 };
 
+// The whole-map correlation, built on first use (it costs the map's FFT) and
+// shared by the registrars of one map's HOG layouts: it serves any window size.
+class SharedGlobalSearch {
+ public:
+  SharedGlobalSearch(const Map& map, GlobalSearchOptions options) : map_(map), options_(std::move(options)) {}
+  GlobalSearch& get() {
+    if (!search_) search_ = std::make_unique<GlobalSearch>(map_.grey(), map_.valid(), options_);
+    return *search_;
+  }
+
+ private:
+  const Map& map_;
+  GlobalSearchOptions options_;
+  std::unique_ptr<GlobalSearch> search_;
+};
+
 // Registers already north-up, map-scale frames on a map: locally around a
 // prediction (particle search) or over the whole map (FFT correlation). The
 // frame's centre window (hog.window square) is what is matched.
 class Registrar {
  public:
   // `table_area`: restrict the HOG table to a part of the map (empty: all).
-  Registrar(const Map& map, const HopConfig& config, cv::Rect table_area = cv::Rect());
+  // `global`: a global search shared with other registrars (none: its own).
+  Registrar(const Map& map, const HopConfig& config, cv::Rect table_area = cv::Rect(),
+            std::shared_ptr<SharedGlobalSearch> global = nullptr);
 
   Registration locate_near(const cv::Mat& frame_grey, cv::Point2d predicted_centre);
   // Whole map, or (radius_px > 0) only window centres within radius_px of `near`.
@@ -51,7 +70,7 @@ class Registrar {
   HogTileCache table_;
   WindowDescriptor frame_hog_;  // the frame side of every distance
   ParticleSearch search_;
-  std::unique_ptr<GlobalSearch> global_;  // built on first use: it costs the map's FFT
+  std::shared_ptr<SharedGlobalSearch> global_;
 };
 
 }  // namespace hopnav

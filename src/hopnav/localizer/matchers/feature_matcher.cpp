@@ -19,7 +19,8 @@ class FeatureMatcher final : public Matcher {
         search_side_(config.search.coarse_side),
         search_(with_detector(options.features, options.matcher)) {}
 
-  LocalMatch match_near(const cv::Mat& rectified, cv::Point2d predicted) override {
+  LocalMatch match_near(const RectifiedFrame& frame, cv::Point2d predicted) override {
+    const cv::Mat& rectified = frame.image;
     const cv::Rect middle = middle_window(rectified, window_side_);
     const FeatureResult r = search_.locate(map_.grey(), rectified(middle), predicted, search_side_);
     LocalMatch m;

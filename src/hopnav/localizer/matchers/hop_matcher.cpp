@@ -8,7 +8,8 @@ class HopMatcher final : public Matcher {
  public:
   explicit HopMatcher(Registrar& registrar) : registrar_(registrar) {}
 
-  LocalMatch match_near(const cv::Mat& rectified, cv::Point2d predicted) override {
+  LocalMatch match_near(const RectifiedFrame& frame, cv::Point2d predicted) override {
+    const cv::Mat& rectified = frame.image;
     const Registration r = registrar_.locate_near(rectified, predicted);
     LocalMatch m;
     m.fixed = r.fixed;

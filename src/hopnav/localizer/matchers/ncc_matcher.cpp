@@ -23,7 +23,8 @@ class NccMatcher final : public Matcher {
     }
   }
 
-  LocalMatch match_near(const cv::Mat& rectified, cv::Point2d predicted) override {
+  LocalMatch match_near(const RectifiedFrame& frame, cv::Point2d predicted) override {
+    const cv::Mat& rectified = frame.image;
     const LocalizerOptions& o = options_;
     const cv::Rect middle = middle_window(rectified, window_side_);
     // The signal of the whole rectified frame, then its middle: the blur and

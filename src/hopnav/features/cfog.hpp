@@ -1,0 +1,55 @@
+#pragma once
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace hopnav {
+class JsonReader;
+
+// A dense oriented-gradient channel descriptor of the CFOG class (Ye et al.
+// 2019, "Fast and robust matching for multimodal remote sensing image
+// registration"): every pixel holds the gradient's projection on each of
+// `orientations` unsigned directions (|g . u_k|, so that contrast reversed
+// between seasons or sensors scores alike), smoothed in space by a Gaussian
+// and across orientations by [1, 2, 1], then normalised to unit length per
+// pixel. Two images of one place from different dates share the shape of
+// their edges far more than their grey levels or block histograms.
+struct CfogOptions {
+  int orientations = 9;
+  double sigma_px = 0.8;    // Gaussian in space
+  // A match needs a correlation peak at least this high (1: identical cubes)
+  // and this many standard deviations above the rest of the search square.
+  // Measured on second-date crops (hop-bench-accuracy --matcher cfog, 200
+  // crops each of LEVIR, Sentinel-2, Puerto Rico): searches that cannot hold
+  // the truth peak at PSR 2.5-3.8 (5-95 %) and score <= 0.055 (95 %), right
+  // ones at PSR 5.5 and score 0.11 (medians, LEVIR); with both tests 0.5 %,
+  // 0.5 % and 3 % of the wrong searches pass, 28 %, 83 % and (Puerto Rico's
+  // 17-px date shift aside) 35 % of the right ones.
+  double min_score = 0.06;
+  double min_psr = 4.0;
+  int psr_exclusion_px = 3;  // the PSR's sidelobes start this far from the peak
+
+  void read(JsonReader& in);
+  nlohmann::json to_json() const;
+};
+
+// The descriptor cube of an 8-bit grey image: `orientations` CV_32F planes of
+// its size. Pixels where `valid` (8-bit, optional) is 0, or next to one, are
+// zero in every plane: a frame's or map's edge is not an edge of the ground.
+std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& options, const cv::Mat& valid = cv::Mat());
+
+struct CfogMatch {
+  bool found = false;       // the search square had a peak
+  cv::Point2d top_left;     // sub-pixel, in the searched cube's pixels
+  double score = -1.0;      // zero-mean normalised correlation of the cubes at the peak, in [-1, 1]
+  double psr = 0.0;         // (peak - mean) / std of the rest of the square
+};
+
+// Where the template cube (a window) fits best in the larger search cube:
+// the zero-mean normalised correlation summed over planes at every integer
+// top-left (one DFT-based matchTemplate per plane), a parabola through the
+// peak's neighbours for the sub-pixel place.
+CfogMatch cfog_match(const std::vector<cv::Mat>& search, const std::vector<cv::Mat>& templ,
+                     const CfogOptions& options);
+
+}  // namespace hopnav

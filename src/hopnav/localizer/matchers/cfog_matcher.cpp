@@ -1,0 +1,70 @@
+// Local search by the CFOG descriptor (features/cfog.hpp): the window's cube
+// against the map's over the coarse search square around the prediction, the
+// best similarity's sub-pixel place, accepted by its own score and PSR. It
+// also verifies the global search's peaks, where the HOG MD across dates
+// refuses right places (levir-2date: MD 0.8-1.0 at most right peaks).
+#include "hopnav/features/cfog.hpp"
+#include "hopnav/localizer/matcher.hpp"
+
+namespace hopnav {
+namespace {
+
+class CfogMatcher final : public Matcher {
+ public:
+  CfogMatcher(const Map& map, const HopConfig& config, const LocalizerOptions& options, const Registrar& registrar)
+      : map_(map),
+        window_side_(config.hog.window),
+        reach_px_(config.search.coarse_side / 2),
+        options_(options.cfog),
+        registrar_(registrar) {}
+
+  LocalMatch match_near(const RectifiedFrame& frame, cv::Point2d predicted) override {
+    LocalMatch m;
+    m.level = SearchLevel::fine;
+    const cv::Rect middle = middle_window(frame.image, window_side_);
+    // The frame's cube over the whole rectified frame, then its middle: the
+    // gradients at the window's edge see real neighbours, as in the map.
+    const std::vector<cv::Mat> frame_cube = cfog_cube(frame.image, options_, frame.covered);
+    std::vector<cv::Mat> window;
+    for (const cv::Mat& p : frame_cube) window.push_back(p(middle));
+
+    const cv::Point2d top_left = registrar_.top_left_of(predicted);
+    // The map square every searched window lies in, plus the neighbours its
+    // edge gradients see.
+    const int border = 1 + static_cast<int>(std::ceil(3.0 * options_.sigma_px));
+    const cv::Rect wanted(static_cast<int>(std::lround(top_left.x)) - reach_px_ - border,
+                          static_cast<int>(std::lround(top_left.y)) - reach_px_ - border,
+                          window_side_ + 2 * (reach_px_ + border), window_side_ + 2 * (reach_px_ + border));
+    const cv::Rect area = wanted & cv::Rect(0, 0, map_.width(), map_.height());
+    if (area.width < window_side_ + 2 * border || area.height < window_side_ + 2 * border) return m;
+    const std::vector<cv::Mat> map_cube = cfog_cube(map_.grey()(area), options_, map_.valid()(area));
+    const cv::Rect inner(border, border, area.width - 2 * border, area.height - 2 * border);
+    std::vector<cv::Mat> search;
+    for (const cv::Mat& p : map_cube) search.push_back(p(inner));
+    const CfogMatch r = cfog_match(search, window, options_);
+    if (!r.found) return m;
+    const cv::Point2d found(area.x + border + r.top_left.x, area.y + border + r.top_left.y);
+    m.centre = registrar_.centre_of(found);
+    m.md = 1.0 - r.score;
+    m.psr = r.psr;
+    m.fixed = r.score >= options_.min_score && r.psr >= options_.min_psr;
+    return m;
+  }
+  bool on_global_md_scale() const override { return false; }
+  bool verifies_global_peaks() const override { return true; }
+
+ private:
+  const Map& map_;
+  const int window_side_, reach_px_;
+  const CfogOptions options_;
+  const Registrar& registrar_;
+};
+
+}  // namespace
+
+std::unique_ptr<Matcher> make_cfog_matcher(const Map& map, const HopConfig& config, const LocalizerOptions& options,
+                                           const Registrar& registrar) {
+  return std::make_unique<CfogMatcher>(map, config, options, registrar);
+}
+
+}  // namespace hopnav
