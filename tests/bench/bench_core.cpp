@@ -3,9 +3,11 @@
 #include <benchmark/benchmark.h>
 
 #include "hopnav/config/hop_config.hpp"
+#include "hopnav/features/cfog.hpp"
 #include "hopnav/features/descriptor_distance.hpp"
 #include "hopnav/features/window_descriptor.hpp"
 #include "hopnav/geo/map_builder.hpp"
+#include "hopnav/localizer/matcher.hpp"
 #include "hopnav/search/global_search.hpp"
 #include "hopnav/search/particle_search.hpp"
 
@@ -97,6 +99,33 @@ void BM_GlobalSearch(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(g.locate(frame));
 }
 BENCHMARK(BM_GlobalSearch)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The CFOG descriptor of a rectified frame (window + margins), and the whole
+// local match (frame and map cubes, coarse-to-fine correlation) for each
+// window side of the per-frame geometry.
+void BM_CfogCube(benchmark::State& state) {
+  const int side = static_cast<int>(state.range(0)) + 16;
+  const cv::Mat frame = demo_map().grey()(cv::Rect(300, 300, side, side)).clone();
+  for (auto _ : state) benchmark::DoNotOptimize(hopnav::cfog_cube(frame, hopnav::CfogOptions{}));
+}
+BENCHMARK(BM_CfogCube)->Arg(96)->Arg(192)->Unit(benchmark::kMicrosecond);
+
+void BM_CfogLocalMatch(benchmark::State& state) {
+  hopnav::HopConfig c = hopnav::HopConfig::from_preset("hopnav");
+  c.hog.window = static_cast<int>(state.range(0));
+  c.hog.cell = c.hog.window / 12;
+  c.hog.block = 2 * c.hog.cell;
+  c.hog.stride = c.hog.cell;
+  hopnav::Registrar registrar(demo_map(), c);
+  const auto matcher = hopnav::make_matcher(demo_map(), c, c.localizer, registrar);
+  hopnav::RectifiedFrame f;
+  const int side = c.hog.window + 16;
+  f.image = demo_map().grey()(cv::Rect(300, 300, side, side)).clone();
+  f.covered = cv::Mat(f.image.size(), CV_8U, cv::Scalar(255));
+  const cv::Point2d truth = registrar.centre_of(cv::Point2d(308, 308));
+  for (auto _ : state) benchmark::DoNotOptimize(matcher->match_near(f, truth + cv::Point2d(7, -5)));
+}
+BENCHMARK(BM_CfogLocalMatch)->Arg(96)->Arg(144)->Arg(192)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

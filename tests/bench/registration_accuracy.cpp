@@ -11,6 +11,52 @@
 #include "hopnav/core/statistics.hpp"
 
 namespace {
+// The two dates of a pair are displaced against each other by a smooth field
+// (LEVIR 1-9 px, Sentinel-2 ~2 px, Puerto Rico 17 px): fitted per pair as an
+// affine map of the window centre, on the matches within kFitPx of the
+// georeference, trimmed of those farther than kTrimPx from the fit, so that
+// errors can also be read against the pair's own displacement.
+constexpr double kFitPx = 10.0;
+constexpr double kTrimPx = 2.0;
+constexpr int kFitRounds = 3;
+
+std::vector<double> errors_after_displacement(const std::vector<hopnav::CropTrial>& trials) {
+  std::vector<bool> use(trials.size());
+  for (size_t i = 0; i < trials.size(); ++i) use[i] = trials[i].error_px <= kFitPx;
+  cv::Mat coeffs;  // 3 x 2: offset = [x y 1] * coeffs
+  for (int round = 0; round < kFitRounds; ++round) {
+    cv::Mat a(0, 3, CV_64F), b(0, 2, CV_64F);
+    for (size_t i = 0; i < trials.size(); ++i) {
+      if (!use[i]) continue;
+      const auto& t = trials[i];
+      const cv::Point2d d = t.result.centre - t.truth;
+      a.push_back(cv::Mat(cv::Matx13d(t.truth.x, t.truth.y, 1.0)));
+      b.push_back(cv::Mat(cv::Matx12d(d.x, d.y)));
+    }
+    if (a.rows < 6) return {};
+    cv::solve(a, b, coeffs, cv::DECOMP_SVD);
+    for (size_t i = 0; i < trials.size(); ++i) {
+      const auto& t = trials[i];
+      const cv::Mat f = cv::Mat(cv::Matx13d(t.truth.x, t.truth.y, 1.0)) * coeffs;
+      const cv::Point2d d = t.result.centre - t.truth - cv::Point2d(f.at<double>(0), f.at<double>(1));
+      use[i] = t.error_px <= kFitPx && cv::norm(d) <= kTrimPx;
+    }
+  }
+  std::vector<double> out;
+  for (const auto& t : trials) {
+    const cv::Mat f = cv::Mat(cv::Matx13d(t.truth.x, t.truth.y, 1.0)) * coeffs;
+    out.push_back(cv::norm(t.result.centre - t.truth - cv::Point2d(f.at<double>(0), f.at<double>(1))));
+  }
+  return out;
+}
+
+double share_within(const std::vector<double>& errors, double px) {
+  if (errors.empty()) return 0.0;
+  size_t n = 0;
+  for (double e : errors) n += e <= px;
+  return static_cast<double>(n) / static_cast<double>(errors.size());
+}
+
 const char* kUsage = R"(usage: hop-bench-accuracy --map RASTER... [--world RASTER...] [options]
   --px-per-m K        grid (default: finest input)
   --preset NAME       paper | hopnav (default hopnav), or --config FILE
@@ -24,7 +70,7 @@ const char* kUsage = R"(usage: hop-bench-accuracy --map RASTER... [--world RASTE
   --blur SIGMA        global search pre-smoothing
   --signal S          global search signal (grey | gradient | orientation | orientation2)
   --matcher M         local matcher: hop (HOG particle search, default) | cfog | ncc | gradient_ncc
-  --window PX         window side (cells scale with it: 12 across)
+  --window PX         window side (cells scale with it: 12 across; --cell after it)
   --min-psr P         cfog: the PSR a match needs    --min-score S   cfog: the score it needs
 )";
 
@@ -41,15 +87,15 @@ int run(int argc, char** argv) {
                                            : hopnav::HopConfig::from_preset(args.one("preset", "hopnav"));
   c.map.rasters = args.all("map");
   c.map.px_per_m = args.number("px-per-m", c.map.px_per_m);
-  if (args.has("cell")) {
-    c.hog.cell = static_cast<int>(args.number("cell", 32));
+  if (args.has("window")) {
+    c.hog.window = args.integer("window", c.hog.window, 24, 4096);
+    c.hog.cell = c.hog.window / 12;
     c.hog.block = 2 * c.hog.cell;
     c.hog.stride = c.hog.cell;
     c.hog.validate();
   }
-  if (args.has("window")) {
-    c.hog.window = args.integer("window", c.hog.window, 24, 4096);
-    c.hog.cell = c.hog.window / 12;
+  if (args.has("cell")) {
+    c.hog.cell = static_cast<int>(args.number("cell", 32));
     c.hog.block = 2 * c.hog.cell;
     c.hog.stride = c.hog.cell;
     c.hog.validate();
@@ -101,6 +147,16 @@ int run(int argc, char** argv) {
               100 * hopnav::fraction_within(right, 1e9, true),
               100 * hopnav::fraction_within(right, 3, true), hopnav::median_error_px(right),
               ms / static_cast<double>(right.size()));
+  {
+    std::vector<double> raw;
+    for (const auto& t : right) raw.push_back(t.error_px);
+    const std::vector<double> relative = errors_after_displacement(right);
+    std::printf("table: within 1 / 1.5 px and median, against the georeference: %.1f %% / %.1f %% / %.2f px; "
+                "after the pair's displacement: %.1f %% / %.1f %% / %.2f px\n",
+                100 * share_within(raw, 1.0), 100 * share_within(raw, 1.5), hopnav::median(raw),
+                100 * share_within(relative, 1.0), 100 * share_within(relative, 1.5),
+                relative.empty() ? -1.0 : hopnav::median(relative));
+  }
   using hopnav::median;
   std::vector<double> best_errors;
   size_t best_within3 = 0;

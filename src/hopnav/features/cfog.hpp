@@ -28,6 +28,10 @@ struct CfogOptions {
   double min_score = 0.06;
   double min_psr = 4.0;
   int psr_exclusion_px = 3;  // the PSR's sidelobes start this far from the peak
+  // Search the square at half resolution first, then climb to the peak at
+  // full resolution (a quarter of the cost); false: the full square at full
+  // resolution.
+  bool coarse_to_fine = true;
 
   void read(JsonReader& in);
   nlohmann::json to_json() const;
@@ -46,9 +50,10 @@ struct CfogMatch {
 };
 
 // Where the template cube (a window) fits best in the larger search cube:
-// the zero-mean normalised correlation summed over planes at every integer
-// top-left (one DFT-based matchTemplate per plane), a parabola through the
-// peak's neighbours for the sub-pixel place.
+// the zero-mean normalised correlation summed over planes (in the frequency
+// domain, spectra summed over planes), coarse to fine if so configured, a
+// parabola through the peak's neighbours for the sub-pixel place. The PSR is
+// the searched surface's (the half-resolution one when coarse to fine).
 CfogMatch cfog_match(const std::vector<cv::Mat>& search, const std::vector<cv::Mat>& templ,
                      const CfogOptions& options);
 

@@ -27,10 +27,9 @@ NccResult ncc_search(const cv::Mat& map_grey, const cv::Mat& window, cv::Point2d
   auto v = [&](int x, int y) { return static_cast<double>(scores.at<float>(y, x)); };
   if (at.x > 0 && at.x + 1 < scores.cols) p.x += parabola_vertex_offset(v(at.x - 1, at.y), best, v(at.x + 1, at.y));
   if (at.y > 0 && at.y + 1 < scores.rows) p.y += parabola_vertex_offset(v(at.x, at.y - 1), best, v(at.x, at.y + 1));
-  if (best >= min_score) {
-    r.accepted = true;
-    r.top_left = p + cv::Point2d(area.tl());
-  }
+  // The best place even when rejected, for diagnostics and benchmarks.
+  r.top_left = p + cv::Point2d(area.tl());
+  r.accepted = best >= min_score;
   return r;
 }
 

@@ -5,7 +5,7 @@ namespace hopnav {
 
 struct NccResult {
   bool accepted = false;
-  cv::Point2d top_left;  // sub-pixel, map px
+  cv::Point2d top_left;  // the best place, sub-pixel, map px (the prediction if the square is off the map)
   double score = -1.0;   // peak normalised cross-correlation
 };
 

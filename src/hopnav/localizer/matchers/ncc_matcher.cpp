@@ -37,7 +37,7 @@ class NccMatcher final : public Matcher {
     m.level = SearchLevel::coarse;
     m.md = 1.0 - r.score;
     m.fixed = r.accepted;
-    if (r.accepted) m.centre = registrar_.centre_of(r.top_left);
+    m.centre = registrar_.centre_of(r.top_left);  // a measurement only when fixed
     return m;
   }
   bool on_global_md_scale() const override { return false; }
