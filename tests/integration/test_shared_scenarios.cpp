@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 TEST(SharedScenarios, EveryStandardScenarioLoadsUnderItsName) {
   HOPNAV_REQUIRE_SHARED_DATA();
-  for (const char* name : {"turku-single", "levir-2date", "sentinel-2date", "demo"}) {
+  for (const char* name : {"turku-single", "levir-2date", "sentinel-2date", "demo", "levir-high", "levir-low"}) {
     const hopnav::Scenario s =
         hopnav::Scenario::load(hopnav::test::repo_path(std::string("config/scenarios/") + name + ".json"));
     EXPECT_EQ(s.name, name);
