@@ -32,6 +32,8 @@ nlohmann::json CfogOptions::to_json() const {
           {"min_psr", min_psr}, {"psr_exclusion_px", psr_exclusion_px}, {"coarse_to_fine", coarse_to_fine}};
 }
 
+int cfog_reach_px(const CfogOptions& o) { return 1 + static_cast<int>(std::ceil(kGaussianSigmas * o.sigma_px)); }
+
 std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& o, const cv::Mat& valid) {
   if (grey.type() != CV_8UC1) throw Error("cfog: the image must be 8-bit grey");
   cv::Mat gx, gy;
@@ -62,7 +64,7 @@ std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& o, const 
   inverse_norm.setTo(0, energy < kFlatEnergy);
   if (!valid.empty()) {
     // The Sobel kernel and the Gaussian reach this far past an invalid pixel.
-    const int reach = 1 + ksize / 2;
+    const int reach = cfog_reach_px(o);
     cv::Mat invalid;
     cv::erode(valid, invalid, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1)));
     inverse_norm.setTo(0, invalid == 0);

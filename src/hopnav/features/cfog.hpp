@@ -42,6 +42,10 @@ struct CfogOptions {
 // zero in every plane: a frame's or map's edge is not an edge of the ground.
 std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& options, const cv::Mat& valid = cv::Mat());
 
+// How far past a pixel the cube's value depends on the image (Sobel and
+// Gaussian supports): a cut-out needs this border to equal the whole's.
+int cfog_reach_px(const CfogOptions& options);
+
 struct CfogMatch {
   bool found = false;       // the search square had a peak
   cv::Point2d top_left;     // sub-pixel, in the searched cube's pixels

@@ -31,7 +31,7 @@ class CfogMatcher final : public Matcher {
     const cv::Point2d top_left = registrar_.top_left_of(predicted);
     // The map square every searched window lies in, plus the neighbours its
     // edge gradients see.
-    const int border = 1 + static_cast<int>(std::ceil(3.0 * options_.sigma_px));
+    const int border = cfog_reach_px(options_);
     const cv::Rect wanted(static_cast<int>(std::lround(top_left.x)) - reach_px_ - border,
                           static_cast<int>(std::lround(top_left.y)) - reach_px_ - border,
                           window_side_ + 2 * (reach_px_ + border), window_side_ + 2 * (reach_px_ + border));

@@ -1,0 +1,107 @@
+// The CFOG descriptor and its matching, on the embedded demo imagery (two
+// Sentinel-2 dates, 10 m px).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <opencv2/imgproc.hpp>
+
+#include "hopnav/features/cfog.hpp"
+#include "support/demo_maps.hpp"
+
+using hopnav::test::demo_map;
+using hopnav::test::demo_world;
+
+namespace {
+constexpr int kWindow = 96;
+constexpr int kReach = 20;                       // the matcher's search square: +-20 px
+const cv::Point kWindowAt(400, 380);             // a textured part of both dates
+
+std::vector<cv::Mat> cut(const std::vector<cv::Mat>& cube, cv::Rect r) {
+  std::vector<cv::Mat> out;
+  for (const cv::Mat& p : cube) out.push_back(p(r).clone());
+  return out;
+}
+}  // namespace
+
+// Every pixel with gradient is a unit vector of non-negative entries; the
+// planes are the same for the image and its negative (contrast that reverses
+// between seasons or sensors).
+TEST(Cfog, CubeIsUnitLengthAndBlindToContrastReversal) {
+  const cv::Mat grey = demo_map().grey()(cv::Rect(300, 300, 128, 128)).clone();
+  const hopnav::CfogOptions o;
+  const auto cube = hopnav::cfog_cube(grey, o);
+  ASSERT_EQ(cube.size(), 9u);
+  cv::Mat energy = cv::Mat::zeros(grey.size(), CV_32F);
+  for (const cv::Mat& p : cube) {
+    double lo = 0.0;
+    cv::minMaxLoc(p, &lo);
+    EXPECT_GE(lo, 0.0);
+    cv::accumulateSquare(p, energy);
+  }
+  cv::Mat unit = cv::abs(energy - 1.0F) < 1e-4F;
+  EXPECT_GT(cv::countNonZero(unit), 0.95 * static_cast<double>(grey.total()));
+  const auto negative = hopnav::cfog_cube(255 - grey, o);
+  for (size_t k = 0; k < cube.size(); ++k) EXPECT_LT(cv::norm(cube[k], negative[k], cv::NORM_INF), 1e-5);
+}
+
+// Pixels next to invalid ones are zero: a frame's edge is not an edge of the ground.
+TEST(Cfog, InvalidPixelsAndTheirNeighboursAreZero) {
+  const cv::Mat grey = demo_map().grey()(cv::Rect(300, 300, 64, 64)).clone();
+  cv::Mat valid(grey.size(), CV_8U, cv::Scalar(255));
+  valid(cv::Rect(0, 0, 32, 64)).setTo(0);
+  const hopnav::CfogOptions o;
+  const auto cube = hopnav::cfog_cube(grey, o, valid);
+  const int reach = hopnav::cfog_reach_px(o);
+  for (const cv::Mat& p : cube) {
+    EXPECT_EQ(cv::countNonZero(p(cv::Rect(0, 0, 32 + reach, 64))), 0);
+    EXPECT_GT(cv::countNonZero(p(cv::Rect(32 + reach, 0, 32 - reach, 64))), 0);
+  }
+}
+
+// The second date's window found in the first date's square around a
+// prediction 7 px off: the dates' own georeference shift is ~2 px (18 m
+// north, 6 m east), so the match lands within 3 px of the grid position, with
+// a distinct peak; coarse to fine agrees with the full-resolution search.
+TEST(Cfog, FindsTheSecondDateInTheFirstDatesSquare) {
+  const hopnav::CfogOptions o;
+  const int border = hopnav::cfog_reach_px(o);
+  const cv::Rect square(kWindowAt.x - kReach - 7 - border, kWindowAt.y - kReach + 5 - border,
+                        kWindow + 2 * (kReach + border), kWindow + 2 * (kReach + border));
+  const auto map_cube = hopnav::cfog_cube(demo_map().grey()(square), o, demo_map().valid()(square));
+  const auto search = cut(map_cube, cv::Rect(border, border, square.width - 2 * border, square.height - 2 * border));
+  const cv::Rect frame_area(kWindowAt.x - 8, kWindowAt.y - 8, kWindow + 16, kWindow + 16);
+  const auto frame_cube = hopnav::cfog_cube(demo_world().grey()(frame_area), o);
+  const auto window = cut(frame_cube, cv::Rect(8, 8, kWindow, kWindow));
+  const cv::Point2d truth(kReach + 7, kReach - 5);  // the window's top-left in the search square
+
+  const hopnav::CfogMatch coarse_to_fine = hopnav::cfog_match(search, window, o);
+  hopnav::CfogOptions full_options = o;
+  full_options.coarse_to_fine = false;
+  const hopnav::CfogMatch full = hopnav::cfog_match(search, window, full_options);
+  ASSERT_TRUE(coarse_to_fine.found);
+  ASSERT_TRUE(full.found);
+  std::printf("second date found at (%.2f, %.2f) for (%.0f, %.0f): score %.3f, PSR %.2f (full resolution (%.2f, %.2f))\n",
+              coarse_to_fine.top_left.x, coarse_to_fine.top_left.y, truth.x, truth.y, coarse_to_fine.score,
+              coarse_to_fine.psr, full.top_left.x, full.top_left.y);
+  EXPECT_LT(cv::norm(coarse_to_fine.top_left - truth), 3.0);
+  EXPECT_LT(cv::norm(coarse_to_fine.top_left - full.top_left), 1.0);
+  EXPECT_NEAR(coarse_to_fine.score, full.score, 0.05);
+  EXPECT_GE(coarse_to_fine.score, o.min_score);
+  EXPECT_GE(coarse_to_fine.psr, o.min_psr);
+}
+
+// A window of one place searched in a square that does not hold it: the
+// peak is not distinct enough to pass the matcher's test.
+TEST(Cfog, AWrongSquareFailsTheTest) {
+  const hopnav::CfogOptions o;
+  const int side = kWindow + 2 * kReach;
+  const auto search = hopnav::cfog_cube(demo_map().grey()(cv::Rect(150, 560, side, side)), o);
+  const auto window =
+      cut(hopnav::cfog_cube(demo_world().grey()(cv::Rect(kWindowAt, cv::Size(kWindow, kWindow))), o),
+          cv::Rect(0, 0, kWindow, kWindow));
+  const hopnav::CfogMatch m = hopnav::cfog_match(search, window, o);
+  ASSERT_TRUE(m.found);
+  std::printf("wrong square: score %.3f, PSR %.2f\n", m.score, m.psr);
+  EXPECT_FALSE(m.score >= o.min_score && m.psr >= o.min_psr) << "score " << m.score << " psr " << m.psr;
+}
