@@ -44,18 +44,18 @@ Localizer::Localizer(const Map& map, const HopConfig& config)
       config_(config),
       options_(config.localizer),
       camera_(config.camera),
+      hog_layouts_(matching_layouts(config.hog, config.localizer.geometry)),
       global_(std::make_shared<SharedGlobalSearch>(map, config.global)),
       tracker_(config.localizer.tracker),
       attitude_(kSensorCapacity),
       altitude_(kSensorCapacity) {
   // Every layout's HOG tiles are built when a frame first needs them.
-  for (const HogOptions& hog : matching_layouts(config.hog, config.localizer.geometry)) {
+  for (const HogOptions& hog : hog_layouts_) {
     auto layout = std::make_unique<Layout>();
     layout->config = config;
     layout->config.hog = hog;
     layout->registrar = std::make_unique<Registrar>(map, layout->config, cv::Rect(), global_);
     layout->matcher = make_matcher(map, layout->config, config.localizer, *layout->registrar);
-    largest_window_ = std::max(largest_window_, hog.window);
     layouts_.push_back(std::move(layout));
   }
 }
@@ -180,6 +180,15 @@ bool Localizer::match_near(FrameView& view, cv::Point2d predicted, double sigma_
 
 bool Localizer::global_fix(FrameView& view, cv::Point2d near, double radius_m, Estimate& e, cv::Point2d* fix) {
   const auto start = Clock::now();
+  const std::optional<cv::Point2d> centre = global_window_centre(view, near, radius_m, e);
+  e.times.global_ms = ms_since(start);
+  if (!centre) return false;
+  *fix = *centre - view.offset_px;
+  return true;
+}
+
+std::optional<cv::Point2d> Localizer::global_window_centre(FrameView& view, cv::Point2d near, double radius_m,
+                                                           Estimate& e) {
   const Registration r =
       view.layout.registrar->locate_global(view.frame.image, near + view.offset_px, radius_m * map_.px_per_m());
   e.level = SearchLevel::global;
@@ -187,31 +196,21 @@ bool Localizer::global_fix(FrameView& view, cv::Point2d near, double radius_m, E
   e.md = r.md;
   e.psr = r.psr;
   Matcher& matcher = *view.layout.matcher;
-  if (!(matcher.verifies_global_peaks() ? r.found : r.fixed)) {
-    e.times.global_ms = ms_since(start);
-    return false;
-  }
+  if (!(matcher.verifies_global_peaks() ? r.found : r.fixed)) return std::nullopt;
   if (r.psr < options_.global_min_psr) {
     count(Reason::global_fix_weak_psr);
-    e.times.global_ms = ms_since(start);
-    return false;
+    return std::nullopt;
   }
-  cv::Point2d centre = r.centre;
-  if (matcher.verifies_global_peaks()) {
-    // The matcher's own test at the peak decides, and its place is the fix.
-    const LocalMatch check = matcher.match_near(view.frame, r.centre);
-    e.md = check.md;
-    e.psr = check.psr;
-    if (!check.fixed) {
-      count(Reason::global_peak_not_verified);
-      e.times.global_ms = ms_since(start);
-      return false;
-    }
-    centre = check.centre;
+  if (!matcher.verifies_global_peaks()) return r.centre;
+  // The matcher's own test at the peak decides, and its place is the fix.
+  const LocalMatch check = matcher.match_near(view.frame, r.centre);
+  e.md = check.md;
+  e.psr = check.psr;
+  if (!check.fixed) {
+    count(Reason::global_peak_not_verified);
+    return std::nullopt;
   }
-  e.times.global_ms = ms_since(start);
-  *fix = centre - view.offset_px;
-  return true;
+  return check.centre;
 }
 
 Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) { return register_motion(motion(t_ns, grey)); }
@@ -256,15 +255,13 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   auto t = Clock::now();
   // Rectified around where the window goes, large enough for the largest
   // layout; the largest window the frame covers is matched.
-  const int side = largest_window_ + 2 * options_.frame_margin_px;
+  const int side = hog_layouts_.front().window + 2 * options_.frame_margin_px;
   const cv::Point2d offset_m = window_offset_m(camera_, attitude->attitude, *altitude, options_.geometry);
   m.window_offset_px = {offset_m.x * map_.px_per_m(), -offset_m.y * map_.px_per_m()};
   m.rectified = rectify_frame(grey, camera_, attitude->attitude, *altitude, map_.px_per_m(), side,
                               options_.distortion, offset_m);
   m.times.rectify_ms = ms_since(t);
-  std::vector<HogOptions> layouts;
-  for (const auto& layout : layouts_) layouts.push_back(layout->config.hog);
-  m.layout = choose_layout(m.rectified, layouts, options_.min_coverage);
+  m.layout = choose_layout(m.rectified, hog_layouts_, options_.min_coverage);
   // A frame too small for every window (very low altitude, steep tilt)
   // still carries the optical flow; it is only not registered.
   m.can_register = m.layout >= 0;
@@ -382,7 +379,7 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
   // The local search's distance can be held against a re-initialisation's
   // when both are the same matcher's: HOG MD for HOP, or the matcher's own
   // for one that verifies the global peaks itself.
-  const bool on_global_scale =
+  const bool comparable_with_reinit =
       view.layout.matcher->on_global_md_scale() || view.layout.matcher->verifies_global_peaks();
   NearTrack near;
   near.track_px = track_.position_px;
@@ -394,7 +391,7 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
   // The best MD the local search found near the track (its fix's, or the
   // rejected one's).
   near.md = e.md;
-  near.md_comparable = searched && on_global_scale;
+  near.md_comparable = searched && comparable_with_reinit;
   if (fallback_ && !near.fixed) {
     // The re-initialisation was not confirmed: back to the track before it,
     // which gets its own local search (the one above was around the
@@ -411,7 +408,7 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
     if (searched) {
       near.fixed = match_near(view, near.track_px, track_.sigma_m, e, &near.fix_px);
       near.md = e.md;
-      near.md_comparable = on_global_scale;
+      near.md_comparable = comparable_with_reinit;
     }
   }
   fallback_.reset();

@@ -161,8 +161,10 @@ class Localizer {
 
   // One local match with the localiser's own tests on top (MD rise, gate).
   bool match_near(FrameView& view, cv::Point2d predicted, double sigma_m, Estimate& e, cv::Point2d* fix);
-  // Global search (radius_m 0: the whole map) with the PSR test.
+  // Global search (radius_m 0: the whole map) with the PSR test, timed.
   bool global_fix(FrameView& view, cv::Point2d near, double radius_m, Estimate& e, cv::Point2d* fix);
+  // ... its window centre, if one passes the tests.
+  std::optional<cv::Point2d> global_window_centre(FrameView& view, cv::Point2d near, double radius_m, Estimate& e);
 
   // A track moved by one flow step, its 1-sigma grown by the step's.
   void carry(Track& track, const FrameMotion& m) const;
@@ -176,9 +178,9 @@ class Localizer {
   HopConfig config_;
   LocalizerOptions options_;
   CameraOptions camera_;
+  std::vector<HogOptions> hog_layouts_;          // largest window first
   std::shared_ptr<SharedGlobalSearch> global_;  // one for every layout
-  std::vector<std::unique_ptr<Layout>> layouts_;  // largest window first
-  int largest_window_ = 0;
+  std::vector<std::unique_ptr<Layout>> layouts_;  // one per hog_layouts_ entry
   FeatureTracker tracker_;
   AttitudeBuffer attitude_;
   ScalarBuffer altitude_;

@@ -21,17 +21,19 @@ class CfogMatcher final : public Matcher {
   LocalMatch match_near(const RectifiedFrame& frame, cv::Point2d predicted) override {
     LocalMatch m;
     m.level = SearchLevel::fine;
+    // The frame's cube over the window and the neighbours its edge
+    // gradients see (as in the map), not the whole rectified frame, which is
+    // cut for the largest layout.
+    const int border = cfog_reach_px(options_);
     const cv::Rect middle = middle_window(frame.image, window_side_);
-    // The frame's cube over the whole rectified frame, then its middle: the
-    // gradients at the window's edge see real neighbours, as in the map.
-    const std::vector<cv::Mat> frame_cube = cfog_cube(frame.image, options_, frame.covered);
+    const cv::Rect around = (middle + cv::Size(2 * border, 2 * border) - cv::Point(border, border)) &
+                            cv::Rect(0, 0, frame.image.cols, frame.image.rows);
+    const std::vector<cv::Mat> frame_cube = cfog_cube(frame.image(around), options_, frame.covered(around));
     std::vector<cv::Mat> window;
-    for (const cv::Mat& p : frame_cube) window.push_back(p(middle));
+    for (const cv::Mat& p : frame_cube) window.push_back(p(middle - around.tl()));
 
     const cv::Point2d top_left = registrar_.top_left_of(predicted);
-    // The map square every searched window lies in, plus the neighbours its
-    // edge gradients see.
-    const int border = cfog_reach_px(options_);
+    // The map square every searched window lies in, plus the same neighbours.
     const cv::Rect wanted(static_cast<int>(std::lround(top_left.x)) - reach_px_ - border,
                           static_cast<int>(std::lround(top_left.y)) - reach_px_ - border,
                           window_side_ + 2 * (reach_px_ + border), window_side_ + 2 * (reach_px_ + border));
