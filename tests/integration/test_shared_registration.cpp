@@ -50,6 +50,14 @@ constexpr double kCfogFloorWithin3px = 0.33;       // measured 40 %
 constexpr double kCfogFloorFixedWithin3px = 0.18;  // measured 24 %
 constexpr int kCfogMostWrongAccepted = 3;          // of 100; measured 0
 
+// The CFOG matcher as the hopnav preset configures it, on the registrar's
+// map, window and search square.
+std::unique_ptr<hopnav::Matcher> cfog_matcher(const hopnav::Map& map, hopnav::Registrar& registrar) {
+  hopnav::HopConfig c = hopnav::HopConfig::from_preset("hopnav");
+  c.localizer.matcher = "cfog";
+  return hopnav::make_matcher(map, c, c.localizer, registrar);
+}
+
 // Crops whose mean gradient is below this are blank fields (README, "Accuracy").
 constexpr double kTextured = 4.0;
 
@@ -137,10 +145,8 @@ TEST_F(TwoDates, LocalSearchSuccessRate) {
 // against 21 % (LEVIR's two dates are themselves displaced by 1-9 px).
 TEST_F(TwoDates, CfogFindsSecondDateCropsFarMoreOftenThanHog) {
   HOPNAV_REQUIRE_SHARED_DATA();
-  hopnav::HopConfig c = hopnav::HopConfig::from_preset("hopnav");
-  hopnav::Registrar r(*map_, c);
-  c.localizer.matcher = "cfog";
-  const auto cfog = hopnav::make_matcher(*map_, c, c.localizer, r);
+  hopnav::Registrar r(*map_, hopnav::HopConfig::from_preset("hopnav"));
+  const auto cfog = cfog_matcher(*map_, r);
   const auto by_cfog = hopnav::run_crop_trials(*map_, *world_, r, crops(100, 21), hopnav::locate_by(*cfog));
   const auto by_hog = hopnav::run_crop_trials(*map_, *world_, r, crops(100, 21), false);
   for (double px : {1.5, 3.0, 5.0, 10.0}) {
@@ -162,10 +168,8 @@ TEST_F(TwoDates, CfogFindsSecondDateCropsFarMoreOftenThanHog) {
 // its own test (the wrong fixes the localiser would otherwise accept).
 TEST_F(TwoDates, CfogRefusesWrongPlacesOnASecondDatePatch) {
   HOPNAV_REQUIRE_SHARED_DATA();
-  hopnav::HopConfig c = hopnav::HopConfig::from_preset("hopnav");
-  hopnav::Registrar r(*map_, c);
-  c.localizer.matcher = "cfog";
-  const auto cfog = hopnav::make_matcher(*map_, c, c.localizer, r);
+  hopnav::Registrar r(*map_, hopnav::HopConfig::from_preset("hopnav"));
+  const auto cfog = cfog_matcher(*map_, r);
   hopnav::CropTrialOptions o = crops(100, 22);
   o.wrong_offset_px = 120.0;
   const auto trials = hopnav::run_crop_trials(*map_, *world_, r, o, hopnav::locate_by(*cfog));

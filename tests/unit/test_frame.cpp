@@ -5,6 +5,9 @@
 
 #include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/sim/trajectory.hpp"
+#include "support/synthetic_frames.hpp"
+
+using hopnav::test::textured_frame;
 
 namespace {
 
@@ -14,14 +17,6 @@ hopnav::CameraOptions camera() {
   c.cx = 319.5;
   c.cy = 239.5;
   return c;
-}
-
-// A raw frame with no zero pixel, so the warped image is 0 exactly where the
-// frame does not reach.
-cv::Mat textured_frame() {
-  cv::Mat raw(480, 640, CV_8U);
-  cv::randu(raw, 1, 256);
-  return raw;
 }
 
 // Covered pixels, one pixel in from the mask's edge, hold image. Outside it

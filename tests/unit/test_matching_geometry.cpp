@@ -8,6 +8,9 @@
 #include "hopnav/core/error.hpp"
 #include "hopnav/localizer/matching_geometry.hpp"
 #include "hopnav/sim/trajectory.hpp"
+#include "support/synthetic_frames.hpp"
+
+using hopnav::test::textured_frame;
 
 namespace {
 
@@ -17,12 +20,6 @@ hopnav::CameraOptions camera() {
   c.cx = 319.5;
   c.cy = 239.5;
   return c;
-}
-
-cv::Mat textured_frame() {
-  cv::Mat raw(480, 640, CV_8U);
-  cv::randu(raw, 1, 256);
-  return raw;
 }
 
 constexpr double kPxPerM = 2.0;  // LEVIR's map grid
