@@ -5,6 +5,7 @@
 
 #include "dds/qos.hpp"
 #include "hopnav/geo/geodesy.hpp"
+#include "hopnav/localizer/uncertainty.hpp"
 #include "sensor_msgs/msg/NavSatStatus.h"
 #include "messages/output_messages.hpp"
 #include "messages/stamp.hpp"
@@ -112,7 +113,8 @@ void NavigationNode::heard_pose(const std::string& ns, const geographic_msgs::ms
   v.t_ns = messages::to_nanoseconds(m.header().stamp());
   v.lat = m.pose().pose().position().latitude();
   v.lon = m.pose().pose().position().longitude();
-  v.sigma_m = std::sqrt(std::max(0.0, m.pose().covariance()[0]));
+  const auto& c = m.pose().covariance();
+  v.sigma_m = horizontal_sigma_m(cv::Matx22d(c[0], c[1], c[6], c[7]));
   ++v.poses;
 }
 

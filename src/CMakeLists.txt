@@ -33,6 +33,7 @@ add_library(hopnav_core
   hopnav/localizer/matchers/ncc_matcher.cpp
   hopnav/localizer/reasons.cpp
   hopnav/localizer/reinit_policy.cpp
+  hopnav/localizer/uncertainty.cpp
   hopnav/localizer/sensor_buffer.cpp
   hopnav/motion/feature_tracker.cpp
   hopnav/motion/lucas_kanade.cpp
@@ -47,6 +48,7 @@ add_library(hopnav_core
   hopnav/search/ncc_search.cpp
   hopnav/search/particle_search.cpp
   hopnav/search/particle_search_options.cpp
+  hopnav/search/peak_covariance.cpp
   hopnav/search/registrar.cpp
   hopnav/search/search_scores.cpp
 )

@@ -30,10 +30,13 @@ geographic_msgs::msg::GeoPoseWithCovarianceStamped to_geopose(const PipelineOutp
   pose.orientation().y(q.y());
   pose.orientation().z(q.z());
   pose.orientation().w(q.w());
+  // Row-major 6 x 6 over (east, north, up, roll, pitch, yaw).
   std::array<double, 36> cov{};
-  const double horizontal = out.estimate.sigma_m * out.estimate.sigma_m;
-  cov[0] = horizontal;
-  cov[7] = horizontal;
+  const cv::Matx22d& h = out.estimate.covariance_en_m2;
+  cov[0] = h(0, 0);
+  cov[1] = h(0, 1);
+  cov[6] = h(1, 0);
+  cov[7] = h(1, 1);
   cov[14] = kUnknownVariance;
   cov[21] = cov[28] = cov[35] = kUnknownVariance;
   m.pose().covariance(cov);
@@ -51,9 +54,10 @@ sensor_msgs::msg::NavSatFix to_navsatfix(const PipelineOutput& out) {
   m.latitude(out.estimate.position.lat);
   m.longitude(out.estimate.position.lon);
   m.altitude(kNaN);
-  const double horizontal = out.estimate.sigma_m * out.estimate.sigma_m;
-  m.position_covariance({horizontal, 0, 0, 0, horizontal, 0, 0, 0, kUnknownVariance});
-  m.position_covariance_type(NavSatFix_Constants::COVARIANCE_TYPE_DIAGONAL_KNOWN);
+  // Row-major 3 x 3, east-north-up (the message's convention).
+  const cv::Matx22d& h = out.estimate.covariance_en_m2;
+  m.position_covariance({h(0, 0), h(0, 1), 0, h(1, 0), h(1, 1), 0, 0, 0, kUnknownVariance});
+  m.position_covariance_type(NavSatFix_Constants::COVARIANCE_TYPE_KNOWN);
   return m;
 }
 

@@ -79,7 +79,19 @@ int run(int argc, char** argv) {
     std::printf("%s rectify %.2f flow %.2f search %.2f global %.2f cpu %.2f; ", r.name.c_str(), r.rectify_ms, r.flow_ms,
                 r.search_ms, r.global_ms_mean, r.cpu_ms_median);
   }
-  std::printf("\n");
+  std::printf("\n\ncovariance (errors inside the 1-sigma / 95 %% ellipse, NEES mean / median; "
+              "a true 2-D Gaussian: 39 %%, 95 %%, 2 / 1.4):\n");
+  for (const auto& r : reports) {
+    const auto row = [](const char* what, const hopnav::CovarianceConsistency& c) {
+      std::printf("  %-10s %4d  %5.1f%% %5.1f%%  %7.2f %6.2f", what, c.estimates, 100 * c.within_1sigma,
+                  100 * c.within_95, c.nees_mean, c.nees_median);
+    };
+    std::printf("%-10s", r.name.c_str());
+    row("all", r.covariance);
+    row("registered", r.covariance_registered);
+    row("predicted", r.covariance_predicted);
+    std::printf("\n");
+  }
   for (const auto& r : reports) {
     std::printf("%s: frames per window (px):", r.name.c_str());
     for (const auto& [side, n] : r.windows) std::printf(" %d: %d", side, n);
@@ -92,14 +104,15 @@ int run(int argc, char** argv) {
   }
   if (args.has("frames-csv")) {
     std::ofstream csv(args.one("frames-csv"));
-    csv << "method,frame,t_s,accepted,reason,state,level,window_px,md,psr,sigma_m,error_m,truth_x,truth_y,x,y\n";
+    csv << "method,frame,t_s,accepted,reason,state,level,window_px,md,psr,sigma_m,cov_ee,cov_en,cov_nn,error_m,truth_x,truth_y,x,y\n";
     for (const auto& r : reports) {
       for (size_t k = 0; k < r.frames.size(); ++k) {
         const hopnav::FrameOutcome& f = r.frames[k];
         const hopnav::Estimate& e = f.estimate;
         csv << r.name << ',' << k << ',' << e.t_ns * 1e-9 << ',' << e.accepted << ',' << hopnav::name_of(e.reason)
             << ',' << hopnav::to_string(e.state) << ',' << hopnav::to_string(e.level) << ',' << e.window_px << ','
-            << e.md << ',' << e.psr << ',' << e.sigma_m << ',' << (e.has_position ? f.error_m : -1.0) << ','
+            << e.md << ',' << e.psr << ',' << e.sigma_m << ',' << e.covariance_en_m2(0, 0) << ','
+            << e.covariance_en_m2(0, 1) << ',' << e.covariance_en_m2(1, 1) << ',' << (e.has_position ? f.error_m : -1.0) << ','
             << f.truth_px.x << ',' << f.truth_px.y << ',' << e.map_px.x << ',' << e.map_px.y << '\n';
       }
     }

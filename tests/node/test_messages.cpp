@@ -145,19 +145,25 @@ TEST(OutputMessages, PoseFixAndStatusCarryTheEstimate) {
   out.estimate.has_position = true;
   out.estimate.state = hopnav::TrackState::predicted;
   out.estimate.position = {52.5, 13.25};
-  out.estimate.sigma_m = 3.0;
+  out.estimate.sigma_m = 3.1;
+  out.estimate.covariance_en_m2 = cv::Matx22d(9.0, 1.5, 1.5, 4.0);  // m^2, (east, north)
   out.estimate.md = 0.4;
   out.rejected = {{"no_attitude_at_frame_time", 2}};
   const auto pose = to_geopose(out);
   EXPECT_EQ(to_nanoseconds(pose.header().stamp()), 7000000001);
   EXPECT_DOUBLE_EQ(pose.pose().pose().position().latitude(), 52.5);
   EXPECT_DOUBLE_EQ(pose.pose().covariance()[0], 9.0);
-  EXPECT_DOUBLE_EQ(pose.pose().covariance()[7], 9.0);
+  EXPECT_DOUBLE_EQ(pose.pose().covariance()[1], 1.5);
+  EXPECT_DOUBLE_EQ(pose.pose().covariance()[6], 1.5);
+  EXPECT_DOUBLE_EQ(pose.pose().covariance()[7], 4.0);
   EXPECT_DOUBLE_EQ(pose.pose().covariance()[14], kUnknownVariance);
   EXPECT_TRUE(std::isnan(pose.pose().pose().position().altitude()));
   const auto fix = to_navsatfix(out);
   EXPECT_EQ(fix.status().status(), sensor_msgs::msg::NavSatStatus_Constants::STATUS_FIX);
-  EXPECT_DOUBLE_EQ(fix.position_covariance()[4], 9.0);
+  EXPECT_DOUBLE_EQ(fix.position_covariance()[0], 9.0);
+  EXPECT_DOUBLE_EQ(fix.position_covariance()[1], 1.5);
+  EXPECT_DOUBLE_EQ(fix.position_covariance()[4], 4.0);
+  EXPECT_EQ(fix.position_covariance_type(), sensor_msgs::msg::NavSatFix_Constants::COVARIANCE_TYPE_KNOWN);
   out.estimate.state = hopnav::TrackState::lost;
   EXPECT_EQ(to_navsatfix(out).status().status(), sensor_msgs::msg::NavSatStatus_Constants::STATUS_NO_FIX);
   const auto status = to_status(out, {{"image_empty", 5}});

@@ -82,11 +82,11 @@ TEST(NodeInterop, CycloneDdsPeerFeedsTheNodeAndReadsItsOutputs) {
     const hopnav::Estimate& e = expected.at(t);
     EXPECT_NEAR(lat, e.position.lat, 0.02 / kMetresPerDegree) << line;
     EXPECT_NEAR(lon, e.position.lon, 0.04 / kMetresPerDegree) << line;
-    EXPECT_NEAR(variance, e.sigma_m * e.sigma_m, 1e-2) << line;
+    EXPECT_NEAR(variance, e.covariance_en_m2(0, 0), 1e-2 + 1e-5 * e.covariance_en_m2(0, 0)) << line;
     if (kind == "fix") {
       int type = -1, status = -9;
       row >> type >> status;
-      EXPECT_EQ(type, sensor_msgs::msg::NavSatFix_Constants::COVARIANCE_TYPE_DIAGONAL_KNOWN);
+      EXPECT_EQ(type, sensor_msgs::msg::NavSatFix_Constants::COVARIANCE_TYPE_KNOWN);
       EXPECT_EQ(status, sensor_msgs::msg::NavSatStatus_Constants::STATUS_FIX);
       ++fixes;
     } else {

@@ -78,11 +78,16 @@ TEST(NodeReplay, EveryFrameYieldsAnOutputAndTheSamePositionsAsTheEvaluator) {
                           std::cos(e.position.lat * M_PI / 180.0);
     worst_m = std::max(worst_m, std::hypot(north_m, east_m));
     EXPECT_LT(std::hypot(north_m, east_m), kSameWithinM) << "frame " << k;
-    EXPECT_NEAR(std::sqrt(g.pose().covariance()[0]), e.sigma_m, 1e-3);
+    // The altitude's float32 moves the attitude's share of the covariance by a few ppm.
+    const auto same_variance = [](double a, double b) { return std::abs(a - b) <= 1e-3 + 1e-5 * std::abs(b); };
+    EXPECT_PRED2(same_variance, g.pose().covariance()[0], e.covariance_en_m2(0, 0));
+    EXPECT_PRED2(same_variance, g.pose().covariance()[1], e.covariance_en_m2(0, 1));
+    EXPECT_PRED2(same_variance, g.pose().covariance()[7], e.covariance_en_m2(1, 1));
     EXPECT_TRUE(std::isnan(g.pose().pose().position().altitude()));
     EXPECT_EQ(f.latitude(), g.pose().pose().position().latitude());
-    EXPECT_EQ(f.position_covariance_type(), sensor_msgs::msg::NavSatFix_Constants::COVARIANCE_TYPE_DIAGONAL_KNOWN);
-    EXPECT_NEAR(f.position_covariance()[0], e.sigma_m * e.sigma_m, 1e-2);
+    EXPECT_EQ(f.position_covariance_type(), sensor_msgs::msg::NavSatFix_Constants::COVARIANCE_TYPE_KNOWN);
+    EXPECT_PRED2(same_variance, f.position_covariance()[0], e.covariance_en_m2(0, 0));
+    EXPECT_PRED2(same_variance, f.position_covariance()[4], e.covariance_en_m2(1, 1));
     // The replay's GPS is the ground truth: the status compares with it.
     const double gps = heard.statuses[k].gps_distance_m();
     if (std::isnan(gps)) {

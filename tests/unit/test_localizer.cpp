@@ -101,6 +101,26 @@ TEST(Localizer, DemoScenarioHopBeatsOpticalFlowAlone) {
   EXPECT_GT(flow.rmse_m, 5.0 * hop.rmse_m);
 }
 
+// The fixes' covariance describes their errors on the demo flight (two
+// Sentinel-2 dates; the scenario states the map's ~20 m georeference shift as
+// georeference_sigma_m 14): measured 45 % inside the 1-sigma ellipse, 99 %
+// inside the 95 % one, NEES 1.95 (a true Gaussian: 39 %, 95 %, 2).
+TEST(Localizer, DemoFixCovarianceIsConsistentWithItsErrors) {
+  const hopnav::Dataset& d = demo_dataset();
+  const hopnav::Map map = hopnav::dataset_map(d);
+  const auto hop = hopnav::run_method("hop", d, map, hopnav::HopConfig::from_preset("hopnav"), nullptr);
+  const hopnav::CovarianceConsistency& c = hop.covariance;
+  std::printf("demo covariance: %.1f %% inside 1 sigma, %.1f %% inside 95 %%, NEES %.2f\n", 100 * c.within_1sigma,
+              100 * c.within_95, c.nees_mean);
+  ASSERT_GT(c.estimates, 100);
+  EXPECT_GT(c.within_1sigma, 0.30);
+  EXPECT_GT(c.within_95, 0.90);
+  EXPECT_GT(c.nees_mean, 1.0);
+  EXPECT_LT(c.nees_mean, 3.0);
+  // Beyond 3 sigma (PX4's gate) and 3 map px: next to none.
+  EXPECT_LT(hop.wrong_fix_rate, 0.02);
+}
+
 TEST(Localizer, GradientNccMatcherTracksTheDemoFlight) {
   const hopnav::Dataset& d = demo_dataset();
   const hopnav::Map map = hopnav::dataset_map(d);

@@ -21,6 +21,8 @@ HopConfig HopConfig::from_preset(const std::string& name) {
     // The paper's one fixed window, centred below the camera.
     c.localizer.geometry.windows.clear();
     c.localizer.geometry.placement = "nadir";
+    // The paper gives no uncertainty: one fixed sigma for every fix.
+    c.localizer.uncertainty.fix_model = "fixed";
     return c;
   }
   if (name == "hopnav") {

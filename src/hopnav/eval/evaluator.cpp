@@ -12,10 +12,15 @@
 #include "hopnav/sim/dataset_timeline.hpp"
 
 namespace hopnav {
-Map dataset_map(const Dataset& d) {
+MapOptions dataset_map_options(const Dataset& d) {
   MapOptions options;
   JsonReader reader(d.meta.at("scenario").at("map"), "scenario.map");
   options.read(reader);
+  return options;
+}
+
+Map dataset_map(const Dataset& d) {
+  const MapOptions options = dataset_map_options(d);
   const nlohmann::json& g = d.meta.at("map").at("grid");
   MapGrid grid;
   grid.centre = {g.at("centre_lat").get<double>(), g.at("centre_lon").get<double>()};
@@ -82,8 +87,39 @@ LocalizerOptions method_options(const std::string& method, const LocalizerOption
 
 HopConfig method_config(const std::string& method, const Dataset& d, const HopConfig& config) {
   HopConfig c = with_dataset_camera(config, d);
+  // The dataset's map is the scenario's, and so is its georeference error.
+  c.map.georeference_sigma_m = dataset_map_options(d).georeference_sigma_m;
   c.localizer = method_options(method, config.localizer);
   return c;
+}
+
+void ConsistencyCounter::add(cv::Point2d error_m, const cv::Matx22d& covariance_m2) {
+  nees_.push_back(squared_mahalanobis(error_m, covariance_m2));
+}
+
+CovarianceConsistency ConsistencyCounter::result() const {
+  // The 95 % point of the chi-square distribution with 2 degrees of freedom.
+  constexpr double kChi2_95 = 5.991;
+  CovarianceConsistency c;
+  c.estimates = static_cast<int>(nees_.size());
+  if (nees_.empty()) return c;
+  double sum = 0.0;
+  for (double d : nees_) {
+    c.within_1sigma += d <= 1.0;
+    c.within_95 += d <= kChi2_95;
+    sum += d;
+  }
+  const auto n = static_cast<double>(nees_.size());
+  c.within_1sigma /= n;
+  c.within_95 /= n;
+  c.nees_mean = sum / n;
+  c.nees_median = percentile(nees_, 50);
+  return c;
+}
+
+nlohmann::json CovarianceConsistency::to_json() const {
+  return {{"estimates", estimates}, {"within_1sigma", within_1sigma}, {"within_95", within_95},
+          {"nees_mean", nees_mean}, {"nees_median", nees_median}};
 }
 
 MethodReport run_method(const std::string& method, const Dataset& d, const Map& map, const HopConfig& config,
@@ -97,6 +133,7 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
   double global_total = 0.0;
   int failures = 0;
   bool fixed_once = false;
+  ConsistencyCounter all, registered_only, predicted_only;
   size_t k = 0;  // frames localised so far, in time order
   // The node's path: the same pipeline, in its deterministic mode.
   LocalizerPipeline pipeline(localizer, PipelineOptions{}, [&](const PipelineOutput& o) {
@@ -119,6 +156,11 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
         errors.push_back(out.error_m);
         const bool registered = out.estimate.state == TrackState::registered;
         failures += !registered;
+        // The error on (east, north) axes, as the covariance.
+        const cv::Point2d d = out.estimate.map_px - out.truth_px;
+        const cv::Point2d error_en(d.x / map.px_per_m(), -d.y / map.px_per_m());
+        all.add(error_en, out.estimate.covariance_en_m2);
+        (registered ? registered_only : predicted_only).add(error_en, out.estimate.covariance_en_m2);
         if (registered && options.register_frames) {
           ++report.registered;
           const double limit_m = std::max(MethodReport::kWrongFixPx / map.px_per_m(),
@@ -139,6 +181,9 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
   pipeline.flush();
   report.rejected = localizer.rejected();
   report.scored = static_cast<int>(errors.size());
+  report.covariance = all.result();
+  report.covariance_registered = registered_only.result();
+  report.covariance_predicted = predicted_only.result();
   if (report.registered > 0) report.wrong_fix_rate = report.wrong_fixes / static_cast<double>(report.registered);
   if (!errors.empty()) {
     double sum = 0, sum2 = 0;
@@ -176,6 +221,9 @@ nlohmann::json MethodReport::to_json() const {
           {"registered", registered},
           {"wrong_fixes", wrong_fixes},
           {"wrong_fix_rate", wrong_fix_rate},
+          {"covariance", covariance.to_json()},
+          {"covariance_registered", covariance_registered.to_json()},
+          {"covariance_predicted", covariance_predicted.to_json()},
           {"frames_per_window_px", windows_json}};
 }
 

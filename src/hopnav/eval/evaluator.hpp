@@ -17,6 +17,29 @@ struct FrameOutcome {
   double error_m = 0.0;  // horizontal, when the estimate has a position
 };
 
+// How well estimates' covariances describe their errors: over estimates with
+// a position after the first fix, the share whose error lies inside the 1-sigma
+// ellipse (squared Mahalanobis distance <= 1; 39.3 % for a true 2-D Gaussian)
+// and inside the 95 % ellipse (<= 5.99), and the mean squared Mahalanobis
+// distance (NEES; 2 for a true 2-D Gaussian).
+struct CovarianceConsistency {
+  int estimates = 0;
+  double within_1sigma = 0, within_95 = 0, nees_mean = 0;
+  // The NEES's mean is the outliers'; its median says what most frames are.
+  double nees_median = 0;
+  nlohmann::json to_json() const;
+};
+
+// Accumulates CovarianceConsistency from errors and their covariances.
+class ConsistencyCounter {
+ public:
+  void add(cv::Point2d error_m, const cv::Matx22d& covariance_m2);
+  CovarianceConsistency result() const;
+
+ private:
+  std::vector<double> nees_;
+};
+
 struct MethodReport {
   std::string name;
   std::vector<FrameOutcome> frames;
@@ -30,6 +53,8 @@ struct MethodReport {
   double wrong_fix_rate = 0;
   static constexpr double kWrongFixPx = 3.0;
   static constexpr double kWrongFixSigmas = 3.0;
+  // Every estimate, the registered ones, the predicted (and lost) ones.
+  CovarianceConsistency covariance, covariance_registered, covariance_predicted;
   std::map<int, int> windows;  // frames matched per window side, map px (0: none matched)
   double ms_median = 0, ms_p99 = 0, hz = 0;
   double cpu_ms_median = 0;  // the frame's CPU time (ms_* are wall time)
@@ -38,6 +63,8 @@ struct MethodReport {
   nlohmann::json to_json() const;
 };
 
+// The map options of the scenario a dataset was rendered from.
+MapOptions dataset_map_options(const Dataset& d);
 // The map of a dataset, on exactly the grid its ground truth uses.
 Map dataset_map(const Dataset& d);
 CameraOptions dataset_camera(const Dataset& d);

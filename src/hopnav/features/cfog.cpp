@@ -8,6 +8,7 @@
 #include "hopnav/config/json_reader.hpp"
 #include "hopnav/core/error.hpp"
 #include "hopnav/search/parabola.hpp"
+#include "hopnav/search/peak_covariance.hpp"
 
 namespace hopnav {
 namespace {
@@ -221,6 +222,12 @@ class DirectScore {
   std::map<std::pair<int, int>, double> cache_;
 };
 
+// A direction the peak does not fix may be anywhere in the searched square.
+double widest_variance_px2(cv::Size search, cv::Size templ) {
+  const double half = std::max(search.width - templ.width, search.height - templ.height) / 2.0 + 1.0;
+  return half * half;
+}
+
 // A template this small is matched at full resolution only.
 constexpr int kMinHalvedTemplate = 32;
 // Steps of the full-resolution climb from the coarse peak (each one pixel).
@@ -247,6 +254,15 @@ CfogMatch cfog_match(const std::vector<cv::Mat>& search, const std::vector<cv::M
     m.score = peak;
     m.top_left = subpixel_peak(score, at);
     m.psr = psr_of(score, at, o.psr_exclusion_px);
+    PeakNeighbourhood around;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const cv::Point p = at + cv::Point(dx, dy);
+        const bool inside = p.x >= 0 && p.y >= 0 && p.x < score.cols && p.y < score.rows;
+        around.at(dx, dy) = inside ? score.at<float>(p) : peak;
+      }
+    }
+    m.covariance_px2 = peak_covariance_px2(around, ts.area(), widest_variance_px2(ss, ts));
     return m;
   }
   // Coarse to fine: the whole square at half resolution (a quarter of the
@@ -283,6 +299,14 @@ CfogMatch cfog_match(const std::vector<cv::Mat>& search, const std::vector<cv::M
   sub.x += axis(best - cv::Point(1, 0), best + cv::Point(1, 0));
   sub.y += axis(best - cv::Point(0, 1), best + cv::Point(0, 1));
   m.top_left = sub;
+  PeakNeighbourhood around;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const cv::Point p = best + cv::Point(dx, dy);
+      around.at(dx, dy) = fine.inside(p) ? fine.at(p) : m.score;
+    }
+  }
+  m.covariance_px2 = peak_covariance_px2(around, ts.area(), widest_variance_px2(ss, ts));
   return m;
 }
 

@@ -51,13 +51,17 @@ struct CfogMatch {
   cv::Point2d top_left;     // sub-pixel, in the searched cube's pixels
   double score = -1.0;      // zero-mean normalised correlation of the cubes at the peak, in [-1, 1]
   double psr = 0.0;         // (peak - mean) / std of the rest of the square
+  // Of top_left, px^2 (x right, y down): the peak's noise precision,
+  // search/peak_covariance.hpp. Zero when not found.
+  cv::Matx22d covariance_px2 = cv::Matx22d::zeros();
 };
 
 // Where the template cube (a window) fits best in the larger search cube:
 // the zero-mean normalised correlation summed over planes (in the frequency
 // domain, spectra summed over planes), coarse to fine if so configured, a
-// parabola through the peak's neighbours for the sub-pixel place. The PSR is
-// the searched surface's (the half-resolution one when coarse to fine).
+// parabola through the peak's neighbours for the sub-pixel place and their
+// curvature for its covariance. The PSR is the searched surface's (the
+// half-resolution one when coarse to fine).
 CfogMatch cfog_match(const std::vector<cv::Mat>& search, const std::vector<cv::Mat>& templ,
                      const CfogOptions& options);
 

@@ -30,6 +30,11 @@ struct MapOptions {
   // (minutes at 250 Mpx); otherwise the map is built and the file written.
   // Pages of the map are then read from disk only where something looks.
   std::string cache_file;
+  // The imagery's own georeference error, 1-sigma horizontal, m: how far a
+  // place on the map may lie from where it is on the ground (the source's
+  // stated accuracy, or measured against surveyed points). Every fix carries
+  // it in its covariance; 0 claims the map is exact.
+  double georeference_sigma_m = 0.0;
   // Also keep a BGR image (when every input has colour bands): for rendering
   // simulated colour frames. Not a configuration key: the simulator sets it.
   bool colour = false;

@@ -48,7 +48,8 @@ Localizer::Localizer(const Map& map, const HopConfig& config)
       global_(std::make_shared<SharedGlobalSearch>(map, config.global)),
       tracker_(config.localizer.tracker),
       attitude_(kSensorCapacity),
-      altitude_(kSensorCapacity) {
+      altitude_(kSensorCapacity),
+      scatter_(config.localizer.uncertainty) {
   // Every layout's HOG tiles are built when a frame first needs them.
   for (const HogOptions& hog : hog_layouts_) {
     auto layout = std::make_unique<Layout>();
@@ -114,21 +115,32 @@ void Localizer::describe(Estimate& e, const Track& track) const {
     e.map_px = track.position_px;
     e.position = map_.pixel_to_latlon(track.position_px);
   }
-  e.sigma_m = track.sigma_m;
+  e.sigma_m = track.sigma_m();
+  e.covariance_en_m2 = east_north(track.total_covariance_m2());
 }
 
-double Localizer::grown_sigma(double sigma_m, double step_sigma_m) const {
-  return std::sqrt(sigma_m * sigma_m + step_sigma_m * step_sigma_m +
-                   options_.flow_sigma_floor_m * options_.flow_sigma_floor_m);
+void Localizer::grow(Track& track, double step_sigma_m, double step_m) const {
+  track.covariance_m2 += isotropic_covariance(std::hypot(step_sigma_m, options_.flow_sigma_floor_m));
+  track.drift_m += options_.flow_drift_fraction * step_m;
 }
 
 void Localizer::carry(Track& track, const FrameMotion& m) const {
   track.position_px += m.step_px;
-  track.sigma_m = grown_sigma(track.sigma_m, m.step_sigma_m);
+  grow(track, m.step_sigma_m, cv::norm(m.step_px) / map_.px_per_m());
 }
 
-void Localizer::mark_fixed(cv::Point2d position_px) {
-  track_ = Track{TrackState::registered, position_px, options_.fix_sigma_px / map_.px_per_m(), 0};
+cv::Matx22d Localizer::fix_covariance(const FrameView& view, const LocalMatch& match) const {
+  FixErrorSources sources;
+  sources.scatter_sigma_m = scatter_.sigma_m();
+  sources.match_px2 = match.covariance_px2;
+  sources.score_margin = match.score_margin;
+  sources.altitude_m = view.altitude_m;
+  sources.georeference_sigma_m = config_.map.georeference_sigma_m;
+  return fix_covariance_m2(sources, map_.px_per_m(), options_.uncertainty, options_.fix_sigma_px);
+}
+
+void Localizer::mark_fixed(const Fix& fix) {
+  track_ = Track{TrackState::registered, fix.position_px, fix.covariance_m2, 0.0, 0};
   held_by_flow_ = true;
 }
 
@@ -145,8 +157,8 @@ void Localizer::remember_md(Layout& layout, double md) const {
 
 // Positions in and out are the vehicle's (below the camera); the matchers see
 // the window's centre, offset_px from it.
-bool Localizer::match_near(FrameView& view, cv::Point2d predicted, double sigma_m, Estimate& e,
-                           cv::Point2d* fix) {
+bool Localizer::match_near(FrameView& view, const Track& track, Estimate& e, Fix* fix) {
+  const cv::Point2d predicted = track.position_px;
   Matcher& matcher = *view.layout.matcher;
   const LocalMatch r = matcher.match_near(view.frame, predicted + view.offset_px);
   e.level = r.level;
@@ -157,6 +169,7 @@ bool Localizer::match_near(FrameView& view, cv::Point2d predicted, double sigma_
   e.inliers = r.inliers;
   if (!r.fixed) return false;
   const cv::Point2d position = r.centre - view.offset_px;
+  const cv::Matx22d covariance = fix_covariance(view, r);
   // The baselines are held only to what their own matcher confirms; HOP's
   // fixes also to the MD history and the flow's prediction.
   if (matcher.on_global_md_scale()) {
@@ -165,30 +178,29 @@ bool Localizer::match_near(FrameView& view, cv::Point2d predicted, double sigma_
       return false;
     }
     if (options_.gate_sigmas > 0.0 && options_.motion != "none") {
-      const double fix_sigma = options_.fix_sigma_px / map_.px_per_m();
-      const double limit = options_.gate_sigmas * std::sqrt(sigma_m * sigma_m + fix_sigma * fix_sigma);
-      if (cv::norm(position - predicted) / map_.px_per_m() > limit) {
+      const cv::Point2d off_m = (position - predicted) * (1.0 / map_.px_per_m());
+      if (squared_mahalanobis(off_m, track.total_covariance_m2() + covariance) > options_.gate_sigmas * options_.gate_sigmas) {
         count(Reason::registration_inconsistent_with_prediction);
         return false;
       }
     }
     remember_md(view.layout, r.md);
   }
-  *fix = position;
+  *fix = Fix{position, covariance};
   return true;
 }
 
-bool Localizer::global_fix(FrameView& view, cv::Point2d near, double radius_m, Estimate& e, cv::Point2d* fix) {
+bool Localizer::global_fix(FrameView& view, cv::Point2d near, double radius_m, Estimate& e, Fix* fix) {
   const auto start = Clock::now();
-  const std::optional<cv::Point2d> centre = global_window_centre(view, near, radius_m, e);
+  const std::optional<LocalMatch> match = global_window_match(view, near, radius_m, e);
   e.times.global_ms = ms_since(start);
-  if (!centre) return false;
-  *fix = *centre - view.offset_px;
+  if (!match) return false;
+  *fix = Fix{match->centre - view.offset_px, fix_covariance(view, *match)};
   return true;
 }
 
-std::optional<cv::Point2d> Localizer::global_window_centre(FrameView& view, cv::Point2d near, double radius_m,
-                                                           Estimate& e) {
+std::optional<LocalMatch> Localizer::global_window_match(FrameView& view, cv::Point2d near, double radius_m,
+                                                         Estimate& e) {
   const Registration r =
       view.layout.registrar->locate_global(view.frame.image, near + view.offset_px, radius_m * map_.px_per_m());
   e.level = SearchLevel::global;
@@ -201,7 +213,12 @@ std::optional<cv::Point2d> Localizer::global_window_centre(FrameView& view, cv::
     count(Reason::global_fix_weak_psr);
     return std::nullopt;
   }
-  if (!matcher.verifies_global_peaks()) return r.centre;
+  if (!matcher.verifies_global_peaks()) {
+    LocalMatch peak;  // no covariance of its own: the fixed sigma
+    peak.fixed = true;
+    peak.centre = r.centre;
+    return peak;
+  }
   // The matcher's own test at the peak decides, and its place is the fix.
   const LocalMatch check = matcher.match_near(view.frame, r.centre);
   e.md = check.md;
@@ -210,7 +227,7 @@ std::optional<cv::Point2d> Localizer::global_window_centre(FrameView& view, cv::
     count(Reason::global_peak_not_verified);
     return std::nullopt;
   }
-  return check.centre;
+  return check;
 }
 
 Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) { return register_motion(motion(t_ns, grey)); }
@@ -258,6 +275,7 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   const int side = hog_layouts_.front().window + 2 * options_.frame_margin_px;
   const cv::Point2d offset_m = window_offset_m(camera_, attitude->attitude, *altitude, options_.geometry);
   m.window_offset_px = {offset_m.x * map_.px_per_m(), -offset_m.y * map_.px_per_m()};
+  m.altitude_m = *altitude;
   m.rectified = rectify_frame(grey, camera_, attitude->attitude, *altitude, map_.px_per_m(), side,
                               options_.distortion, offset_m);
   m.times.rectify_ms = ms_since(t);
@@ -319,7 +337,7 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
   if (!m.can_register || (track_.state != TrackState::initialising && !options_.register_frames)) {
     carry_by_flow(m);
   } else {
-    FrameView view{m.rectified, *layouts_.at(static_cast<size_t>(m.layout)), m.window_offset_px};
+    FrameView view{m.rectified, *layouts_.at(static_cast<size_t>(m.layout)), m.window_offset_px, m.altitude_m};
     if (track_.state == TrackState::initialising) {
       first_fix(view, e);
     } else {
@@ -329,6 +347,7 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
   // An unconfirmed jump is not published: the track it may replace is,
   // until the next frame's local search confirms it.
   describe(e, fallback_ && fallback_->jump ? fallback_->track : track_);
+  e.resets = resets_;
   e.times.total_ms = m.times.total_ms + ms_since(start);
   e.times.cpu_ms = m.times.cpu_ms + thread_cpu_ms() - cpu_start;
   return e;
@@ -338,7 +357,7 @@ void Localizer::lose_track_over_gap(double gap_s) {
   // The vehicle may be anywhere it could fly in the gap.
   fallback_.reset();
   held_by_flow_ = false;
-  track_.sigma_m = grown_sigma(track_.sigma_m, options_.max_speed_mps * gap_s);
+  grow(track_, options_.max_speed_mps * gap_s, 0.0);
   track_.state = TrackState::lost;
   count(Reason::frame_gap_track_lost);
 }
@@ -353,7 +372,7 @@ void Localizer::carry_by_flow(const FrameMotion& m) {
 void Localizer::first_fix(FrameView& view, Estimate& e) {
   // The first fix comes from global search for every method, so that all
   // start from the same place (optical flow alone needs one too).
-  cv::Point2d fix;
+  Fix fix;
   if (global_fix(view, track_.position_px, 0.0, e, &fix)) {
     remember_md(view.layout, e.md);
     mark_fixed(fix);
@@ -361,12 +380,17 @@ void Localizer::first_fix(FrameView& view, Estimate& e) {
 }
 
 void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimate& e) {
+  // The previous frame was a fix that stood: this frame's fix measures the
+  // fixes' scatter against it.
+  const bool after_fix = track_.state == TrackState::registered && !fallback_;
   carry(track_, m);
+  const cv::Point2d predicted_px = track_.position_px;
   const auto t = Clock::now();
   const NearTrack near = search_near_track(view, m, e);
   e.times.search_ms = ms_since(t);
   if (near.fixed) {
-    mark_fixed(near.fix_px);
+    if (after_fix) scatter_.add((near.fix.position_px - predicted_px) * (1.0 / map_.px_per_m()));
+    mark_fixed(near.fix);
     return;
   }
   track_.position_px = near.track_px;
@@ -387,11 +411,14 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
   // A lost track the flow still carries is searched around all the same: the
   // flow keeps it near the truth far longer than the failed searches suggest.
   bool searched = !near.lost || held_by_flow_;
-  if (searched) near.fixed = match_near(view, near.track_px, track_.sigma_m, e, &near.fix_px);
+  if (searched) near.fixed = match_near(view, track_, e, &near.fix);
   // The best MD the local search found near the track (its fix's, or the
   // rejected one's).
   near.md = e.md;
   near.md_comparable = searched && comparable_with_reinit;
+  // A jump published only now that it is confirmed; a re-initialisation
+  // published at once and not confirmed is gone back from.
+  if (fallback_ && near.fixed == fallback_->jump) ++resets_;
   if (fallback_ && !near.fixed) {
     // The re-initialisation was not confirmed: back to the track before it,
     // which gets its own local search (the one above was around the
@@ -406,7 +433,7 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
     near.md_comparable = false;
     searched = !near.lost || held_by_flow_;
     if (searched) {
-      near.fixed = match_near(view, near.track_px, track_.sigma_m, e, &near.fix_px);
+      near.fixed = match_near(view, track_, e, &near.fix);
       near.md = e.md;
       near.md_comparable = comparable_with_reinit;
     }
@@ -416,22 +443,22 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
 }
 
 bool Localizer::needs_reinit(const NearTrack& near) const {
-  return near.lost || track_.failures >= options_.reinit_after_failures || track_.sigma_m > options_.reinit_sigma_m;
+  return near.lost || track_.failures >= options_.reinit_after_failures || track_.sigma_m() > options_.reinit_sigma_m;
 }
 
 bool Localizer::reinitialise(FrameView& view, const NearTrack& near, Estimate& e) {
   const Track before = track_;
   // Within the radius or three sigmas of the track, whichever is wider.
   const double radius =
-      options_.reinit_radius_m > 0.0 ? std::max(options_.reinit_radius_m, kRadiusSigmas * before.sigma_m) : 0.0;
-  cv::Point2d fix;
+      options_.reinit_radius_m > 0.0 ? std::max(options_.reinit_radius_m, kRadiusSigmas * before.sigma_m()) : 0.0;
+  Fix fix;
   if (!global_fix(view, before.position_px, radius, e, &fix)) {
     track_.state = TrackState::lost;
     return false;
   }
   ReinitCandidate c;
-  c.distance_px = cv::norm(fix - near.track_px);
-  c.reach_px = std::max(config_.search.coarse_side / 2.0, kRadiusSigmas * before.sigma_m * map_.px_per_m());
+  c.distance_px = cv::norm(fix.position_px - near.track_px);
+  c.reach_px = std::max(config_.search.coarse_side / 2.0, kRadiusSigmas * before.sigma_m() * map_.px_per_m());
   c.md = e.md;
   c.track_md_known = near.md_comparable;
   c.track_md = near.md;
@@ -446,8 +473,10 @@ bool Localizer::reinitialise(FrameView& view, const NearTrack& near, Estimate& e
   remember_md(view.layout, e.md);
   if (verdict == ReinitVerdict::tentative) {
     const TrackState state = near.lost ? TrackState::lost : TrackState::predicted;
-    fallback_ = Fallback{Track{state, near.track_px, before.sigma_m, before.failures}, is_jump(c)};
+    fallback_ = Fallback{Track{state, near.track_px, before.covariance_m2, before.drift_m, before.failures}, is_jump(c)};
   }
+  // Published now unless it is a jump waiting for its confirmation.
+  if (!(fallback_ && fallback_->jump)) ++resets_;
   mark_fixed(fix);
   return true;
 }

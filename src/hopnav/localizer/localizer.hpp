@@ -20,6 +20,7 @@
 #include "hopnav/localizer/matcher.hpp"
 #include "hopnav/localizer/reasons.hpp"
 #include "hopnav/localizer/sensor_buffer.hpp"
+#include "hopnav/localizer/uncertainty.hpp"
 #include "hopnav/motion/feature_tracker.hpp"
 #include "hopnav/search/registrar.hpp"
 
@@ -33,8 +34,15 @@ std::string to_string(TrackState state);
 struct Track {
   TrackState state = TrackState::initialising;
   cv::Point2d position_px;  // the point below the camera, map pixels
-  double sigma_m = 0.0;     // horizontal 1-sigma
+  // Horizontal, m^2, on the map's axes (east, south): uncertainty.hpp. The
+  // fix's and every flow step's random part.
+  cv::Matx22d covariance_m2 = cv::Matx22d::zeros();
+  // The flow's systematic error since the fix (1-sigma per axis, m): it
+  // grows with the distance flown, not with its square root.
+  double drift_m = 0.0;
   int failures = 0;         // local searches failed since the last fix
+  cv::Matx22d total_covariance_m2() const { return covariance_m2 + isotropic_covariance(drift_m); }
+  double sigma_m() const { return horizontal_sigma_m(total_covariance_m2()); }
 };
 
 struct StageTimes {
@@ -57,10 +65,16 @@ struct Estimate {
   // Its peak-to-sidelobe ratio; NaN when no search ran or the matcher has
   // none (the NCC and feature baselines).
   double psr = std::numeric_limits<double>::quiet_NaN();
-  double sigma_m = 0.0;        // horizontal 1-sigma; covariance = sigma^2 I (east, north)
+  double sigma_m = 0.0;        // horizontal 1-sigma along the least certain direction
+  // The horizontal covariance, m^2, (east, north).
+  cv::Matx22d covariance_en_m2 = cv::Matx22d::zeros();
   int evaluated = 0;           // particles scored (HOG)
   int inliers = 0;             // RANSAC inliers (feature baselines)
   int tracks = 0;              // point pairs behind the prediction
+  // Times the published track was replaced by a global search's place (or
+  // went back from one not confirmed) since the first fix: a consumer that
+  // filters the positions resets instead of gating the jump away.
+  int resets = 0;
   StageTimes times;
 };
 
@@ -75,6 +89,7 @@ struct FrameMotion {
   // Centred where the window goes: window_offset_px from the point below the camera.
   RectifiedFrame rectified;
   cv::Point2d window_offset_px;  // map px (east, south)
+  double altitude_m = 0.0;       // height above the ground at the frame
   int layout = -1;            // index of the HOG layout whose window the frame covers; -1: none
   bool can_register = false;  // the rectified frame covers a window
   bool gap = false;           // the previous frame is more than max_frame_gap_s old
@@ -129,11 +144,17 @@ class Localizer {
     const RectifiedFrame& frame;
     Layout& layout;
     cv::Point2d offset_px;  // window centre minus the point below the camera
+    double altitude_m;      // height above the ground at the frame
+  };
+  // A fix: the vehicle's place and its covariance.
+  struct Fix {
+    cv::Point2d position_px;
+    cv::Matx22d covariance_m2;
   };
   // What the local search of one frame found near the track.
   struct NearTrack {
     bool fixed = false;
-    cv::Point2d fix_px;
+    Fix fix;
     cv::Point2d track_px;         // the track's prediction it searched around
     bool lost = false;            // the track was lost: no local search ran
     double md = 1.0;              // the best MD it found (fix or not)
@@ -160,16 +181,18 @@ class Localizer {
   bool reinitialise(FrameView& view, const NearTrack& near, Estimate& e);
 
   // One local match with the localiser's own tests on top (MD rise, gate).
-  bool match_near(FrameView& view, cv::Point2d predicted, double sigma_m, Estimate& e, cv::Point2d* fix);
+  bool match_near(FrameView& view, const Track& track, Estimate& e, Fix* fix);
   // Global search (radius_m 0: the whole map) with the PSR test, timed.
-  bool global_fix(FrameView& view, cv::Point2d near, double radius_m, Estimate& e, cv::Point2d* fix);
-  // ... its window centre, if one passes the tests.
-  std::optional<cv::Point2d> global_window_centre(FrameView& view, cv::Point2d near, double radius_m, Estimate& e);
+  bool global_fix(FrameView& view, cv::Point2d near, double radius_m, Estimate& e, Fix* fix);
+  // ... its window centre's match, if one passes the tests.
+  std::optional<LocalMatch> global_window_match(FrameView& view, cv::Point2d near, double radius_m, Estimate& e);
+  // The covariance of a fix from its match.
+  cv::Matx22d fix_covariance(const FrameView& view, const LocalMatch& match) const;
 
-  // A track moved by one flow step, its 1-sigma grown by the step's.
+  // A track moved by one flow step, its covariance grown by the step's.
   void carry(Track& track, const FrameMotion& m) const;
-  double grown_sigma(double sigma_m, double step_sigma_m) const;
-  void mark_fixed(cv::Point2d position_px);
+  void grow(Track& track, double step_sigma_m, double step_m) const;
+  void mark_fixed(const Fix& fix);
   static bool md_rose(const Layout& layout, double md, const LocalizerOptions& options);
   void remember_md(Layout& layout, double md) const;
   void describe(Estimate& e, const Track& track) const;
@@ -196,6 +219,8 @@ class Localizer {
   // The registration stage's.
   Track track_;
   std::optional<Fallback> fallback_;
+  FixScatter scatter_;  // of the fixes, from their innovations
+  int resets_ = 0;      // Estimate::resets
   // Since the last fix every frame's flow carried the track (no frame gap),
   // so even a lost track is a place to fall back to.
   bool held_by_flow_ = false;

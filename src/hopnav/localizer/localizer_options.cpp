@@ -38,9 +38,13 @@ void LocalizerOptions::read(JsonReader& in) {
   reinit_radius_m = in.number("reinit_radius_m", reinit_radius_m, 0.0, 1e7, "a re-initialisation searches within this radius or 3 σ of the track, whichever is wider; 0 = the whole map");
   reinit_after_failures = in.integer("reinit_after_failures", reinit_after_failures, 1, 100000, "failed local searches in a row before a re-initialisation");
   reinit_sigma_m = in.number("reinit_sigma_m", reinit_sigma_m, 0.1, 1e6, "a re-initialisation also when the track's 1-sigma grows past this, m");
-  fix_sigma_px = in.number("fix_sigma_px", fix_sigma_px, 0.01, 1000.0, "horizontal 1-sigma of a fix, map px");
+  fix_sigma_px = in.number("fix_sigma_px", fix_sigma_px, 0.01, 1000.0, "horizontal 1-sigma of a fix, map px (uncertainty.fix_model fixed, or a matcher that gives no covariance)");
+  JsonReader u = in.child("uncertainty");
+  uncertainty.read(u);
+  u.finish();
   flow_sigma_fraction = in.number("flow_sigma_fraction", flow_sigma_fraction, 0.0, 10.0, "a flow step's 1-sigma as a share of its length");
   flow_sigma_floor_m = in.number("flow_sigma_floor_m", flow_sigma_floor_m, 0.0, 1000.0, "the least 1-sigma a flow step adds, m");
+  flow_drift_fraction = in.number("flow_drift_fraction", flow_drift_fraction, 0.0, 10.0, "the flow's systematic error (heading, height scale) as a share of the distance flown since the fix; it adds linearly, not in quadrature");
   max_speed_mps = in.number("max_speed_mps", max_speed_mps, 0.1, 1e5, "flow steps faster than this are outliers; also bounds where the vehicle can be after a frame gap");
   max_frame_gap_s = in.number("max_frame_gap_s", max_frame_gap_s, 0.01, 1e6, "no frame for this long: the track is lost and the next frame searches globally");
   JsonReader t = in.child("tracker");
@@ -83,8 +87,10 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"reinit_after_failures", reinit_after_failures},
           {"reinit_sigma_m", reinit_sigma_m},
           {"fix_sigma_px", fix_sigma_px},
+          {"uncertainty", uncertainty.to_json()},
           {"flow_sigma_fraction", flow_sigma_fraction},
           {"flow_sigma_floor_m", flow_sigma_floor_m},
+          {"flow_drift_fraction", flow_drift_fraction},
           {"max_speed_mps", max_speed_mps},
           {"max_frame_gap_s", max_frame_gap_s},
           {"tracker",

@@ -5,6 +5,7 @@
 
 #include "hopnav/features/cfog.hpp"
 #include "hopnav/localizer/matching_geometry.hpp"
+#include "hopnav/localizer/uncertainty.hpp"
 #include "hopnav/motion/feature_tracker.hpp"
 #include "hopnav/search/feature_search.hpp"
 
@@ -69,9 +70,17 @@ struct LocalizerOptions {
   double reinit_radius_m = 1000.0;
   int reinit_after_failures = 3;    // consecutive outliers before a global search
   double reinit_sigma_m = 40.0;     // ... or a prediction this uncertain
-  double fix_sigma_px = 1.0;        // 1-sigma of a registered fix, map px
-  double flow_sigma_fraction = 0.05;  // prediction 1-sigma grows by this share of each step
-  double flow_sigma_floor_m = 0.3;    // ... and at least this per frame
+  double fix_sigma_px = 1.0;        // 1-sigma of a registered fix, map px, where its match gives none
+  UncertaintyOptions uncertainty;   // the covariance of fixes
+  // The prediction's covariance grows by each flow step's random error (this
+  // share of the step, and at least the floor per frame, in quadrature) ...
+  double flow_sigma_fraction = 0.05;
+  double flow_sigma_floor_m = 0.05;
+  // ... and by its systematic error, this share of the distance flown since
+  // the fix: a heading error of an AHRS (1-2 degrees: 2-3 %) and a height
+  // error of a barometer (1 m in 50-100 m: 1-2 %) scale and turn every step
+  // alike. The paper's own flight drifted 10 % by flow alone.
+  double flow_drift_fraction = 0.03;
   // A flow translation faster than this is an outlier (e.g. the homography
   // across a 180-degree turn between frames) and is not used.
   double max_speed_mps = 150.0;

@@ -21,6 +21,12 @@ struct LocalMatch {
   // feature matches the RANSAC homography rejects.
   double md = 1.0;
   double psr = std::numeric_limits<double>::quiet_NaN();  // peak-to-sidelobe ratio where the matcher has one
+  // Of centre, px^2 (x east, y south), from the match itself; zero where the
+  // matcher gives none (the localiser then uses a fixed sigma).
+  cv::Matx22d covariance_px2 = cv::Matx22d::zeros();
+  // How far the match's score is above the score it needs, as a share of
+  // that score (0: at the threshold); NaN where the matcher says none.
+  double score_margin = std::numeric_limits<double>::quiet_NaN();
   int evaluated = 0;         // particles the search scored (HOG)
   int inliers = 0;           // RANSAC inliers (features)
 };

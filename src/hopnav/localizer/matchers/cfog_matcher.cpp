@@ -49,6 +49,8 @@ class CfogMatcher final : public Matcher {
     m.centre = registrar_.centre_of(found);
     m.md = 1.0 - r.score;
     m.psr = r.psr;
+    m.covariance_px2 = r.covariance_px2;
+    if (options_.min_score > 0.0) m.score_margin = r.score / options_.min_score - 1.0;
     m.fixed = r.score >= options_.min_score && r.psr >= options_.min_psr;
     return m;
   }
