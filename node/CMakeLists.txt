@@ -20,6 +20,9 @@ add_library(hopnav_node STATIC
   dds/qos.cpp
   messages/input_messages.cpp
   messages/output_messages.cpp
+  messages/px4_messages.cpp
+  autopilot/px4_options.cpp
+  autopilot/px4_link.cpp
   node_config.cpp
   config_reference.cpp
   navigation_node.cpp

@@ -43,17 +43,24 @@ NavigationNode::NavigationNode(const NodeConfig& config, const Map& map)
         auto d = messages::decode_image(m);
         d.value ? pipeline_->push(std::move(*d.value)) : drop(d.reason);
       });
-  imu_reader_ = std::make_unique<dds::ImuReader>(*participant_, dds_topic_name(ns, n.topics.imu),
-                                            dds::sensor_data_reader_qos(), [this](const sensor_msgs::msg::Imu& m) {
-                                              auto d = messages::decode_imu(m, imu_frame_);
-                                              d.value ? pipeline_->push(*d.value) : drop(d.reason);
-                                            });
-  altitude_reader_ = std::make_unique<dds::AltitudeReader>(
-      *participant_, dds_topic_name(ns, n.topics.altitude), dds::sensor_data_reader_qos(),
-      [this](const mavros_msgs::msg::Altitude& m) {
-        auto d = messages::decode_altitude(m, config_.node.altitude_field);
-        d.value ? pipeline_->push(*d.value) : drop(d.reason);
-      });
+  if (n.autopilot.enabled()) {
+    // One source of attitude and height: two would interleave out of order.
+    px4_ = std::make_unique<Px4Link>(
+        *participant_, n.autopilot, [this](PipelineInput in) { pipeline_->push(std::move(in)); },
+        [this](const std::string& reason) { drop(reason); });
+  } else {
+    imu_reader_ = std::make_unique<dds::ImuReader>(*participant_, dds_topic_name(ns, n.topics.imu),
+                                                   dds::sensor_data_reader_qos(), [this](const sensor_msgs::msg::Imu& m) {
+                                                     auto d = messages::decode_imu(m, imu_frame_);
+                                                     d.value ? pipeline_->push(*d.value) : drop(d.reason);
+                                                   });
+    altitude_reader_ = std::make_unique<dds::AltitudeReader>(
+        *participant_, dds_topic_name(ns, n.topics.altitude), dds::sensor_data_reader_qos(),
+        [this](const mavros_msgs::msg::Altitude& m) {
+          auto d = messages::decode_altitude(m, config_.node.altitude_field);
+          d.value ? pipeline_->push(*d.value) : drop(d.reason);
+        });
+  }
   if (n.subscribe_gps) {
     gps_reader_ = std::make_unique<dds::FixReader>(*participant_, dds_topic_name(ns, n.topics.gps),
                                               dds::sensor_data_reader_qos(),
@@ -68,6 +75,7 @@ NavigationNode::NavigationNode(const NodeConfig& config, const Map& map)
 
 NavigationNode::~NavigationNode() {
   // Readers first (no more input), then the pipeline (drains into the writers).
+  if (px4_) px4_->close_inputs();
   fleet_readers_.clear();
   gps_reader_.reset();
   altitude_reader_.reset();
@@ -144,6 +152,7 @@ void NavigationNode::publish(const PipelineOutput& out) {
     fix_writer_->write(messages::to_navsatfix(out));
     heard_pose(config_.node.vehicle_namespace, pose);
   }
+  if (px4_) px4_->publish(out.estimate);
   record_.record(out, gps);
   auto status = messages::to_status(out, dropped_input());
   status.gps_distance_m(gps);

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <string>
 
+#include "autopilot/px4_link.hpp"
 #include "dds/dds_participant.hpp"
 #include "dds/ros_endpoints.hpp"
 #include "hopnav/geo/map.hpp"
@@ -27,7 +28,9 @@ struct VehiclePose {
 };
 
 // The product: one DDS participant around the localiser pipeline.
-// Inputs (image, IMU, altitude, optional GPS) are decoded on Fast DDS's
+// Inputs (image, IMU, altitude, optional GPS; with node.autopilot px4 the
+// attitude and height come from PX4's topics and fixes also go to PX4) are
+// decoded on Fast DDS's
 // receive threads (bad samples dropped and counted by reason) and queued; the
 // localiser runs on the pipeline's thread and every frame's result goes out
 // as a status, and, when it carries a position, as a geo-pose and a fix.
@@ -80,6 +83,7 @@ class NavigationNode {
   std::unique_ptr<dds::AltitudeReader> altitude_reader_;
   std::unique_ptr<dds::FixReader> gps_reader_;
   std::vector<std::unique_ptr<dds::GeoPoseReader>> fleet_readers_;
+  std::unique_ptr<Px4Link> px4_;  // node.autopilot px4: instead of the IMU and altitude readers
 };
 
 }  // namespace hopnav

@@ -60,6 +60,10 @@ void NodeOptions::read(JsonReader& in, const std::string& base_dir) {
   JsonReader sec = in.child("security");
   security.read(sec, base_dir);
   sec.finish();
+  JsonReader ap = in.child("autopilot");
+  autopilot.read(ap);
+  ap.finish();
+  check_name(in.key_path("autopilot.namespace"), autopilot.px4_namespace, true);
 }
 
 nlohmann::json NodeOptions::to_json() const {
@@ -68,6 +72,7 @@ nlohmann::json NodeOptions::to_json() const {
           {"topics", topics.to_json()},
           {"profiles_file", profiles_file},
           {"participant_profile", participant_profile},
+          {"autopilot", autopilot.to_json()},
           {"altitude_field", altitude_field},
           {"imu_frame", imu_frame},
           {"subscribe_gps", subscribe_gps},

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "autopilot/px4_options.hpp"
 #include "dds/dds_participant.hpp"
 #include "hopnav/config/hop_config.hpp"
 #include "http/http_options.hpp"
@@ -39,6 +40,7 @@ struct NodeOptions {
   bool subscribe_gps = true;
   std::vector<std::string> fleet;           // other vehicles' namespaces whose geo-poses are followed
   dds::SecurityOptions security;            // authentication, access control, encryption (off)
+  AutopilotOptions autopilot;               // PX4 directly over DDS (off)
 
   void read(JsonReader& in, const std::string& base_dir);
   nlohmann::json to_json() const;

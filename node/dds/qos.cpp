@@ -29,6 +29,14 @@ DataWriterQos output_writer_qos() {
   return qos;
 }
 
+DataReaderQos px4_reader_qos() { return with(DATAREADER_QOS_DEFAULT, BEST_EFFORT_RELIABILITY_QOS, kPx4Depth); }
+
+DataWriterQos px4_writer_qos() {
+  DataWriterQos qos = with(DATAWRITER_QOS_DEFAULT, BEST_EFFORT_RELIABILITY_QOS, kPx4Depth);
+  qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
+  return qos;
+}
+
 DataReaderQos output_history_reader_qos() {
   DataReaderQos qos = with(DATAREADER_QOS_DEFAULT, RELIABLE_RELIABILITY_QOS, kOutputHistoryDepth);
   qos.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;

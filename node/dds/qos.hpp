@@ -20,6 +20,13 @@ eprosima::fastdds::dds::DataWriterQos sensor_data_writer_qos();
 eprosima::fastdds::dds::DataReaderQos reliable_reader_qos(int depth = kReliableDepth);
 eprosima::fastdds::dds::DataWriterQos reliable_writer_qos(int depth = kReliableDepth);
 eprosima::fastdds::dds::DataWriterQos output_writer_qos();
+// PX4's uXRCE-DDS endpoints: its writers (/fmu/out) are best effort and
+// transient local, its readers (/fmu/in) best effort and volatile. Ours are
+// the same: a best-effort volatile reader matches its writers, and our
+// writer is what its readers expect of a PX4 writer.
+constexpr int kPx4Depth = 5;
+eprosima::fastdds::dds::DataReaderQos px4_reader_qos();
+eprosima::fastdds::dds::DataWriterQos px4_writer_qos();
 // A reader asking for the outputs' history (transient local): it matches only
 // transient-local writers such as the node's.
 eprosima::fastdds::dds::DataReaderQos output_history_reader_qos();

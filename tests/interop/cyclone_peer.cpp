@@ -7,6 +7,13 @@
 //   publish DOMAIN NS DATASET FRAMES RATE: publishes the dataset's first
 //           FRAMES frames (mono8), attitude (ROS ENU/FLU) and altitude at RATE
 //           times real time; exit 0, 3 if the node never matched.
+//   px4 DOMAIN NS VERSION DATASET FRAMES SKIP_FROM SKIP_TO RATE COUNT OUT TIMEOUT_S:
+//           plays PX4 (release VERSION) beside the camera: the frames on the
+//           ROS 2 image topic (frames SKIP_FROM..SKIP_TO-1 left out: a camera
+//           outage), attitude, gyro and height as PX4's /fmu/out topics with
+//           PX4's QoS, and writes what comes on /fmu/in/aux_global_position
+//           to OUT ("aux t_sample_us lat lon eph reset_counter id source");
+//           exit 0 after COUNT samples, 3 on timeout.
 // ROS 2's type names (pkg::msg::dds_::Type_) are set on the descriptors, as
 // rmw_cyclonedds does; the IDL is the same.
 #include <dds/dds.h>
@@ -26,6 +33,11 @@
 #include "hopnav/sim/dataset.hpp"
 #include "hopnav/sim/dataset_timeline.hpp"
 #include "mavros_msgs/msg/Altitude.h"
+#include "px4_msgs/msg/AuxGlobalPosition.h"
+#include "px4_msgs/msg/SensorCombined.h"
+#include "px4_msgs/msg/VehicleAttitude.h"
+#include "px4_msgs/msg/VehicleGlobalPosition.h"
+#include "px4_msgs/msg/VehicleLocalPosition.h"
 #include "messages/ros_frames.hpp"  // header-only, Eigen: no Fast DDS in this program
 #include "sensor_msgs/msg/Image.h"
 #include "sensor_msgs/msg/Imu.h"
@@ -191,11 +203,154 @@ int publish(dds_entity_t participant, const std::string& ns, const std::string& 
   return 0;
 }
 
+// PX4's uXRCE-DDS QoS: its writers best effort + transient local, its
+// readers best effort + volatile.
+constexpr int kPx4Depth = 5;
+dds_qos_t* px4_qos(bool writer) {
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, writer ? kPx4Depth : kHistory);
+  dds_qset_durability(qos, writer ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  return qos;
+}
+
+std::uint64_t micros(std::int64_t t_ns) { return static_cast<std::uint64_t>(t_ns / 1000); }
+
+// Takes what arrived on the aux position reader into `out`; returns how many.
+int take_aux(dds_entity_t reader, bool v1, std::ofstream& out) {
+  int n = 0;
+  void* sample = nullptr;
+  dds_sample_info_t info;
+  while (dds_take(reader, &sample, &info, 1, 1) > 0) {
+    if (info.valid_data) {
+      char line[256];
+      if (v1) {
+        const auto* m = static_cast<px4_msgs_msg_AuxGlobalPosition*>(sample);
+        std::snprintf(line, sizeof line, "aux %llu %.12f %.12f %.6f %u %u %u %llu\n",
+                      static_cast<unsigned long long>(m->timestamp_sample), m->lat, m->lon, m->eph,
+                      m->lat_lon_reset_counter, m->id, m->source, static_cast<unsigned long long>(m->timestamp));
+      } else {
+        const auto* m = static_cast<px4_msgs_msg_VehicleGlobalPosition*>(sample);
+        std::snprintf(line, sizeof line, "aux %llu %.12f %.12f %.6f %u - - %llu\n",
+                      static_cast<unsigned long long>(m->timestamp_sample), m->lat, m->lon, m->eph,
+                      m->lat_lon_reset_counter, static_cast<unsigned long long>(m->timestamp));
+      }
+      out << line << std::flush;
+      ++n;
+    }
+    dds_return_loan(reader, &sample, 1);
+    sample = nullptr;
+  }
+  return n;
+}
+
+struct Px4Play {
+  std::string ns, version, folder, out_file;
+  size_t frames = 0, skip_from = 0, skip_to = 0;
+  double rate = 1.0, timeout_s = 60.0;
+  int count = 0;
+};
+
+int play_px4(dds_entity_t participant, const Px4Play& p) {
+  hopnav::Dataset d = hopnav::read_dataset(p.folder);
+  hopnav::keep_first_frames(d, p.frames);
+  const bool local_v1 = p.version != "1.16", aux_v1 = p.version == "1.18";
+  const std::string fmu = "rt/fmu/";
+  Topic images(participant, sensor_msgs_msg_Image_desc, topic(p.ns, "camera/image_raw"));
+  Topic attitudes(participant, px4_msgs_msg_VehicleAttitude_desc, fmu + "out/vehicle_attitude");
+  Topic sensors(participant, px4_msgs_msg_SensorCombined_desc, fmu + "out/sensor_combined");
+  Topic positions(participant, px4_msgs_msg_VehicleLocalPosition_desc,
+                  fmu + "out/vehicle_local_position" + (local_v1 ? "_v1" : ""));
+  Topic aux(participant, aux_v1 ? px4_msgs_msg_AuxGlobalPosition_desc : px4_msgs_msg_VehicleGlobalPosition_desc,
+            fmu + "in/aux_global_position" + (aux_v1 ? "_v1" : ""));
+  dds_qos_t* image_qos = dds_create_qos();  // ROS 2 sensor data
+  dds_qset_reliability(image_qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+  dds_qset_history(image_qos, DDS_HISTORY_KEEP_LAST, 5);
+  const dds_entity_t image_writer = dds_create_writer(participant, images.topic, image_qos, nullptr);
+  dds_delete_qos(image_qos);
+  dds_qos_t* writer_qos = px4_qos(true);
+  const dds_entity_t attitude_writer = dds_create_writer(participant, attitudes.topic, writer_qos, nullptr);
+  const dds_entity_t sensor_writer = dds_create_writer(participant, sensors.topic, writer_qos, nullptr);
+  const dds_entity_t position_writer = dds_create_writer(participant, positions.topic, writer_qos, nullptr);
+  dds_delete_qos(writer_qos);
+  dds_qos_t* reader_qos = px4_qos(false);
+  const dds_entity_t aux_reader = dds_create_reader(participant, aux.topic, reader_qos, nullptr);
+  dds_delete_qos(reader_qos);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(p.timeout_s);
+  dds_subscription_matched_status_t aux_matched{};
+  while (!(publication_matched(image_writer) && publication_matched(attitude_writer) &&
+           publication_matched(sensor_writer) && publication_matched(position_writer) &&
+           (dds_get_subscription_matched_status(aux_reader, &aux_matched), aux_matched.current_count > 0))) {
+    if (std::chrono::steady_clock::now() > until) return 3;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the node's side of discovery
+
+  std::ofstream out(p.out_file);
+  int heard = 0;
+  const auto start = std::chrono::steady_clock::now();
+  const auto timeline = hopnav::dataset_timeline(d);
+  const std::int64_t t0 = timeline.front().t_ns;
+  char camera[] = "camera", mono8[] = "mono8";
+  for (const hopnav::TimelineEvent& e : timeline) {
+    std::this_thread::sleep_until(start + std::chrono::nanoseconds(static_cast<std::int64_t>((e.t_ns - t0) / p.rate)));
+    heard += take_aux(aux_reader, aux_v1, out);
+    if (e.kind == hopnav::TimelineEvent::Kind::attitude) {
+      const hopnav::ImuSample& s = d.imu[e.index];
+      // The gyro first: the node pairs each attitude with the last rates.
+      px4_msgs_msg_SensorCombined g{};
+      g.timestamp = micros(s.t_ns);
+      for (int k = 0; k < 3; ++k) g.gyro_rad[k] = static_cast<float>(s.body_rates[k]);
+      dds_write(sensor_writer, &g);
+      px4_msgs_msg_VehicleAttitude a{};
+      a.timestamp = a.timestamp_sample = micros(s.t_ns);
+      const Eigen::Quaterniond& q = s.attitude;  // FRD body into NED, as PX4's
+      a.q[0] = static_cast<float>(q.w());
+      a.q[1] = static_cast<float>(q.x());
+      a.q[2] = static_cast<float>(q.y());
+      a.q[3] = static_cast<float>(q.z());
+      dds_write(attitude_writer, &a);
+    } else if (e.kind == hopnav::TimelineEvent::Kind::altitude) {
+      px4_msgs_msg_VehicleLocalPosition m{};
+      m.timestamp = m.timestamp_sample = micros(d.altitude[e.index].t_ns);
+      const auto h = static_cast<float>(d.altitude[e.index].altitude_m);
+      m.z_valid = true;
+      m.z = -h;
+      m.dist_bottom_valid = true;
+      m.dist_bottom = h;
+      dds_write(position_writer, &m);
+    } else if (e.index < p.skip_from || e.index >= p.skip_to) {
+      const hopnav::FrameRecord& f = d.frames[e.index];
+      cv::Mat grey = cv::imread(d.frame_path(f), cv::IMREAD_GRAYSCALE);
+      if (grey.empty() || !grey.isContinuous()) return 4;
+      sensor_msgs_msg_Image m{};
+      m.header.stamp = stamp(f.t_ns);
+      m.header.frame_id = camera;
+      m.height = static_cast<uint32_t>(grey.rows);
+      m.width = static_cast<uint32_t>(grey.cols);
+      m.encoding = mono8;
+      m.step = static_cast<uint32_t>(grey.cols);
+      m.data._length = m.data._maximum = static_cast<uint32_t>(grey.total());
+      m.data._buffer = grey.data;
+      m.data._release = false;
+      dds_write(image_writer, &m);
+    }
+  }
+  while (heard < p.count) {
+    if (std::chrono::steady_clock::now() > until) return 3;
+    heard += take_aux(aux_reader, aux_v1, out);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));  // polling interval
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::fprintf(stderr, "usage: hopnav-cyclone-peer listen DOMAIN NS COUNT OUT TIMEOUT_S | publish DOMAIN NS DATASET FRAMES RATE\n");
+    std::fprintf(stderr,
+                 "usage: hopnav-cyclone-peer listen DOMAIN NS COUNT OUT TIMEOUT_S | publish DOMAIN NS DATASET FRAMES RATE\n"
+                 "       | px4 DOMAIN NS VERSION DATASET FRAMES SKIP_FROM SKIP_TO RATE COUNT OUT TIMEOUT_S\n");
     return 1;
   }
   const std::string mode = argv[1];
@@ -214,6 +369,20 @@ int main(int argc, char** argv) {
       if (mode == "listen" && argc == 7) {
         rc = listen(participant, argv[3], static_cast<int>(whole(4, "COUNT")), argv[5],
                     hopnav::cli::parse_number(argv[6], "TIMEOUT_S"));
+      }
+      if (mode == "px4" && argc == 13) {
+        Px4Play p;
+        p.ns = argv[3];
+        p.version = argv[4];
+        p.folder = argv[5];
+        p.frames = static_cast<size_t>(whole(6, "FRAMES"));
+        p.skip_from = static_cast<size_t>(whole(7, "SKIP_FROM"));
+        p.skip_to = static_cast<size_t>(whole(8, "SKIP_TO"));
+        p.rate = hopnav::cli::parse_number(argv[9], "RATE");
+        p.count = static_cast<int>(whole(10, "COUNT"));
+        p.out_file = argv[11];
+        p.timeout_s = hopnav::cli::parse_number(argv[12], "TIMEOUT_S");
+        rc = play_px4(participant, p);
       }
       if (mode == "publish" && argc == 7) {
         rc = publish(participant, argv[3], argv[4], static_cast<unsigned long>(whole(5, "FRAMES")),

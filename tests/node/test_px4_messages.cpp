@@ -1,0 +1,186 @@
+// PX4's messages: the CDR bytes of what the node sends EKF2, pinned against
+// buffers built by hand from px4_msgs' field lists; the inputs' decoding; the
+// topic names of each release and namespace.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "autopilot/px4_options.hpp"
+#include "messages/px4_messages.hpp"
+#include "px4_msgs/msg/AuxGlobalPositionPubSubTypes.h"
+#include "px4_msgs/msg/VehicleGlobalPositionPubSubTypes.h"
+
+namespace {
+
+// Little-endian CDR as a field list says it: each value aligned to its own
+// size from the start of the body, after the 4-byte encapsulation header.
+class HandCdr {
+ public:
+  HandCdr() : bytes_{0x00, 0x01, 0x00, 0x00} {}  // CDR_LE, no options
+  template <typename T>
+  HandCdr& put(T value) {
+    while ((bytes_.size() - kHeader) % sizeof(T) != 0) bytes_.push_back(0);
+    const auto* p = reinterpret_cast<const unsigned char*>(&value);
+    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+    return *this;
+  }
+  size_t body_size() const { return bytes_.size() - kHeader; }
+  const std::vector<unsigned char>& bytes() const { return bytes_; }
+
+ private:
+  static constexpr size_t kHeader = 4;
+  std::vector<unsigned char> bytes_;
+};
+
+template <typename PubSubType, typename Message>
+std::vector<unsigned char> serialised(Message m) {
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
+  EXPECT_TRUE(type.serialize(&m, &payload));
+  return {payload.data, payload.data + payload.length};
+}
+
+hopnav::Estimate a_fix() {
+  hopnav::Estimate e;
+  e.t_ns = 123456789012;  // 123456789 us
+  e.accepted = true;
+  e.has_position = true;
+  e.state = hopnav::TrackState::registered;
+  e.position = {47.397742, 8.545594};
+  e.sigma_m = 3.5;
+  e.resets = 258;  // a uint8 counter wraps: 2
+  return e;
+}
+
+const float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+}  // namespace
+
+// AuxGlobalPosition (PX4 1.18, MESSAGE_VERSION 1): 53 bytes.
+TEST(Px4Messages, AuxGlobalPositionBytesAreTheFieldList) {
+  HandCdr want;
+  want.put<std::uint64_t>(0)            // timestamp: PX4's to fill
+      .put<std::uint64_t>(123456789)    // timestamp_sample
+      .put<std::uint8_t>(3)             // id
+      .put<std::uint8_t>(2)             // source: SOURCE_VISION
+      .put<double>(47.397742)           // lat
+      .put<double>(8.545594)            // lon
+      .put<float>(kNaN)                 // alt
+      .put<float>(3.5F)                 // eph
+      .put<float>(kNaN)                 // epv
+      .put<std::uint8_t>(2);            // lat_lon_reset_counter
+  EXPECT_EQ(want.body_size(), 53u);
+  const auto got = serialised<px4_msgs::msg::AuxGlobalPositionPubSubType>(
+      hopnav::messages::to_px4_aux_global_position(a_fix(), 3));
+  ASSERT_GE(got.size(), want.bytes().size());
+  EXPECT_EQ(std::vector<unsigned char>(got.begin(), got.begin() + static_cast<long>(want.bytes().size())), want.bytes());
+  // What follows the body is alignment padding only.
+  for (size_t k = want.bytes().size(); k < got.size(); ++k) EXPECT_EQ(got[k], 0) << k;
+}
+
+// VehicleGlobalPosition (PX4 1.16-1.17) on aux_global_position: 70 bytes.
+TEST(Px4Messages, VehicleGlobalPositionBytesAreTheFieldList) {
+  HandCdr want;
+  want.put<std::uint64_t>(0)          // timestamp
+      .put<std::uint64_t>(123456789)  // timestamp_sample
+      .put<double>(47.397742)         // lat
+      .put<double>(8.545594)          // lon
+      .put<float>(kNaN)               // alt
+      .put<float>(kNaN)               // alt_ellipsoid
+      .put<std::uint8_t>(1)           // lat_lon_valid
+      .put<std::uint8_t>(0)           // alt_valid
+      .put<float>(0.0F)               // delta_alt
+      .put<float>(0.0F)               // delta_terrain
+      .put<std::uint8_t>(2)           // lat_lon_reset_counter
+      .put<std::uint8_t>(0)           // alt_reset_counter
+      .put<std::uint8_t>(0)           // terrain_reset_counter
+      .put<float>(3.5F)               // eph
+      .put<float>(kNaN)               // epv
+      .put<float>(kNaN)               // terrain_alt
+      .put<std::uint8_t>(0)           // terrain_alt_valid
+      .put<std::uint8_t>(0);          // dead_reckoning
+  EXPECT_EQ(want.body_size(), 70u);
+  const auto got = serialised<px4_msgs::msg::VehicleGlobalPositionPubSubType>(
+      hopnav::messages::to_px4_global_position(a_fix()));
+  ASSERT_GE(got.size(), want.bytes().size());
+  EXPECT_EQ(std::vector<unsigned char>(got.begin(), got.begin() + static_cast<long>(want.bytes().size())), want.bytes());
+  for (size_t k = want.bytes().size(); k < got.size(); ++k) EXPECT_EQ(got[k], 0) << k;
+}
+
+// Only registered fixes go to EKF2: a position the flow carried is its own IMU again.
+TEST(Px4Messages, OnlyRegisteredFixesAreSent) {
+  hopnav::Estimate e = a_fix();
+  EXPECT_TRUE(hopnav::messages::is_px4_fix(e));
+  e.state = hopnav::TrackState::predicted;
+  EXPECT_FALSE(hopnav::messages::is_px4_fix(e));
+  e = a_fix();
+  e.accepted = false;
+  EXPECT_FALSE(hopnav::messages::is_px4_fix(e));
+}
+
+// dist_bottom while valid, else -z; neither valid, NaN or not above the
+// ground: dropped with a reason.
+TEST(Px4Messages, HeightIsDistBottomElseMinusZ) {
+  px4_msgs::msg::VehicleLocalPosition m;
+  m.timestamp(5000);
+  m.timestamp_sample(4000);
+  m.z_valid(true);
+  m.z(-80.0F);
+  m.dist_bottom_valid(true);
+  m.dist_bottom(72.5F);
+  auto d = hopnav::messages::decode_px4_height(m);
+  ASSERT_TRUE(d.value);
+  EXPECT_DOUBLE_EQ(d.value->altitude_m, 72.5);
+  EXPECT_EQ(d.value->t_ns, 4000000);  // the sample's time, us -> ns
+  m.dist_bottom_valid(false);
+  EXPECT_DOUBLE_EQ(hopnav::messages::decode_px4_height(m).value->altitude_m, 80.0);
+  m.z_valid(false);
+  EXPECT_EQ(hopnav::messages::decode_px4_height(m).reason, "px4_height_invalid");
+  m.z_valid(true);
+  m.z(3.0F);  // below the take-off point
+  EXPECT_EQ(hopnav::messages::decode_px4_height(m).reason, "px4_height_not_above_ground");
+}
+
+TEST(Px4Messages, AttitudeIsFrdInNedWithTheLastGyro) {
+  px4_msgs::msg::VehicleAttitude m;
+  m.timestamp_sample(1000);
+  const float h = std::sqrt(0.5F);
+  m.q({h, 0.0F, 0.0F, h});  // (w, x, y, z): 90 degrees of yaw
+  const auto d = hopnav::messages::decode_px4_attitude(m, Eigen::Vector3d(0.1, 0.2, 0.3));
+  ASSERT_TRUE(d.value);
+  EXPECT_NEAR(d.value->attitude.w(), h, 1e-6);
+  EXPECT_NEAR(d.value->attitude.z(), h, 1e-6);
+  EXPECT_DOUBLE_EQ(d.value->body_rates.y(), 0.2);
+  EXPECT_EQ(d.value->t_ns, 1000000);
+  m.q({kNaN, 0.0F, 0.0F, 1.0F});
+  EXPECT_EQ(hopnav::messages::decode_px4_attitude(m, Eigen::Vector3d::Zero()).reason, "px4_attitude_invalid");
+  m.q({0.5F, 0.0F, 0.0F, 0.0F});
+  EXPECT_EQ(hopnav::messages::decode_px4_attitude(m, Eigen::Vector3d::Zero()).reason, "px4_attitude_invalid");
+  px4_msgs::msg::SensorCombined g;
+  g.gyro_rad({0.0F, kNaN, 0.0F});
+  EXPECT_EQ(hopnav::messages::decode_px4_gyro(g).reason, "px4_gyro_not_finite");
+}
+
+// _v<N> where the message's version is not 0; a namespace before fmu/.
+TEST(Px4Messages, TopicNamesFollowTheReleaseAndNamespace) {
+  hopnav::AutopilotOptions o;
+  o.kind = "px4";
+  o.version = "1.16";
+  hopnav::Px4Topics t = hopnav::px4_topics(o);
+  EXPECT_EQ(t.attitude, "rt/fmu/out/vehicle_attitude");
+  EXPECT_EQ(t.sensor_combined, "rt/fmu/out/sensor_combined");
+  EXPECT_EQ(t.local_position, "rt/fmu/out/vehicle_local_position");
+  EXPECT_EQ(t.aux_global_position, "rt/fmu/in/aux_global_position");
+  EXPECT_FALSE(t.aux_is_v1);
+  o.version = "1.17";
+  EXPECT_EQ(hopnav::px4_topics(o).local_position, "rt/fmu/out/vehicle_local_position_v1");
+  EXPECT_EQ(hopnav::px4_topics(o).aux_global_position, "rt/fmu/in/aux_global_position");
+  o.version = "1.18";
+  o.px4_namespace = "px4_1";
+  t = hopnav::px4_topics(o);
+  EXPECT_EQ(t.aux_global_position, "rt/px4_1/fmu/in/aux_global_position_v1");
+  EXPECT_EQ(t.attitude, "rt/px4_1/fmu/out/vehicle_attitude");
+  EXPECT_TRUE(t.aux_is_v1);
+}
