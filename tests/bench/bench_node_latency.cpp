@@ -117,6 +117,11 @@ Flight render_flight(const hopnav::Map& world, const Size& size, int count) {
 struct RunResult {
   int published = 0, statuses = 0, poses = 0;
   double p50_ms = 0, p99_ms = 0, max_ms = 0;
+  // Frames whose own registration was a global search (first fix,
+  // re-initialisation), and the frames around them: the worst latency of the
+  // global ones, the p99 of all others.
+  int global_frames = 0;
+  double global_max_ms = 0, others_p99_ms = 0;
 };
 
 
@@ -139,6 +144,8 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
   std::mutex mutex;
   std::map<std::int64_t, Clock::time_point> sent;
   std::vector<double> latencies;
+  std::map<std::int64_t, double> latency_of;       // by frame stamp
+  std::map<std::int64_t, std::string> level_of;    // the status's search level
   int statuses = 0;
   GeoPoseReader poses(participant, hopnav::dds_topic_name("uav0", n.topics.geopose), hopnav::dds::reliable_reader_qos(),
                    [&](const geographic_msgs::msg::GeoPoseWithCovarianceStamped& m) {
@@ -147,12 +154,14 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
                      const auto it = sent.find(hopnav::messages::to_nanoseconds(m.header().stamp()));
                      if (it != sent.end()) {
                        latencies.push_back(std::chrono::duration<double, std::milli>(now - it->second).count());
+                       latency_of[it->first] = latencies.back();
                      }
                    });
   StatusReader status(participant, hopnav::dds_topic_name("uav0", n.topics.status), hopnav::dds::reliable_reader_qos(),
-                      [&](const hopnav_msgs::msg::RegistrationStatus&) {
+                      [&](const hopnav_msgs::msg::RegistrationStatus& m) {
                         std::lock_guard<std::mutex> lock(mutex);
                         ++statuses;
+                        level_of[hopnav::messages::to_nanoseconds(m.header().stamp())] = m.search_level();
                       });
   ImageWriter images(participant, hopnav::dds_topic_name("uav0", n.topics.image), hopnav::dds::sensor_data_writer_qos());
   ImuWriter imu(participant, hopnav::dds_topic_name("uav0", n.topics.imu), hopnav::dds::sensor_data_writer_qos());
@@ -192,6 +201,7 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
     std::lock_guard<std::mutex> lock(mutex);
     statuses = 0;
     latencies.clear();
+    latency_of.clear();
   }
   const auto start = Clock::now();
   for (int k = 1; k <= frames && k < static_cast<int>(flight.frames.size()); ++k) {
@@ -223,6 +233,17 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
     r.p99_ms = hopnav::percentile(latencies, 99);
     r.max_ms = *std::max_element(latencies.begin(), latencies.end());
   }
+  std::vector<double> others;
+  for (const auto& [t, ms] : latency_of) {
+    const auto level = level_of.find(t);
+    if (level != level_of.end() && level->second == "global") {
+      ++r.global_frames;
+      r.global_max_ms = std::max(r.global_max_ms, ms);
+    } else {
+      others.push_back(ms);
+    }
+  }
+  if (!others.empty()) r.others_p99_ms = hopnav::percentile(others, 99);
   std::remove(config_file.c_str());
   return r;
 }
@@ -251,8 +272,9 @@ int bench(int argc, char** argv) {
     transports.resize(1);
     rates = {{"30 Hz", 30.0}};
   }
-  std::printf("%-10s %-14s %-6s %9s %9s %7s %7s %9s %9s %9s\n", "frames", "transport", "rate", "published",
-              "answered", "lost", "poses", "p50 ms", "p99 ms", "max ms");
+  std::printf("%-10s %-14s %-6s %9s %9s %7s %7s %9s %9s %9s %7s %11s %11s\n", "frames", "transport", "rate",
+              "published", "answered", "lost", "poses", "p50 ms", "p99 ms", "max ms", "global", "global max",
+              "others p99");
   for (const Size& size : sizes) {
     std::fprintf(stderr, "hopnav-bench-latency: rendering %d frames of %d x %d\n", frames + 1, size.width, size.height);
     const Flight flight = render_flight(world, size, frames + 1);
@@ -260,9 +282,10 @@ int bench(int argc, char** argv) {
       for (const auto& [rate_name, rate] : rates) {
         const int n = rate == 5.0 ? frames / 3 : frames;
         const RunResult r = run(flight, size, profile, rate, n, domain);
-        std::printf("%4d x %-4d %-14s %-6s %9d %9d %7d %7d %9.1f %9.1f %9.1f\n", size.width, size.height,
-                    transport.c_str(), rate_name.c_str(), r.published, r.statuses, r.published - r.statuses, r.poses,
-                    r.p50_ms, r.p99_ms, r.max_ms);
+        std::printf("%4d x %-4d %-14s %-6s %9d %9d %7d %7d %9.1f %9.1f %9.1f %7d %11.1f %11.1f\n", size.width,
+                    size.height, transport.c_str(), rate_name.c_str(), r.published, r.statuses,
+                    r.published - r.statuses, r.poses, r.p50_ms, r.p99_ms, r.max_ms, r.global_frames,
+                    r.global_max_ms, r.others_p99_ms);
         std::fflush(stdout);
       }
     }
