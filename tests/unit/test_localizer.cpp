@@ -200,6 +200,7 @@ TEST(Localizer, AfterThirtySecondsWithoutFramesTheTrackIsFoundAgainByGlobalSearc
     feed_sensors(loc, k);
     const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
     ASSERT_EQ(e.state, hopnav::TrackState::registered) << k;
+    EXPECT_EQ(e.resets, 0) << "the first fix is no reset";
   }
   // Frames 5..19 never come (30 s; the UAV flies 1200 m meanwhile, six
   // times the local search's reach); sensors keep coming.
@@ -211,6 +212,8 @@ TEST(Localizer, AfterThirtySecondsWithoutFramesTheTrackIsFoundAgainByGlobalSearc
     if (k == 20) {
       EXPECT_EQ(e.level, hopnav::SearchLevel::global) << "the first frame after the gap searches globally";
     }
+    // The published track jumped once: a consumer's filter resets to it.
+    EXPECT_EQ(e.resets, 1) << k;
   }
   EXPECT_EQ(loc.rejected().at("frame_gap_track_lost"), 1);
 }
