@@ -129,6 +129,25 @@ int listen(dds_entity_t participant, const std::string& ns, int count, const std
   return 0;
 }
 
+// One dataset frame as a mono8 sensor_msgs/Image; false if it cannot be read.
+bool write_frame(dds_entity_t writer, const hopnav::Dataset& d, const hopnav::FrameRecord& f) {
+  cv::Mat grey = cv::imread(d.frame_path(f), cv::IMREAD_GRAYSCALE);
+  if (grey.empty() || !grey.isContinuous()) return false;
+  char camera[] = "camera", mono8[] = "mono8";
+  sensor_msgs_msg_Image m{};
+  m.header.stamp = stamp(f.t_ns);
+  m.header.frame_id = camera;
+  m.height = static_cast<uint32_t>(grey.rows);
+  m.width = static_cast<uint32_t>(grey.cols);
+  m.encoding = mono8;
+  m.step = static_cast<uint32_t>(grey.cols);
+  m.data._length = m.data._maximum = static_cast<uint32_t>(grey.total());
+  m.data._buffer = grey.data;
+  m.data._release = false;
+  dds_write(writer, &m);
+  return true;
+}
+
 bool publication_matched(dds_entity_t writer) {
   dds_publication_matched_status_t s{};
   dds_get_publication_matched_status(writer, &s);
@@ -159,7 +178,7 @@ int publish(dds_entity_t participant, const std::string& ns, const std::string& 
   const auto start = std::chrono::steady_clock::now();
   const auto timeline = hopnav::dataset_timeline(d);
   const std::int64_t t0 = timeline.front().t_ns;
-  char camera[] = "camera", base[] = "base_link", map[] = "map", mono8[] = "mono8";
+  char base[] = "base_link", map[] = "map";
   for (const hopnav::TimelineEvent& e : timeline) {
     std::this_thread::sleep_until(start + std::chrono::nanoseconds(static_cast<std::int64_t>((e.t_ns - t0) / rate)));
     if (e.kind == hopnav::TimelineEvent::Kind::attitude) {
@@ -183,20 +202,7 @@ int publish(dds_entity_t participant, const std::string& ns, const std::string& 
       m.amsl = m.terrain = nan;
       dds_write(altitude_writer, &m);
     } else {
-      const hopnav::FrameRecord& f = d.frames[e.index];
-      cv::Mat grey = cv::imread(d.frame_path(f), cv::IMREAD_GRAYSCALE);
-      if (grey.empty() || !grey.isContinuous()) return 4;
-      sensor_msgs_msg_Image m{};
-      m.header.stamp = stamp(f.t_ns);
-      m.header.frame_id = camera;
-      m.height = static_cast<uint32_t>(grey.rows);
-      m.width = static_cast<uint32_t>(grey.cols);
-      m.encoding = mono8;
-      m.step = static_cast<uint32_t>(grey.cols);
-      m.data._length = m.data._maximum = static_cast<uint32_t>(grey.total());
-      m.data._buffer = grey.data;
-      m.data._release = false;
-      dds_write(image_writer, &m);
+      if (!write_frame(image_writer, d, d.frames[e.index])) return 4;
     }
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the last samples leave
@@ -291,7 +297,6 @@ int play_px4(dds_entity_t participant, const Px4Play& p) {
   const auto start = std::chrono::steady_clock::now();
   const auto timeline = hopnav::dataset_timeline(d);
   const std::int64_t t0 = timeline.front().t_ns;
-  char camera[] = "camera", mono8[] = "mono8";
   for (const hopnav::TimelineEvent& e : timeline) {
     std::this_thread::sleep_until(start + std::chrono::nanoseconds(static_cast<std::int64_t>((e.t_ns - t0) / p.rate)));
     heard += take_aux(aux_reader, aux_v1, out);
@@ -320,20 +325,7 @@ int play_px4(dds_entity_t participant, const Px4Play& p) {
       m.dist_bottom = h;
       dds_write(position_writer, &m);
     } else if (e.index < p.skip_from || e.index >= p.skip_to) {
-      const hopnav::FrameRecord& f = d.frames[e.index];
-      cv::Mat grey = cv::imread(d.frame_path(f), cv::IMREAD_GRAYSCALE);
-      if (grey.empty() || !grey.isContinuous()) return 4;
-      sensor_msgs_msg_Image m{};
-      m.header.stamp = stamp(f.t_ns);
-      m.header.frame_id = camera;
-      m.height = static_cast<uint32_t>(grey.rows);
-      m.width = static_cast<uint32_t>(grey.cols);
-      m.encoding = mono8;
-      m.step = static_cast<uint32_t>(grey.cols);
-      m.data._length = m.data._maximum = static_cast<uint32_t>(grey.total());
-      m.data._buffer = grey.data;
-      m.data._release = false;
-      dds_write(image_writer, &m);
+      if (!write_frame(image_writer, d, d.frames[e.index])) return 4;
     }
   }
   while (heard < p.count) {
