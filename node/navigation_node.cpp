@@ -92,7 +92,11 @@ std::map<std::string, std::uint64_t> NavigationNode::dropped_input() const {
       {"image_malformed_cdr", dds::GuardedType<sensor_msgs::msg::ImagePubSubType>::malformed()},
       {"imu_malformed_cdr", dds::GuardedType<sensor_msgs::msg::ImuPubSubType>::malformed()},
       {"altitude_malformed_cdr", dds::GuardedType<mavros_msgs::msg::AltitudePubSubType>::malformed()},
-      {"gps_malformed_cdr", dds::GuardedType<sensor_msgs::msg::NavSatFixPubSubType>::malformed()}};
+      {"gps_malformed_cdr", dds::GuardedType<sensor_msgs::msg::NavSatFixPubSubType>::malformed()},
+      {"px4_attitude_malformed_cdr", dds::GuardedType<px4_msgs::msg::VehicleAttitudePubSubType>::malformed()},
+      {"px4_sensor_combined_malformed_cdr", dds::GuardedType<px4_msgs::msg::SensorCombinedPubSubType>::malformed()},
+      {"px4_local_position_malformed_cdr",
+       dds::GuardedType<px4_msgs::msg::VehicleLocalPositionPubSubType>::malformed()}};
   for (const auto& [reason, n] : malformed) {
     if (n > 0) dropped[reason] = n;
   }
