@@ -29,7 +29,15 @@ DataWriterQos output_writer_qos() {
   return qos;
 }
 
-DataReaderQos px4_reader_qos() { return with(DATAREADER_QOS_DEFAULT, BEST_EFFORT_RELIABILITY_QOS, kPx4Depth); }
+DataReaderQos px4_reader_qos() {
+  DataReaderQos qos = with(DATAREADER_QOS_DEFAULT, BEST_EFFORT_RELIABILITY_QOS, kPx4ReaderDepth);
+  // PX4's types are all fixed-size, so Fast DDS would read a local writer's
+  // samples straight from its history (data sharing), which a keep-last-5
+  // writer overwrites within a burst: a second of attitude at 50 Hz lost all
+  // but five samples. Copied into our own history, a burst is kept.
+  qos.data_sharing().off();
+  return qos;
+}
 
 DataWriterQos px4_writer_qos() {
   DataWriterQos qos = with(DATAWRITER_QOS_DEFAULT, BEST_EFFORT_RELIABILITY_QOS, kPx4Depth);

@@ -25,6 +25,9 @@ eprosima::fastdds::dds::DataWriterQos output_writer_qos();
 // the same: a best-effort volatile reader matches its writers, and our
 // writer is what its readers expect of a PX4 writer.
 constexpr int kPx4Depth = 5;
+// Our readers keep more, in their own history (no data sharing): the agent
+// forwards a serial link's samples in bursts.
+constexpr int kPx4ReaderDepth = 200;
 eprosima::fastdds::dds::DataReaderQos px4_reader_qos();
 eprosima::fastdds::dds::DataWriterQos px4_writer_qos();
 // A reader asking for the outputs' history (transient local): it matches only
