@@ -19,8 +19,10 @@ std::uint64_t to_px4_us(std::int64_t t_ns) { return t_ns > 0 ? static_cast<std::
 std::uint8_t reset_counter(const Estimate& e) { return static_cast<std::uint8_t>(e.resets % kCounterModulo); }
 }  // namespace
 
-std::int64_t px4_sample_ns(std::uint64_t timestamp_sample_us, std::uint64_t timestamp_us) {
+std::optional<std::int64_t> px4_sample_ns(std::uint64_t timestamp_sample_us, std::uint64_t timestamp_us) {
   const std::uint64_t us = timestamp_sample_us != 0 ? timestamp_sample_us : timestamp_us;
+  constexpr auto kMaxUs = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max() / kNanosPerMicro);
+  if (us > kMaxUs) return std::nullopt;  // found by fuzz_sensor_messages: the product overflowed
   return static_cast<std::int64_t>(us) * kNanosPerMicro;
 }
 
@@ -37,8 +39,10 @@ Decoded<AttitudeInput> decode_px4_attitude(const px4_msgs::msg::VehicleAttitude&
   if (!attitude.coeffs().allFinite() || std::abs(attitude.norm() - 1.0) > kPx4MaxQuaternionNormError) {
     return px4_dropped<AttitudeInput>("px4_attitude_invalid");
   }
+  const auto t_ns = px4_sample_ns(msg.timestamp_sample(), msg.timestamp());
+  if (!t_ns) return px4_dropped<AttitudeInput>("px4_stamp_out_of_range");
   AttitudeInput out;
-  out.t_ns = px4_sample_ns(msg.timestamp_sample(), msg.timestamp());
+  out.t_ns = *t_ns;
   out.attitude = attitude.normalized();
   out.body_rates = body_rates;
   return {out, ""};
@@ -54,7 +58,9 @@ Decoded<AltitudeInput> decode_px4_height(const px4_msgs::msg::VehicleLocalPositi
     return px4_dropped<AltitudeInput>("px4_height_invalid");
   }
   if (!(height > 0.0)) return px4_dropped<AltitudeInput>("px4_height_not_above_ground");
-  return {AltitudeInput{px4_sample_ns(msg.timestamp_sample(), msg.timestamp()), height}, ""};
+  const auto t_ns = px4_sample_ns(msg.timestamp_sample(), msg.timestamp());
+  if (!t_ns) return px4_dropped<AltitudeInput>("px4_stamp_out_of_range");
+  return {AltitudeInput{*t_ns, height}, ""};
 }
 
 bool is_px4_fix(const Estimate& e) {

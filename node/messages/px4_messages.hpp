@@ -18,14 +18,16 @@ namespace hopnav::messages {
 constexpr std::int64_t kNanosPerMicro = 1000;
 
 // PX4 stamps are microseconds of its clock (the agent's, after its time
-// synchronisation): the sample's own time where the message has one.
-std::int64_t px4_sample_ns(std::uint64_t timestamp_sample_us, std::uint64_t timestamp_us);
+// synchronisation): the sample's own time where the message has one, in ns;
+// none when it does not fit (over 292 years: a corrupt stamp).
+std::optional<std::int64_t> px4_sample_ns(std::uint64_t timestamp_sample_us, std::uint64_t timestamp_us);
 
 // The gyro's body rates (FRD, rad/s). Dropped: NaN.
 Decoded<Eigen::Vector3d> decode_px4_gyro(const px4_msgs::msg::SensorCombined& msg);
 // The attitude (FRD body into NED, as the localiser takes it) with the last
 // gyro rates. Dropped: NaN, a quaternion far from unit norm.
 Decoded<AttitudeInput> decode_px4_attitude(const px4_msgs::msg::VehicleAttitude& msg, const Eigen::Vector3d& body_rates);
+// All three drop a stamp that does not fit in ns: "px4_stamp_out_of_range".
 // Height above the ground: dist_bottom while EKF2 holds it valid (a range
 // finder or its terrain estimate: the ground under the vehicle, what the
 // rectification needs), else -z, the height above EKF2's origin (the

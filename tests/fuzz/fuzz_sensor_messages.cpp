@@ -1,17 +1,22 @@
-// sensor_msgs/Imu, mavros_msgs/Altitude and sensor_msgs/NavSatFix from the
-// wire (the first byte chooses which): CDR deserialisation and the node's
-// validation (NaN, infinities, quaternion norm, unknown orientation).
+// sensor_msgs/Imu, mavros_msgs/Altitude, sensor_msgs/NavSatFix and PX4's
+// VehicleAttitude, SensorCombined and VehicleLocalPosition from the wire (the
+// first byte chooses which): CDR deserialisation and the node's validation
+// (NaN, infinities, quaternion norm, unknown orientation, invalid heights).
 #include "dds/guarded_type.hpp"
 #include "fuzz_support.hpp"
 #include "mavros_msgs/msg/AltitudePubSubTypes.h"
 #include "messages/input_messages.hpp"
+#include "messages/px4_messages.hpp"
+#include "px4_msgs/msg/SensorCombinedPubSubTypes.h"
+#include "px4_msgs/msg/VehicleAttitudePubSubTypes.h"
+#include "px4_msgs/msg/VehicleLocalPositionPubSubTypes.h"
 #include "sensor_msgs/msg/ImuPubSubTypes.h"
 #include "sensor_msgs/msg/NavSatFixPubSubTypes.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
   auto payload = hopnav::fuzz::payload_of(data + 1, size - 1);
-  switch (data[0] % 3) {
+  switch (data[0] % 6) {
     case 0: {
       hopnav::dds::GuardedType<sensor_msgs::msg::ImuPubSubType> type;
       sensor_msgs::msg::Imu msg;
@@ -27,6 +32,27 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (const char* field : {"monotonic", "amsl", "local", "relative", "terrain", "bottom_clearance"}) {
         (void)hopnav::messages::decode_altitude(msg, field);
       }
+      break;
+    }
+    case 3: {
+      hopnav::dds::GuardedType<px4_msgs::msg::VehicleAttitudePubSubType> type;
+      px4_msgs::msg::VehicleAttitude msg;
+      if (!type.deserialize(&payload, &msg)) return 0;
+      (void)hopnav::messages::decode_px4_attitude(msg, Eigen::Vector3d::Zero());
+      break;
+    }
+    case 4: {
+      hopnav::dds::GuardedType<px4_msgs::msg::SensorCombinedPubSubType> type;
+      px4_msgs::msg::SensorCombined msg;
+      if (!type.deserialize(&payload, &msg)) return 0;
+      (void)hopnav::messages::decode_px4_gyro(msg);
+      break;
+    }
+    case 5: {
+      hopnav::dds::GuardedType<px4_msgs::msg::VehicleLocalPositionPubSubType> type;
+      px4_msgs::msg::VehicleLocalPosition msg;
+      if (!type.deserialize(&payload, &msg)) return 0;
+      (void)hopnav::messages::decode_px4_height(msg);
       break;
     }
     default: {

@@ -9,6 +9,9 @@
 #include "sensor_msgs/msg/ImagePubSubTypes.h"
 #include "sensor_msgs/msg/ImuPubSubTypes.h"
 #include "sensor_msgs/msg/NavSatFixPubSubTypes.h"
+#include "px4_msgs/msg/SensorCombinedPubSubTypes.h"
+#include "px4_msgs/msg/VehicleAttitudePubSubTypes.h"
+#include "px4_msgs/msg/VehicleLocalPositionPubSubTypes.h"
 
 namespace {
 
@@ -65,5 +68,20 @@ int main(int argc, char** argv) {
   fix.longitude(12.65);
   fix.position_covariance_type(2);
   write_seed<sensor_msgs::msg::NavSatFixPubSubType>(dir + "/fuzz_sensor_messages/navsatfix", std::string(1, '\2'), fix);
+  px4_msgs::msg::VehicleAttitude attitude;
+  attitude.timestamp_sample(1000000);
+  attitude.q({0.7071F, 0.0F, 0.0F, 0.7071F});
+  write_seed<px4_msgs::msg::VehicleAttitudePubSubType>(dir + "/fuzz_sensor_messages/px4_attitude", std::string(1, '\3'),
+                                                       attitude);
+  px4_msgs::msg::SensorCombined gyro;
+  gyro.gyro_rad({0.01F, -0.02F, 0.1F});
+  write_seed<px4_msgs::msg::SensorCombinedPubSubType>(dir + "/fuzz_sensor_messages/px4_gyro", std::string(1, '\4'), gyro);
+  px4_msgs::msg::VehicleLocalPosition position;
+  position.z_valid(true);
+  position.z(-80.0F);
+  position.dist_bottom_valid(true);
+  position.dist_bottom(78.0F);
+  write_seed<px4_msgs::msg::VehicleLocalPositionPubSubType>(dir + "/fuzz_sensor_messages/px4_height",
+                                                            std::string(1, '\5'), position);
   return 0;
 }

@@ -141,6 +141,9 @@ TEST(Px4Messages, HeightIsDistBottomElseMinusZ) {
   m.z_valid(true);
   m.z(3.0F);  // below the take-off point
   EXPECT_EQ(hopnav::messages::decode_px4_height(m).reason, "px4_height_not_above_ground");
+  m.z(-80.0F);
+  m.timestamp_sample(30962247439172160ULL);  // us: beyond int64 ns (found by fuzz_sensor_messages)
+  EXPECT_EQ(hopnav::messages::decode_px4_height(m).reason, "px4_stamp_out_of_range");
 }
 
 TEST(Px4Messages, AttitudeIsFrdInNedWithTheLastGyro) {
@@ -154,6 +157,9 @@ TEST(Px4Messages, AttitudeIsFrdInNedWithTheLastGyro) {
   EXPECT_NEAR(d.value->attitude.z(), h, 1e-6);
   EXPECT_DOUBLE_EQ(d.value->body_rates.y(), 0.2);
   EXPECT_EQ(d.value->t_ns, 1000000);
+  m.timestamp_sample(~0ULL);
+  EXPECT_EQ(hopnav::messages::decode_px4_attitude(m, Eigen::Vector3d::Zero()).reason, "px4_stamp_out_of_range");
+  m.timestamp_sample(1000);
   m.q({kNaN, 0.0F, 0.0F, 1.0F});
   EXPECT_EQ(hopnav::messages::decode_px4_attitude(m, Eigen::Vector3d::Zero()).reason, "px4_attitude_invalid");
   m.q({0.5F, 0.0F, 0.0F, 0.0F});
