@@ -73,7 +73,7 @@ hopnav_msgs::msg::RegistrationStatus to_status(const PipelineOutput& out,
   m.md(e.md);
   m.psr(e.psr);
   m.particles(static_cast<std::uint32_t>(e.evaluated));
-  m.sigma_m(e.sigma_m);
+  m.sigma_m(e.sigma_m());
   m.latency_rectify_ms(e.times.rectify_ms);
   m.latency_flow_ms(e.times.flow_ms);
   m.latency_search_ms(e.times.search_ms);

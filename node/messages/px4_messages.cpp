@@ -64,7 +64,7 @@ Decoded<AltitudeInput> decode_px4_height(const px4_msgs::msg::VehicleLocalPositi
 }
 
 bool is_px4_fix(const Estimate& e) {
-  return e.accepted && e.has_position && e.state == TrackState::registered && std::isfinite(e.sigma_m);
+  return e.accepted && e.has_position && e.state == TrackState::registered && std::isfinite(e.sigma_m());
 }
 
 px4_msgs::msg::VehicleGlobalPosition to_px4_global_position(const Estimate& e) {
@@ -82,7 +82,7 @@ px4_msgs::msg::VehicleGlobalPosition to_px4_global_position(const Estimate& e) {
   m.lat_lon_reset_counter(reset_counter(e));
   m.alt_reset_counter(0);
   m.terrain_reset_counter(0);
-  m.eph(static_cast<float>(e.sigma_m));
+  m.eph(static_cast<float>(e.sigma_m()));
   m.epv(kPx4Invalid);
   m.terrain_alt(kPx4Invalid);
   m.terrain_alt_valid(false);
@@ -99,7 +99,7 @@ px4_msgs::msg::AuxGlobalPosition to_px4_aux_global_position(const Estimate& e, i
   m.lat(e.position.lat);
   m.lon(e.position.lon);
   m.alt(kPx4Invalid);
-  m.eph(static_cast<float>(e.sigma_m));
+  m.eph(static_cast<float>(e.sigma_m()));
   m.epv(kPx4Invalid);
   m.lat_lon_reset_counter(reset_counter(e));
   return m;

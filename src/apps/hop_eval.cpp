@@ -111,7 +111,7 @@ int run(int argc, char** argv) {
         const hopnav::Estimate& e = f.estimate;
         csv << r.name << ',' << k << ',' << e.t_ns * 1e-9 << ',' << e.accepted << ',' << hopnav::name_of(e.reason)
             << ',' << hopnav::to_string(e.state) << ',' << hopnav::to_string(e.level) << ',' << e.window_px << ','
-            << e.md << ',' << e.psr << ',' << e.sigma_m << ',' << e.covariance_en_m2(0, 0) << ','
+            << e.md << ',' << e.psr << ',' << e.sigma_m() << ',' << e.covariance_en_m2(0, 0) << ','
             << e.covariance_en_m2(0, 1) << ',' << e.covariance_en_m2(1, 1) << ',' << (e.has_position ? f.error_m : -1.0) << ','
             << f.truth_px.x << ',' << f.truth_px.y << ',' << e.map_px.x << ',' << e.map_px.y << '\n';
       }

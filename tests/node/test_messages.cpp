@@ -145,7 +145,6 @@ TEST(OutputMessages, PoseFixAndStatusCarryTheEstimate) {
   out.estimate.has_position = true;
   out.estimate.state = hopnav::TrackState::predicted;
   out.estimate.position = {52.5, 13.25};
-  out.estimate.sigma_m = 3.1;
   out.estimate.covariance_en_m2 = cv::Matx22d(9.0, 1.5, 1.5, 4.0);  // m^2, (east, north)
   out.estimate.md = 0.4;
   out.rejected = {{"no_attitude_at_frame_time", 2}};

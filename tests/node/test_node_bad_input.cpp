@@ -12,6 +12,7 @@
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include <cstring>
+#include <functional>
 #include <thread>
 
 #include "dds/px4_endpoints.hpp"
@@ -92,6 +93,21 @@ void send_unparseable(const hopnav::NodeOptions& n, const std::string& topic_nam
   raw.get()->delete_topic(topic);
 }
 
+// Our writers see the node's readers before its readers see our writers,
+// and best-effort samples sent in between are lost: probe with frame 4 (and
+// the sensors around it) until the node answers with a status.
+bool probe_until_answered(const hopnav::Dataset& d, ImageWriter& images, hopnav::test::OutputRecorder& heard,
+                          const std::function<void(std::int64_t)>& publish_sensors_near) {
+  const std::int64_t t_probe = d.frames[4].t_ns;
+  const cv::Mat probe_frame = cv::imread(d.frame_path(d.frames[4]), cv::IMREAD_GRAYSCALE);
+  for (int attempt = 0; attempt < 15; ++attempt) {
+    publish_sensors_near(t_probe);
+    images.write(hopnav::messages::to_image_message(t_probe + attempt, probe_frame, "camera"));
+    if (heard.wait_statuses(1, scaled(2s))) return true;
+  }
+  return false;
+}
+
 std::map<std::string, std::uint64_t> counts_of(const hopnav_msgs::msg::RegistrationStatus& s) {
   std::map<std::string, std::uint64_t> counts;
   for (size_t i = 0; i < s.rejected_reasons().size(); ++i) counts[s.rejected_reasons()[i]] = s.rejected_counts()[i];
@@ -131,18 +147,7 @@ TEST(NodeBadInput, MalformedSamplesAreDroppedAndCountedAndTheNodeKeepsWorking) {
     }
   };
 
-  // Our writers see the node's readers before its readers see our writers,
-  // and best-effort samples sent in between are lost: probe with a frame of
-  // an earlier time until the node answers with a status.
-  const std::int64_t t_probe = d.frames[4].t_ns;
-  const cv::Mat probe_frame = cv::imread(d.frame_path(d.frames[4]), cv::IMREAD_GRAYSCALE);
-  bool answered = false;
-  for (int attempt = 0; attempt < 15 && !answered; ++attempt) {
-    publish_sensors_near(t_probe);
-    images.write(hopnav::messages::to_image_message(t_probe + attempt, probe_frame, "camera"));
-    answered = heard.wait_statuses(1, scaled(2s));
-  }
-  ASSERT_TRUE(answered) << "the node never answered";
+  ASSERT_TRUE(probe_until_answered(d, images, heard, publish_sensors_near)) << "the node never answered";
   const std::uint64_t frames_before = [&] {
     auto lock = heard.lock();
     return heard.statuses.back().frames_received();
@@ -258,15 +263,7 @@ TEST(NodeBadInput, BadPx4SamplesAreDroppedAndCounted) {
       if (std::abs(s.t_ns - around) < 1000000000) height.write(px4_height(s));
     }
   };
-  // Probe until the node answers (best effort before discovery settles).
-  const cv::Mat probe_frame = cv::imread(d.frame_path(d.frames[4]), cv::IMREAD_GRAYSCALE);
-  bool answered = false;
-  for (int attempt = 0; attempt < 15 && !answered; ++attempt) {
-    publish_sensors_near(d.frames[4].t_ns);
-    images.write(hopnav::messages::to_image_message(d.frames[4].t_ns + attempt, probe_frame, "camera"));
-    answered = heard.wait_statuses(1, scaled(2s));
-  }
-  ASSERT_TRUE(answered) << "the node never answered";
+  ASSERT_TRUE(probe_until_answered(d, images, heard, publish_sensors_near)) << "the node never answered";
 
   const float nan = std::numeric_limits<float>::quiet_NaN();
   auto nan_q = px4_attitude(d.imu[0]);
@@ -288,10 +285,11 @@ TEST(NodeBadInput, BadPx4SamplesAreDroppedAndCounted) {
 
   // A good frame is localised; an older one is rejected, and its status has the counts.
   const std::int64_t t = d.frames[5].t_ns;
+  const cv::Mat frame = cv::imread(d.frame_path(d.frames[5]), cv::IMREAD_GRAYSCALE);
   publish_sensors_near(t);
-  images.write(hopnav::messages::to_image_message(t, cv::imread(d.frame_path(d.frames[5]), cv::IMREAD_GRAYSCALE), "camera"));
+  images.write(hopnav::messages::to_image_message(t, frame, "camera"));
   ASSERT_TRUE(heard.wait_for_stamp(t, scaled(30s)));
-  images.write(hopnav::messages::to_image_message(t - 500000000, probe_frame, "camera"));
+  images.write(hopnav::messages::to_image_message(t - 500000000, frame, "camera"));
   ASSERT_TRUE(heard.wait_for_stamp(t - 500000000, scaled(30s)));
   {
     auto lock = heard.lock();

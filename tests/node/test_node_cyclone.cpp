@@ -156,7 +156,7 @@ void expect_px4_fixes(const std::string& version) {
     const hopnav::Estimate& e = expected.at(t);
     EXPECT_NEAR(lat, e.position.lat, 0.02 / kMetresPerDegree) << line;
     EXPECT_NEAR(lon, e.position.lon, 0.04 / kMetresPerDegree) << line;
-    EXPECT_NEAR(eph, e.sigma_m, 1e-3 + 1e-4 * e.sigma_m) << line;  // float32 on the wire
+    EXPECT_NEAR(eph, e.sigma_m(), 1e-3 + 1e-4 * e.sigma_m()) << line;  // float32 on the wire
     EXPECT_EQ(counter, e.resets % 256) << line;
     EXPECT_EQ(stamp, 0u) << "PX4 stamps the sample on arrival: " << line;
     if (version == "1.18") {

@@ -49,7 +49,7 @@ hopnav::Estimate a_fix() {
   e.has_position = true;
   e.state = hopnav::TrackState::registered;
   e.position = {47.397742, 8.545594};
-  e.sigma_m = 3.5;
+  e.covariance_en_m2 = cv::Matx22d(3.5 * 3.5, 0.0, 0.0, 2.0);  // its sigma: 3.5 m
   e.resets = 258;  // a uint8 counter wraps: 2
   return e;
 }

@@ -164,7 +164,7 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
         if (registered && options.register_frames) {
           ++report.registered;
           const double limit_m = std::max(MethodReport::kWrongFixPx / map.px_per_m(),
-                                          MethodReport::kWrongFixSigmas * out.estimate.sigma_m);
+                                          MethodReport::kWrongFixSigmas * out.estimate.sigma_m());
           report.wrong_fixes += out.error_m > limit_m;
         }
       }

@@ -228,6 +228,17 @@ double widest_variance_px2(cv::Size search, cv::Size templ) {
   return half * half;
 }
 
+// The covariance of a peak at `at` of a surface read by `value` (the peak's
+// own value outside it), for a template of `templ` in a search of `search`.
+template <typename Value>
+cv::Matx22d peak_covariance_at(cv::Point at, Value value, cv::Size templ, cv::Size search) {
+  PeakNeighbourhood around;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) around.at(dx, dy) = value(at + cv::Point(dx, dy));
+  }
+  return peak_covariance_px2(around, templ.area(), widest_variance_px2(search, templ));
+}
+
 // A template this small is matched at full resolution only.
 constexpr int kMinHalvedTemplate = 32;
 // Steps of the full-resolution climb from the coarse peak (each one pixel).
@@ -254,15 +265,9 @@ CfogMatch cfog_match(const std::vector<cv::Mat>& search, const std::vector<cv::M
     m.score = peak;
     m.top_left = subpixel_peak(score, at);
     m.psr = psr_of(score, at, o.psr_exclusion_px);
-    PeakNeighbourhood around;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        const cv::Point p = at + cv::Point(dx, dy);
-        const bool inside = p.x >= 0 && p.y >= 0 && p.x < score.cols && p.y < score.rows;
-        around.at(dx, dy) = inside ? score.at<float>(p) : peak;
-      }
-    }
-    m.covariance_px2 = peak_covariance_px2(around, ts.area(), widest_variance_px2(ss, ts));
+    const cv::Rect surface(0, 0, score.cols, score.rows);
+    m.covariance_px2 = peak_covariance_at(
+        at, [&](cv::Point p) { return surface.contains(p) ? score.at<float>(p) : peak; }, ts, ss);
     return m;
   }
   // Coarse to fine: the whole square at half resolution (a quarter of the
@@ -299,14 +304,8 @@ CfogMatch cfog_match(const std::vector<cv::Mat>& search, const std::vector<cv::M
   sub.x += axis(best - cv::Point(1, 0), best + cv::Point(1, 0));
   sub.y += axis(best - cv::Point(0, 1), best + cv::Point(0, 1));
   m.top_left = sub;
-  PeakNeighbourhood around;
-  for (int dy = -1; dy <= 1; ++dy) {
-    for (int dx = -1; dx <= 1; ++dx) {
-      const cv::Point p = best + cv::Point(dx, dy);
-      around.at(dx, dy) = fine.inside(p) ? fine.at(p) : m.score;
-    }
-  }
-  m.covariance_px2 = peak_covariance_px2(around, ts.area(), widest_variance_px2(ss, ts));
+  m.covariance_px2 = peak_covariance_at(
+      best, [&](cv::Point p) { return fine.inside(p) ? fine.at(p) : m.score; }, ts, ss);
   return m;
 }
 

@@ -115,7 +115,6 @@ void Localizer::describe(Estimate& e, const Track& track) const {
     e.map_px = track.position_px;
     e.position = map_.pixel_to_latlon(track.position_px);
   }
-  e.sigma_m = track.sigma_m();
   e.covariance_en_m2 = east_north(track.total_covariance_m2());
 }
 
@@ -384,12 +383,12 @@ void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimat
   // fixes' scatter against it.
   const bool after_fix = track_.state == TrackState::registered && !fallback_;
   carry(track_, m);
-  const cv::Point2d predicted_px = track_.position_px;
   const auto t = Clock::now();
   const NearTrack near = search_near_track(view, m, e);
   e.times.search_ms = ms_since(t);
   if (near.fixed) {
-    if (after_fix) scatter_.add((near.fix.position_px - predicted_px) * (1.0 / map_.px_per_m()));
+    // near.track_px is the flow's prediction (no re-initialisation pending).
+    if (after_fix) scatter_.add((near.fix.position_px - near.track_px) * (1.0 / map_.px_per_m()));
     mark_fixed(near.fix);
     return;
   }
@@ -472,8 +471,10 @@ bool Localizer::reinitialise(FrameView& view, const NearTrack& near, Estimate& e
   }
   remember_md(view.layout, e.md);
   if (verdict == ReinitVerdict::tentative) {
-    const TrackState state = near.lost ? TrackState::lost : TrackState::predicted;
-    fallback_ = Fallback{Track{state, near.track_px, before.covariance_m2, before.drift_m, before.failures}, is_jump(c)};
+    // The track as it stood (register_on_track put it where its local search looked).
+    Track kept = before;
+    kept.state = near.lost ? TrackState::lost : TrackState::predicted;
+    fallback_ = Fallback{kept, is_jump(c)};
   }
   // Published now unless it is a jump waiting for its confirmation.
   if (!(fallback_ && fallback_->jump)) ++resets_;

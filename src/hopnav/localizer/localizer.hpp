@@ -65,9 +65,10 @@ struct Estimate {
   // Its peak-to-sidelobe ratio; NaN when no search ran or the matcher has
   // none (the NCC and feature baselines).
   double psr = std::numeric_limits<double>::quiet_NaN();
-  double sigma_m = 0.0;        // horizontal 1-sigma along the least certain direction
   // The horizontal covariance, m^2, (east, north).
   cv::Matx22d covariance_en_m2 = cv::Matx22d::zeros();
+  // Its 1-sigma along the least certain direction.
+  double sigma_m() const { return horizontal_sigma_m(covariance_en_m2); }
   int evaluated = 0;           // particles scored (HOG)
   int inliers = 0;             // RANSAC inliers (feature baselines)
   int tracks = 0;              // point pairs behind the prediction

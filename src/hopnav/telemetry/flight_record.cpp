@@ -50,7 +50,7 @@ TrackPoint track_point(const Estimate& e, double gps_distance_m) {
   p.t_ns = e.t_ns;
   p.has_position = e.has_position;
   p.position = e.position;
-  p.sigma_m = e.sigma_m;
+  p.sigma_m = e.sigma_m();
   p.state = e.accepted ? to_string(e.state) : "rejected";
   p.reason = name_of(e.reason);
   p.md = e.md;
