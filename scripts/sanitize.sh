@@ -12,7 +12,7 @@ KIND="${1:-}"
 shift || true
 case "$KIND" in
   address) FLAGS=address,undefined; OUT=build-asan; SUBSET=(); SCALE=3 ;;
-  thread) FLAGS=thread; OUT=build-tsan; SUBSET=(-R "LocalizerPipeline|InputQueue|Node|Dashboard|FlightLog"); SCALE=10 ;;
+  thread) FLAGS=thread; OUT=build-tsan; SUBSET=(-R "LocalizerPipeline|SearchWorker|InputQueue|Node|Dashboard|FlightLog"); SCALE=10 ;;
   *) echo "usage: sanitize.sh address|thread [ctest args]" >&2; exit 2 ;;
 esac
 export HOPNAV_TEST_TIME_SCALE="${HOPNAV_TEST_TIME_SCALE:-$SCALE}"

@@ -34,6 +34,9 @@ add_library(hopnav_core
   hopnav/localizer/reasons.cpp
   hopnav/localizer/reinit_policy.cpp
   hopnav/localizer/uncertainty.cpp
+  hopnav/localizer/global_searcher.cpp
+  hopnav/localizer/search_worker.cpp
+  hopnav/localizer/search_worker_options.cpp
   hopnav/localizer/sensor_buffer.cpp
   hopnav/motion/feature_tracker.cpp
   hopnav/motion/lucas_kanade.cpp

@@ -70,6 +70,7 @@ hopnav_msgs::msg::RegistrationStatus to_status(const PipelineOutput& out,
   m.state(state_name(out));
   m.reason(hopnav::name_of(e.reason));
   m.search_level(to_string(e.level));
+  m.global_search_running(e.global_search_running);
   m.md(e.md);
   m.psr(e.psr);
   m.particles(static_cast<std::uint32_t>(e.evaluated));

@@ -4,6 +4,9 @@
 // 30 Hz and as fast as possible. A measuring program: prints a table, asserts
 // nothing. Frames are rendered from the demo map (a straight flight at 2000 m,
 // 80 m/s) with IMU at 50 Hz and altitude at 20 Hz of the same sensor time.
+// Halfway the UAV is kidnapped 600 m north (its sensors cannot tell), so that
+// a re-initialisation's global search runs while frames keep coming: the
+// frames it runs beside are reported on their own.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -44,11 +47,12 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 const char* kUsage = R"(usage: hopnav-bench-latency [--frames N] [--domain D] [--sizes 640,1280] [--transports shm,udp]
-                            [--rates 5,30,max] [--quick]
+                            [--rates 5,30,max] [--kidnap-m M] [--quick]
   --frames N      frames per run (default 150; the 5 Hz runs use N/3)
   --sizes W,...   frame widths to run (640: 640 x 480, 1280: 1280 x 960; default both)
   --transports    shm, udp or both (default both)
   --rates         5, 30, max or a list of them (default all three)
+  --kidnap-m M    halfway the UAV jumps M metres north unseen (default 600; 0: no jump)
   --quick         one run: 640 x 480, shared memory, 30 Hz
 )";
 
@@ -66,6 +70,9 @@ std::vector<T> select(const std::vector<T>& all, const std::vector<std::string>&
 }
 
 constexpr double kHeight = 2000.0, kSpeed = 80.0;       // m, m/s
+// Beyond the local search's reach (200 m at 0.1 px/m), within the
+// re-initialisation's radius.
+constexpr double kDefaultKidnapM = 600.0;
 constexpr double kImuHz = 50.0, kAltitudeHz = 20.0;
 constexpr std::int64_t kNanos = 1000000000;
 
@@ -91,8 +98,9 @@ struct Flight {
   std::vector<hopnav::AltitudeSample> altitude;
 };
 
-// A straight eastward flight with one frame per 1/30 s of sensor time.
-Flight render_flight(const hopnav::Map& world, const Size& size, int count) {
+// A straight eastward flight with one frame per 1/30 s of sensor time, the
+// second half of it kidnap_m further north.
+Flight render_flight(const hopnav::Map& world, const Size& size, int count, double kidnap_m) {
   Flight f;
   hopnav::FrameRenderer renderer(world);
   const hopnav::CameraOptions camera = size.camera();
@@ -103,7 +111,8 @@ Flight render_flight(const hopnav::Map& world, const Size& size, int count) {
   for (int k = 0; k < count; ++k) {
     const double t = (k + 1) * frame_dt;
     f.frame_t.push_back(static_cast<std::int64_t>(t * kNanos));
-    f.frames.push_back(renderer.render(camera, {start + cv::Point2d(kSpeed * t, 0), kHeight, heading_east}));
+    const double north = k > count / 2 ? kidnap_m : 0.0;
+    f.frames.push_back(renderer.render(camera, {start + cv::Point2d(kSpeed * t, north), kHeight, heading_east}));
   }
   for (double t = 0; t <= duration + 0.1; t += 1.0 / kImuHz) {
     f.imu.push_back({static_cast<std::int64_t>(t * kNanos), heading_east, Eigen::Vector3d::Zero()});
@@ -122,6 +131,10 @@ struct RunResult {
   // global ones, the p99 of all others.
   int global_frames = 0;
   double global_max_ms = 0, others_p99_ms = 0;
+  // Frames registered while a background global search ran beside them.
+  int searching_frames = 0;
+  double searching_max_ms = 0;
+  double node_p50_ms = 0;  // of it, inside the node: from the image's arrival to publication
 };
 
 
@@ -146,6 +159,8 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
   std::vector<double> latencies;
   std::map<std::int64_t, double> latency_of;       // by frame stamp
   std::map<std::int64_t, std::string> level_of;    // the status's search level
+  std::map<std::int64_t, bool> searching_at;       // ... and whether a global search ran beside
+  std::vector<double> node_ms;                     // the status's own latency (arrival to publication)
   int statuses = 0;
   GeoPoseReader poses(participant, hopnav::dds_topic_name("uav0", n.topics.geopose), hopnav::dds::reliable_reader_qos(),
                    [&](const geographic_msgs::msg::GeoPoseWithCovarianceStamped& m) {
@@ -161,7 +176,10 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
                       [&](const hopnav_msgs::msg::RegistrationStatus& m) {
                         std::lock_guard<std::mutex> lock(mutex);
                         ++statuses;
-                        level_of[hopnav::messages::to_nanoseconds(m.header().stamp())] = m.search_level();
+                        const std::int64_t t = hopnav::messages::to_nanoseconds(m.header().stamp());
+                        level_of[t] = m.search_level();
+                        searching_at[t] = m.global_search_running();
+                        node_ms.push_back(m.latency_total_ms());
                       });
   ImageWriter images(participant, hopnav::dds_topic_name("uav0", n.topics.image), hopnav::dds::sensor_data_writer_qos());
   ImuWriter imu(participant, hopnav::dds_topic_name("uav0", n.topics.imu), hopnav::dds::sensor_data_writer_qos());
@@ -202,6 +220,7 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
     statuses = 0;
     latencies.clear();
     latency_of.clear();
+    node_ms.clear();
   }
   const auto start = Clock::now();
   for (int k = 1; k <= frames && k < static_cast<int>(flight.frames.size()); ++k) {
@@ -242,19 +261,26 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
     } else {
       others.push_back(ms);
     }
+    const auto searching = searching_at.find(t);
+    if (searching != searching_at.end() && searching->second) {
+      ++r.searching_frames;
+      r.searching_max_ms = std::max(r.searching_max_ms, ms);
+    }
   }
   if (!others.empty()) r.others_p99_ms = hopnav::percentile(others, 99);
+  if (!node_ms.empty()) r.node_p50_ms = hopnav::percentile(node_ms, 50);
   std::remove(config_file.c_str());
   return r;
 }
 
 int bench(int argc, char** argv) {
-  const hopnav::cli::Args args(argc, argv, {"frames", "domain", "sizes", "transports", "rates", "quick", "help"});
+  const hopnav::cli::Args args(argc, argv, {"frames", "domain", "sizes", "transports", "rates", "kidnap-m", "quick", "help"});
   if (args.has("help")) {
     std::printf("%s", kUsage);
     return 0;
   }
   const int frames = static_cast<int>(args.number("frames", 150));
+  const double kidnap_m = args.number("kidnap-m", kDefaultKidnapM);
   const int domain = static_cast<int>(args.integer("domain", 90, 0, hopnav::kMaxDomainId));
   hopnav::MapOptions o;
   o.rasters = {hopnav::source_dir() + "/data/demo/s2_tgt_2016-05-29.tif"};
@@ -272,20 +298,21 @@ int bench(int argc, char** argv) {
     transports.resize(1);
     rates = {{"30 Hz", 30.0}};
   }
-  std::printf("%-10s %-14s %-6s %9s %9s %7s %7s %9s %9s %9s %7s %11s %11s\n", "frames", "transport", "rate",
-              "published", "answered", "lost", "poses", "p50 ms", "p99 ms", "max ms", "global", "global max",
-              "others p99");
+  std::printf("%-10s %-14s %-6s %9s %9s %7s %7s %9s %9s %9s %7s %11s %11s %10s %14s %12s\n", "frames",
+              "transport", "rate", "published", "answered", "lost", "poses", "p50 ms", "p99 ms", "max ms", "global",
+              "global max", "others p99", "searching", "searching max", "node p50 ms");
   for (const Size& size : sizes) {
     std::fprintf(stderr, "hopnav-bench-latency: rendering %d frames of %d x %d\n", frames + 1, size.width, size.height);
-    const Flight flight = render_flight(world, size, frames + 1);
+    const Flight flight = render_flight(world, size, frames + 1, kidnap_m);
     for (const auto& [transport, profile] : transports) {
       for (const auto& [rate_name, rate] : rates) {
         const int n = rate == 5.0 ? frames / 3 : frames;
         const RunResult r = run(flight, size, profile, rate, n, domain);
-        std::printf("%4d x %-4d %-14s %-6s %9d %9d %7d %7d %9.1f %9.1f %9.1f %7d %11.1f %11.1f\n", size.width,
-                    size.height, transport.c_str(), rate_name.c_str(), r.published, r.statuses,
+        std::printf("%4d x %-4d %-14s %-6s %9d %9d %7d %7d %9.1f %9.1f %9.1f %7d %11.1f %11.1f %10d %14.1f %12.1f\n",
+                    size.width, size.height, transport.c_str(), rate_name.c_str(), r.published, r.statuses,
                     r.published - r.statuses, r.poses, r.p50_ms, r.p99_ms, r.max_ms, r.global_frames,
-                    r.global_max_ms, r.others_p99_ms);
+                    r.global_max_ms, r.others_p99_ms, r.searching_frames, r.searching_max_ms,
+                    r.node_p50_ms);
         std::fflush(stdout);
       }
     }

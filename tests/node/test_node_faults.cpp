@@ -277,7 +277,8 @@ TEST_F(NodeFaults, WithoutAttitudeOrAltitudeFramesAreRejectedWithTheReasonAndNoF
     const size_t leg = leg_of.at(hopnav::messages::to_nanoseconds(g.header().stamp()));
     EXPECT_TRUE(leg == 0 || leg == 3) << "a fix was published without attitude or altitude (leg " << leg << ")";
   }
-  EXPECT_GE(registered[0], static_cast<int>(kLeg) - 1);
+  // The first frame asks for the first fix's global search; the next applies it.
+  EXPECT_GE(registered[0], static_cast<int>(kLeg) - 2);
   EXPECT_EQ(rejected_for_the_reason[1], static_cast<int>(kLeg));
   EXPECT_EQ(rejected_for_the_reason[2], static_cast<int>(kLeg));
   EXPECT_GE(registered[3], static_cast<int>(kLeg) - 2) << "tracking did not come back with the sensors";

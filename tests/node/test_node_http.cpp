@@ -32,6 +32,9 @@ using nlohmann::json;
 
 const int kDomain = hopnav::test::test_domain();
 constexpr int kFrames = 20;
+// The first frame has no attitude before it; the second's global search
+// (the first fix) is applied by the third.
+constexpr int kFixes = kFrames - 2;
 
 json get_json(httplib::Client& c, const std::string& path, int expected_status) {
   const auto r = c.Get(path.c_str());
@@ -101,7 +104,7 @@ class NodeHttpFlight : public testing::Test {
           fixes = count;
           // Hang up when all fixes are in, or at the deadline: the node's
           // heartbeats keep the stream alive, so a missing fix must not hang the test.
-          return fixes < kFrames - 1 && std::chrono::steady_clock::now() < stream_deadline;
+          return fixes < kFixes && std::chrono::steady_clock::now() < stream_deadline;
         });
       });
       ChildProcess replay({program("hopnav-replay"), d.folder, "--domain", std::to_string(kDomain), "--rate",
@@ -164,7 +167,7 @@ TEST_F(NodeHttpFlight, BeforeTheFirstFrameTheNodeIsAliveAndSaysWhyItIsNotReady) 
 TEST_F(NodeHttpFlight, TheEventStreamCarriesEveryFixStateChangeAndGpsFix) {
   const std::string& stream = flight_->stream;
   const int stream_fixes = flight_->stream_fixes;
-  EXPECT_EQ(stream_fixes, kFrames - 1);
+  EXPECT_EQ(stream_fixes, kFixes);
   EXPECT_NE(stream.find("event: state\ndata: {\"from\":\"\",\"t_ns\""), std::string::npos) << stream.substr(0, 300);
   EXPECT_NE(stream.find("\"to\":\"registered\""), std::string::npos);
   EXPECT_EQ(stream.rfind("retry: 2000\n\n", 0), 0u) << "the stream opens with the browser's reconnect delay";
@@ -234,7 +237,7 @@ TEST_F(NodeHttpFlight, TheTrajectoryIsGeoJsonAndPages) {
       }
     }
   }
-  EXPECT_EQ(kinds["estimate"], kFrames - 1);  // the first frame has no attitude before it
+  EXPECT_EQ(kinds["estimate"], kFixes);
   EXPECT_EQ(kinds["estimate_track"], 1);
   EXPECT_EQ(kinds["gps"], kFrames);
   EXPECT_EQ(kinds["gps_track"], 1);
@@ -272,12 +275,12 @@ TEST_F(NodeHttpFlight, TheFlightLogIsListedAndReadable) {
   const json flights = get_json(c, "/api/v1/flights", 200).at("flights");
   ASSERT_EQ(flights.size(), 1u);
   EXPECT_TRUE(flights[0].at("current").get<bool>());
-  EXPECT_EQ(flights[0].at("fixes"), kFrames - 1);
+  EXPECT_EQ(flights[0].at("fixes"), kFixes);
   EXPECT_EQ(flights[0].at("namespace"), "uav0");
   const std::string flight_url = flights[0].at("url");
   const json flight = get_json(c, flight_url, 200);
   EXPECT_EQ(flight.at("type"), "FeatureCollection");
-  EXPECT_EQ(flight.at("flight").at("points"), kFrames - 1);
+  EXPECT_EQ(flight.at("flight").at("points"), kFixes);
   EXPECT_EQ(flight.at("flight").at("bad_lines"), 0);
   get_json(c, "/api/v1/flights/flight-19990101T000000Z-1", 404);
   get_json(c, "/api/v1/flights/..%2f..%2fetc", 404);  // decoded to a path: no such route

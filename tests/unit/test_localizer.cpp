@@ -74,7 +74,12 @@ int frames_to_recover(const std::string& method, double jump_m) {
     const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
     EXPECT_TRUE(e.accepted) << hopnav::name_of(e.reason);
     const double error_m = cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
-    if (k < jump_at) {
+    if (k == 0) {
+      // The first fix's global search runs beside the tracking; the next
+      // frame applies it.
+      EXPECT_EQ(e.state, hopnav::TrackState::initialising);
+      EXPECT_TRUE(e.global_search_running);
+    } else if (k < jump_at) {
       EXPECT_EQ(e.state, hopnav::TrackState::registered) << k;
       EXPECT_LT(error_m, 50.0) << k;
     } else if (e.state == hopnav::TrackState::registered && error_m < 50.0) {
@@ -136,17 +141,23 @@ TEST(Localizer, GradientNccMatcherTracksTheDemoFlight) {
 }
 
 // The side-by-side baseline runs through the same localiser: ORB keypoints +
-// RANSAC homography as the local matcher track the demo flight.
+// RANSAC homography as the local matcher. Its fixes are its own: a global
+// search's place counts only once ORB's local match confirms it.
 TEST(Localizer, FeatureMatcherTracksTheDemoFlight) {
   const hopnav::Dataset& d = demo_dataset();
   const hopnav::Map map = hopnav::dataset_map(d);
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   const auto orb = hopnav::run_method("orb", d, map, config, nullptr);
+  const auto flow = hopnav::run_method("of_only", d, map, config, nullptr);
   std::printf("demo: orb RMSE %.1f m (%.1f %% failures)\n", orb.rmse_m, 100 * orb.failure_rate);
   ASSERT_GT(orb.scored, 100);
-  // Measured 31.3 m with 5.1 % failures (hop: 29.9 m, 0 %).
-  EXPECT_LT(orb.rmse_m, 45.0);
-  EXPECT_LT(orb.failure_rate, 0.15);
+  // Measured 90.2 m with 53.8 % failures (hop: 29.2 m, 0 %; optical flow
+  // alone 311 m). The inline schedule had published the global searches'
+  // unconfirmed places as ORB's: 32.2 m, 5.1 %.
+  EXPECT_LT(orb.rmse_m, 120.0);
+  EXPECT_GT(flow.rmse_m, 2.5 * orb.rmse_m);
+  EXPECT_GT(orb.failure_rate, 0.3);
+  EXPECT_LT(orb.failure_rate, 0.7);
 }
 
 TEST(Localizer, SameInputSameOutput) {
@@ -192,25 +203,33 @@ TEST(Localizer, KidnappedUavIsFoundAgainWithinFiveFrames) {
 TEST(Localizer, AfterThirtySecondsWithoutFramesTheTrackIsFoundAgainByGlobalSearch) {
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   hopnav::Localizer loc(demo().map, config);
-  const Flight f = straight_flight(22, 1000, 0.0);
+  const Flight f = straight_flight(23, 1000, 0.0);
   auto error_m = [&](const hopnav::Estimate& e, int k) {
     return cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
   };
   for (int k = 0; k < 5; ++k) {
     feed_sensors(loc, k);
     const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
-    ASSERT_EQ(e.state, hopnav::TrackState::registered) << k;
+    ASSERT_EQ(e.state, k == 0 ? hopnav::TrackState::initialising : hopnav::TrackState::registered) << k;
     EXPECT_EQ(e.resets, 0) << "the first fix is no reset";
   }
   // Frames 5..19 never come (30 s; the UAV flies 1200 m meanwhile, six
   // times the local search's reach); sensors keep coming.
-  for (int k = 5; k < 22; ++k) feed_sensors(loc, k);
-  for (int k = 20; k < 22; ++k) {
+  for (int k = 5; k < 23; ++k) feed_sensors(loc, k);
+  for (int k = 20; k < 23; ++k) {
     const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
+    if (k == 20) {
+      // The first frame after the gap asks for a global search; the next
+      // frame applies it.
+      EXPECT_EQ(e.state, hopnav::TrackState::lost);
+      EXPECT_TRUE(e.global_search_running);
+      EXPECT_EQ(e.resets, 0);
+      continue;
+    }
     EXPECT_EQ(e.state, hopnav::TrackState::registered) << k;
     EXPECT_LT(error_m(e, k), 50.0) << k;
-    if (k == 20) {
-      EXPECT_EQ(e.level, hopnav::SearchLevel::global) << "the first frame after the gap searches globally";
+    if (k == 21) {
+      EXPECT_EQ(e.level, hopnav::SearchLevel::global) << "the search's place, confirmed";
     }
     // The published track jumped once: a consumer's filter resets to it.
     EXPECT_EQ(e.resets, 1) << k;
@@ -244,7 +263,7 @@ TEST(Localizer, BadInputIsRejectedWithACountedReason) {
             hopnav::Reason::frame_wrong_format);
   const hopnav::Estimate good = loc.feed_image(frame_time(0) + 5, f.frames[0]);
   EXPECT_TRUE(good.accepted) << hopnav::name_of(good.reason);
-  EXPECT_EQ(good.state, hopnav::TrackState::registered);
+  EXPECT_TRUE(good.global_search_running) << "the first fix's search";
   EXPECT_EQ(loc.feed_image(frame_time(0), f.frames[1]).reason, hopnav::Reason::frame_out_of_order);
   // Still usable: the next frame is registered.
   const hopnav::Estimate next = loc.feed_image(frame_time(1), f.frames[1]);
@@ -263,12 +282,15 @@ TEST(Localizer, BadInputIsRejectedWithACountedReason) {
 // north of the UAV: the local search's MD rises and is rejected, the global
 // search re-finds the track's place until that fails tau_d, and then finds
 // the other place, which now explains the frame better (MD 0.53 vs 0.75).
-// That jump is published only from the frame whose local search confirms it;
-// the frame of the global fix itself still reports the track.
-TEST(Localizer, AJumpIsPublishedOnlyOnceTheNextFrameConfirmsIt) {
+// That jump is published only from the frame whose local search confirms it.
+// Inline, the frame of the global fix itself still reports the track and the
+// next one confirms; in the background, the frame that applies the search's
+// answer confirms it by its own local match there.
+int first_jumped_frame(const std::string& schedule) {
   // The MD rise and the jump's MD margin are the HOG matcher's tests.
   hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   config.localizer.matcher = "hop";
+  config.localizer.search_worker.schedule = schedule;
   hopnav::Localizer loc(demo().map, config);
   const Flight f = straight_flight(16, 1000, 0.0);
   const Flight other = straight_flight(16, 0, 700.0);
@@ -284,33 +306,44 @@ TEST(Localizer, AJumpIsPublishedOnlyOnceTheNextFrameConfirmsIt) {
     const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, frame);
     const double to_other_m = cv::norm(e.map_px - other.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
     const double to_track_m = cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
-    if (e.level == hopnav::SearchLevel::global && k > 0) {
+    if (schedule == "inline" && e.level == hopnav::SearchLevel::global && k > 0) {
       EXPECT_LT(to_track_m, 100.0) << "frame " << k << ": an unconfirmed global fix was published";
     }
     if (first_jumped < 0 && to_other_m < 100.0) {
       first_jumped = k;
       EXPECT_EQ(e.state, hopnav::TrackState::registered) << k;
-      EXPECT_EQ(e.level, hopnav::SearchLevel::coarse) << k << ": the jump appears with its confirmation";
+      EXPECT_EQ(e.level, schedule == "inline" ? hopnav::SearchLevel::coarse : hopnav::SearchLevel::global)
+          << k << ": the jump appears with its confirmation";
+      EXPECT_GE(e.resets, 1) << k;
     }
   }
-  EXPECT_GT(first_jumped, 6) << "the scene must have made the track jump";
   EXPECT_GE(loc.rejected().at("registration_md_rise"), 1);
+  return first_jumped;
+}
+
+TEST(Localizer, AJumpIsPublishedOnlyOnceAFrameConfirmsIt) {
+  EXPECT_GT(first_jumped_frame("inline"), 6) << "the scene must have made the track jump";
+  EXPECT_GT(first_jumped_frame("background"), 6) << "the scene must have made the track jump";
 }
 
 // The matcher is chosen once; each reports what it measures: HOP a PSR and
 // its particles, the keypoint baselines their inliers and no PSR.
 TEST(Localizer, EachMatcherReportsItsOwnScores) {
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
-  const Flight f = straight_flight(4, 100, 0.0);
+  const Flight f = straight_flight(5, 100, 0.0);
   for (const std::string matcher : {"hop", "ncc", "sift"}) {
     hopnav::HopConfig with_matcher = config;
     with_matcher.localizer.matcher = matcher;
     hopnav::Localizer loc(demo().map, with_matcher);
     int local = 0;  // frames fixed or tried by the local matcher
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < 5; ++k) {
       feed_sensors(loc, k);
       const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
       ASSERT_TRUE(e.accepted) << matcher << ": " << hopnav::name_of(e.reason);
+      if (k == 0) {
+        EXPECT_EQ(e.state, hopnav::TrackState::initialising) << "the first fix's search runs beside";
+        continue;
+      }
       // NCC of grey levels often fails across the demo's two dates (9 % of
       // the demo flight); its scores are what this test is about.
       if (matcher != "ncc") {
@@ -319,8 +352,8 @@ TEST(Localizer, EachMatcherReportsItsOwnScores) {
       }
       // The first fix (and a re-initialisation after NCC's failures) is the
       // global search's for every matcher: a correlation PSR.
-      if (k == 0) {
-        EXPECT_EQ(e.level, hopnav::SearchLevel::global);
+      if (k == 1 && matcher != "ncc") {
+        EXPECT_EQ(e.level, hopnav::SearchLevel::global) << matcher;
       }
       if (e.level == hopnav::SearchLevel::global) {
         EXPECT_GT(e.psr, 4.0) << matcher;

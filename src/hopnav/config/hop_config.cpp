@@ -23,6 +23,8 @@ HopConfig HopConfig::from_preset(const std::string& name) {
     c.localizer.geometry.placement = "nadir";
     // The paper gives no uncertainty: one fixed sigma for every fix.
     c.localizer.uncertainty.fix_model = "fixed";
+    // The paper's loop: the frame that needs a global search waits for it.
+    c.localizer.search_worker.schedule = "inline";
     return c;
   }
   if (name == "hopnav") {

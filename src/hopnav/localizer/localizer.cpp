@@ -45,17 +45,18 @@ Localizer::Localizer(const Map& map, const HopConfig& config)
       options_(config.localizer),
       camera_(config.camera),
       hog_layouts_(matching_layouts(config.hog, config.localizer.geometry)),
-      global_(std::make_shared<SharedGlobalSearch>(map, config.global)),
+      searches_(std::make_unique<GlobalSearcher>(map, config, hog_layouts_), config.localizer.search_worker),
       tracker_(config.localizer.tracker),
       attitude_(kSensorCapacity),
       altitude_(kSensorCapacity),
       scatter_(config.localizer.uncertainty) {
-  // Every layout's HOG tiles are built when a frame first needs them.
+  // Every layout's HOG tiles are built when a frame first needs them. The
+  // global searches have registrars of their own (GlobalSearcher).
   for (const HogOptions& hog : hog_layouts_) {
     auto layout = std::make_unique<Layout>();
     layout->config = config;
     layout->config.hog = hog;
-    layout->registrar = std::make_unique<Registrar>(map, layout->config, cv::Rect(), global_);
+    layout->registrar = std::make_unique<Registrar>(map, layout->config);
     layout->matcher = make_matcher(map, layout->config, config.localizer, *layout->registrar);
     layouts_.push_back(std::move(layout));
   }
@@ -189,44 +190,32 @@ bool Localizer::match_near(FrameView& view, const Track& track, Estimate& e, Fix
   return true;
 }
 
-bool Localizer::global_fix(FrameView& view, cv::Point2d near, double radius_m, Estimate& e, Fix* fix) {
-  const auto start = Clock::now();
-  const std::optional<LocalMatch> match = global_window_match(view, near, radius_m, e);
-  e.times.global_ms = ms_since(start);
-  if (!match) return false;
-  *fix = Fix{match->centre - view.offset_px, fix_covariance(view, *match)};
-  return true;
+GlobalSearchRequest Localizer::global_request(const FrameView& view, const FrameMotion& m, cv::Point2d near,
+                                              double radius_m, bool copy) {
+  GlobalSearchRequest request;
+  request.id = next_search_id_++;
+  request.t_ns = m.t_ns;
+  // A background search outlives the frame's motion: it gets its own copy.
+  request.frame = copy ? RectifiedFrame{view.frame.image.clone(), view.frame.covered.clone()} : view.frame;
+  request.layout = m.layout;
+  request.offset_px = view.offset_px;
+  request.near_px = near;
+  request.radius_px = radius_m * map_.px_per_m();
+  return request;
 }
 
-std::optional<LocalMatch> Localizer::global_window_match(FrameView& view, cv::Point2d near, double radius_m,
-                                                         Estimate& e) {
-  const Registration r =
-      view.layout.registrar->locate_global(view.frame.image, near + view.offset_px, radius_m * map_.px_per_m());
+bool Localizer::global_fix(FrameView& view, const FrameMotion& m, cv::Point2d near, double radius_m, Estimate& e,
+                           Fix* fix) {
+  const GlobalSearchResult r = searches_.search_now(global_request(view, m, near, radius_m, false));
+  e.times.global_ms = r.search_ms;
   e.level = SearchLevel::global;
   e.window_px = view.layout.config.hog.window;
   e.md = r.md;
   e.psr = r.psr;
-  Matcher& matcher = *view.layout.matcher;
-  if (!(matcher.verifies_global_peaks() ? r.found : r.fixed)) return std::nullopt;
-  if (r.psr < options_.global_min_psr) {
-    count(Reason::global_fix_weak_psr);
-    return std::nullopt;
-  }
-  if (!matcher.verifies_global_peaks()) {
-    LocalMatch peak;  // no covariance of its own: the fixed sigma
-    peak.fixed = true;
-    peak.centre = r.centre;
-    return peak;
-  }
-  // The matcher's own test at the peak decides, and its place is the fix.
-  const LocalMatch check = matcher.match_near(view.frame, r.centre);
-  e.md = check.md;
-  e.psr = check.psr;
-  if (!check.fixed) {
-    count(Reason::global_peak_not_verified);
-    return std::nullopt;
-  }
-  return check;
+  if (r.reason != Reason::none) count(r.reason);
+  if (!r.fixed) return false;
+  *fix = Fix{r.position_px, fix_covariance(view, r.match)};
+  return true;
 }
 
 Estimate Localizer::feed_image(std::int64_t t_ns, const cv::Mat& grey) { return register_motion(motion(t_ns, grey)); }
@@ -329,16 +318,21 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
   e.times = m.times;
   if (m.reject != Reason::none) return reject(e, m.reject);
   for (Reason note : m.notes) count(note);
+  if (m.gap) cancel_global();  // the flow since its frame is broken
   if (m.gap && track_.state != TrackState::initialising) lose_track_over_gap(m.gap_s);
   e.tracks = m.tracks;
   e.accepted = true;
+  if (pending_) collect_global(m, e);
 
   if (!m.can_register || (track_.state != TrackState::initialising && !options_.register_frames)) {
     carry_by_flow(m);
   } else {
     FrameView view{m.rectified, *layouts_.at(static_cast<size_t>(m.layout)), m.window_offset_px, m.altitude_m};
+    // The layout chosen for the frame, whichever searches ran (a frame
+    // waiting for a background search ran none).
+    e.window_px = view.layout.config.hog.window;
     if (track_.state == TrackState::initialising) {
-      first_fix(view, e);
+      first_fix(view, m, e);
     } else {
       register_on_track(view, m, e);
     }
@@ -347,9 +341,104 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
   // until the next frame's local search confirms it.
   describe(e, fallback_ && fallback_->jump ? fallback_->track : track_);
   e.resets = resets_;
+  e.global_search_running = pending_.has_value();
   e.times.total_ms = m.times.total_ms + ms_since(start);
   e.times.cpu_ms = m.times.cpu_ms + thread_cpu_ms() - cpu_start;
   return e;
+}
+
+void Localizer::start_search_thread() {
+  if (background()) searches_.start_thread();
+}
+
+void Localizer::stop_search_thread() { searches_.stop_thread(); }
+
+void Localizer::request_global(const FrameView& view, const FrameMotion& m, cv::Point2d near, double radius_m) {
+  searches_.submit(global_request(view, m, near, radius_m, true));
+  pending_ = PendingSearch{Track{TrackState::registered, {0.0, 0.0}, cv::Matx22d::zeros(), 0.0, 0}, std::nullopt};
+}
+
+void Localizer::cancel_global() {
+  searches_.cancel();
+  pending_.reset();
+}
+
+void Localizer::collect_global(const FrameMotion& m, Estimate& e) {
+  // Every frame after the searched one moves its answer on by its flow step.
+  carry(pending_->flown, m);
+  if (pending_->result) return;  // collected, waiting for a frame that can confirm it
+  auto collected = searches_.collect(m.t_ns);
+  if (!collected) return;
+  e.times.global_ms = collected->waited_ms;
+  if (collected->late) count(Reason::global_search_late);
+  if (collected->result.reason != Reason::none) count(collected->result.reason);
+  pending_->result = std::move(collected->result);
+}
+
+std::optional<Localizer::Fix> Localizer::confirm_global(FrameView& view, const GlobalSearchResult& r,
+                                                        const Track& flown, Estimate& e) {
+  // Where the search's answer is now, as uncertain as the fix and the flow since.
+  Track candidate = flown;
+  candidate.position_px += r.position_px;
+  candidate.covariance_m2 += fix_covariance(view, r.match);
+  Fix fix;
+  if (!match_near(view, candidate, e, &fix)) return std::nullopt;
+  // The frame reports the search that found the place (the local match
+  // only confirmed it), as a frame of the inline schedule does.
+  e.level = SearchLevel::global;
+  e.md = r.md;
+  e.psr = r.psr;
+  return fix;
+}
+
+bool Localizer::apply_first_fix(FrameView& view, Estimate& e) {
+  const PendingSearch search = std::move(*pending_);
+  pending_.reset();
+  if (!search.result->fixed) return false;
+  const std::optional<Fix> fix = confirm_global(view, *search.result, search.flown, e);
+  if (!fix) {
+    count(Reason::first_fix_not_confirmed);
+    return false;
+  }
+  mark_fixed(*fix);
+  return true;
+}
+
+bool Localizer::apply_reinit(FrameView& view, const NearTrack& near, Estimate& e) {
+  const PendingSearch search = std::move(*pending_);
+  pending_.reset();
+  const GlobalSearchResult& r = *search.result;
+  if (!r.fixed) {
+    track_.state = TrackState::lost;
+    return false;
+  }
+  // The policy of the inline schedule, on the answer moved to this frame;
+  // its confirmation is this frame's local match there.
+  ReinitCandidate c;
+  c.distance_px = cv::norm(r.position_px + search.flown.position_px - near.track_px);
+  c.reach_px = std::max(config_.search.coarse_side / 2.0, kRadiusSigmas * track_.sigma_m() * map_.px_per_m());
+  c.md = r.md;
+  c.track_md_known = near.md_comparable;
+  c.track_md = near.md;
+  c.can_fall_back = held_by_flow_;
+  c.track_lost = near.lost;
+  if (judge_reinit(c, options_) == ReinitVerdict::refused) {
+    count(Reason::reinit_not_better_than_track);
+    return false;
+  }
+  const std::optional<Fix> fix = confirm_global(view, r, search.flown, e);
+  if (!fix) {
+    count(Reason::reinit_not_confirmed);
+    return false;
+  }
+  ++resets_;
+  mark_fixed(*fix);
+  return true;
+}
+
+double Localizer::reinit_radius_m(const Track& track) const {
+  // Within the radius or three sigmas of the track, whichever is wider.
+  return options_.reinit_radius_m > 0.0 ? std::max(options_.reinit_radius_m, kRadiusSigmas * track.sigma_m()) : 0.0;
 }
 
 void Localizer::lose_track_over_gap(double gap_s) {
@@ -368,11 +457,16 @@ void Localizer::carry_by_flow(const FrameMotion& m) {
   if (fallback_) carry(fallback_->track, m);
 }
 
-void Localizer::first_fix(FrameView& view, Estimate& e) {
+void Localizer::first_fix(FrameView& view, const FrameMotion& m, Estimate& e) {
   // The first fix comes from global search for every method, so that all
   // start from the same place (optical flow alone needs one too).
+  if (background()) {
+    if (pending_ && pending_->result && apply_first_fix(view, e)) return;
+    if (!pending_) request_global(view, m, track_.position_px, 0.0);
+    return;
+  }
   Fix fix;
-  if (global_fix(view, track_.position_px, 0.0, e, &fix)) {
+  if (global_fix(view, m, track_.position_px, 0.0, e, &fix)) {
     remember_md(view.layout, e.md);
     mark_fixed(fix);
   }
@@ -390,11 +484,17 @@ void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimat
     // near.track_px is the flow's prediction (no re-initialisation pending).
     if (after_fix) scatter_.add((near.fix.position_px - near.track_px) * (1.0 / map_.px_per_m()));
     mark_fixed(near.fix);
+    cancel_global();  // the track found itself
     return;
   }
   track_.position_px = near.track_px;
   ++track_.failures;
-  if (needs_reinit(near) && reinitialise(view, near, e)) return;
+  if (background()) {
+    if (pending_ && pending_->result && apply_reinit(view, near, e)) return;
+    if (!pending_ && needs_reinit(near)) request_global(view, m, track_.position_px, reinit_radius_m(track_));
+  } else if (needs_reinit(near) && reinitialise(view, m, near, e)) {
+    return;
+  }
   if (track_.state != TrackState::lost) track_.state = TrackState::predicted;
 }
 
@@ -445,13 +545,10 @@ bool Localizer::needs_reinit(const NearTrack& near) const {
   return near.lost || track_.failures >= options_.reinit_after_failures || track_.sigma_m() > options_.reinit_sigma_m;
 }
 
-bool Localizer::reinitialise(FrameView& view, const NearTrack& near, Estimate& e) {
+bool Localizer::reinitialise(FrameView& view, const FrameMotion& m, const NearTrack& near, Estimate& e) {
   const Track before = track_;
-  // Within the radius or three sigmas of the track, whichever is wider.
-  const double radius =
-      options_.reinit_radius_m > 0.0 ? std::max(options_.reinit_radius_m, kRadiusSigmas * before.sigma_m()) : 0.0;
   Fix fix;
-  if (!global_fix(view, before.position_px, radius, e, &fix)) {
+  if (!global_fix(view, m, before.position_px, reinit_radius_m(before), e, &fix)) {
     track_.state = TrackState::lost;
     return false;
   }

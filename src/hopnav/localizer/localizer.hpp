@@ -17,8 +17,10 @@
 #include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/geo/map.hpp"
 #include "hopnav/localizer/localizer_options.hpp"
+#include "hopnav/localizer/global_searcher.hpp"
 #include "hopnav/localizer/matcher.hpp"
 #include "hopnav/localizer/reasons.hpp"
+#include "hopnav/localizer/search_worker.hpp"
 #include "hopnav/localizer/sensor_buffer.hpp"
 #include "hopnav/localizer/uncertainty.hpp"
 #include "hopnav/motion/feature_tracker.hpp"
@@ -76,6 +78,9 @@ struct Estimate {
   // went back from one not confirmed) since the first fix: a consumer that
   // filters the positions resets instead of gating the jump away.
   int resets = 0;
+  // A background global search was in flight while this frame was tracked
+  // (requested by an earlier frame or this one, not yet applied).
+  bool global_search_running = false;
   StageTimes times;
 };
 
@@ -111,7 +116,10 @@ struct FrameMotion {
 // search and the track). LocalizerPipeline may run them on two threads, one
 // frame apart: motion() of frame k+1 alongside register_motion() of frame k,
 // with the same results as in turn. Sensors are fed on motion()'s thread;
-// rejected() may be read from any thread.
+// rejected() may be read from any thread. Global searches run as
+// localizer.search_worker says: inline, or in the background (on their own
+// thread between start_search_thread and stop_search_thread, else
+// deterministically on the registration thread; the same results in both).
 class Localizer {
  public:
   // Configured by config.localizer (the method), config.camera (the frames'
@@ -126,6 +134,10 @@ class Localizer {
   Estimate feed_image(std::int64_t t_ns, const cv::Mat& grey);
   FrameMotion motion(std::int64_t t_ns, const cv::Mat& grey);
   Estimate register_motion(const FrameMotion& m);
+
+  // Background global searches on a thread of their own (no-op inline).
+  void start_search_thread();
+  void stop_search_thread();
 
   // Counts by reason name, so far (a copy: the stages count from their threads).
   std::map<std::string, int> rejected() const;
@@ -167,6 +179,12 @@ class Localizer {
     Track track;
     bool jump = false;  // it lies beyond the local search's reach of the track
   };
+  // A background global search since its frame: the flow flown since (a
+  // track from the origin), and its result once collected.
+  struct PendingSearch {
+    Track flown;
+    std::optional<GlobalSearchResult> result;
+  };
 
   void count(Reason reason);
   Estimate reject(Estimate e, Reason reason);
@@ -175,18 +193,31 @@ class Localizer {
   // The stages of register_motion.
   void lose_track_over_gap(double gap_s);
   void carry_by_flow(const FrameMotion& m);
-  void first_fix(FrameView& view, Estimate& e);
+  void first_fix(FrameView& view, const FrameMotion& m, Estimate& e);
   void register_on_track(FrameView& view, const FrameMotion& m, Estimate& e);
   NearTrack search_near_track(FrameView& view, const FrameMotion& m, Estimate& e);
   bool needs_reinit(const NearTrack& near) const;
-  bool reinitialise(FrameView& view, const NearTrack& near, Estimate& e);
+  bool reinitialise(FrameView& view, const FrameMotion& m, const NearTrack& near, Estimate& e);
+
+  // The background schedule's stages.
+  void request_global(const FrameView& view, const FrameMotion& m, cv::Point2d near, double radius_m);
+  void collect_global(const FrameMotion& m, Estimate& e);
+  void cancel_global();
+  // The collected result's place, moved by the flow to this frame, if a
+  // local match here confirms it (and, while tracking, the reinit policy
+  // takes it).
+  bool apply_first_fix(FrameView& view, Estimate& e);
+  bool apply_reinit(FrameView& view, const NearTrack& near, Estimate& e);
+  std::optional<Fix> confirm_global(FrameView& view, const GlobalSearchResult& r, const Track& flown, Estimate& e);
+  bool background() const { return options_.search_worker.schedule == "background"; }
+  double reinit_radius_m(const Track& track) const;
 
   // One local match with the localiser's own tests on top (MD rise, gate).
   bool match_near(FrameView& view, const Track& track, Estimate& e, Fix* fix);
   // Global search (radius_m 0: the whole map) with the PSR test, timed.
-  bool global_fix(FrameView& view, cv::Point2d near, double radius_m, Estimate& e, Fix* fix);
-  // ... its window centre's match, if one passes the tests.
-  std::optional<LocalMatch> global_window_match(FrameView& view, cv::Point2d near, double radius_m, Estimate& e);
+  bool global_fix(FrameView& view, const FrameMotion& m, cv::Point2d near, double radius_m, Estimate& e, Fix* fix);
+  GlobalSearchRequest global_request(const FrameView& view, const FrameMotion& m, cv::Point2d near, double radius_m,
+                                     bool copy);
   // The covariance of a fix from its match.
   cv::Matx22d fix_covariance(const FrameView& view, const LocalMatch& match) const;
 
@@ -203,8 +234,8 @@ class Localizer {
   LocalizerOptions options_;
   CameraOptions camera_;
   std::vector<HogOptions> hog_layouts_;          // largest window first
-  std::shared_ptr<SharedGlobalSearch> global_;  // one for every layout
   std::vector<std::unique_ptr<Layout>> layouts_;  // one per hog_layouts_ entry
+  SearchWorker searches_;  // the global searches, on registrars of their own
   FeatureTracker tracker_;
   AttitudeBuffer attitude_;
   ScalarBuffer altitude_;
@@ -220,6 +251,8 @@ class Localizer {
   // The registration stage's.
   Track track_;
   std::optional<Fallback> fallback_;
+  std::optional<PendingSearch> pending_;  // background schedule
+  std::uint64_t next_search_id_ = 1;
   FixScatter scatter_;  // of the fixes, from their innovations
   int resets_ = 0;      // Estimate::resets
   // Since the last fix every frame's flow carried the track (no frame gap),

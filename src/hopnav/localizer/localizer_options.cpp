@@ -36,6 +36,9 @@ void LocalizerOptions::read(JsonReader& in) {
   confirm_reinit = in.boolean("confirm_reinit", confirm_reinit, "a re-initialisation stands only if the next frame's local search confirms it; otherwise the track before it continues");
   reinit_jump_md_margin = in.number("reinit_jump_md_margin", reinit_jump_md_margin, -1.0, 1.0, "a re-initialisation beyond the local search's reach must have an MD this much below the track's own place; negative = off");
   reinit_radius_m = in.number("reinit_radius_m", reinit_radius_m, 0.0, 1e7, "a re-initialisation searches within this radius or 3 σ of the track, whichever is wider; 0 = the whole map");
+  JsonReader w = in.child("search_worker");
+  search_worker.read(w);
+  w.finish();
   reinit_after_failures = in.integer("reinit_after_failures", reinit_after_failures, 1, 100000, "failed local searches in a row before a re-initialisation");
   reinit_sigma_m = in.number("reinit_sigma_m", reinit_sigma_m, 0.1, 1e6, "a re-initialisation also when the track's 1-sigma grows past this, m");
   fix_sigma_px = in.number("fix_sigma_px", fix_sigma_px, 0.01, 1000.0, "horizontal 1-sigma of a fix, map px (uncertainty.fix_model fixed, or a matcher that gives no covariance)");
@@ -84,6 +87,7 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"confirm_reinit", confirm_reinit},
           {"reinit_jump_md_margin", reinit_jump_md_margin},
           {"reinit_radius_m", reinit_radius_m},
+          {"search_worker", search_worker.to_json()},
           {"reinit_after_failures", reinit_after_failures},
           {"reinit_sigma_m", reinit_sigma_m},
           {"fix_sigma_px", fix_sigma_px},

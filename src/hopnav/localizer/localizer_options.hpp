@@ -5,6 +5,7 @@
 
 #include "hopnav/features/cfog.hpp"
 #include "hopnav/localizer/matching_geometry.hpp"
+#include "hopnav/localizer/search_worker_options.hpp"
 #include "hopnav/localizer/uncertainty.hpp"
 #include "hopnav/motion/feature_tracker.hpp"
 #include "hopnav/search/feature_search.hpp"
@@ -68,6 +69,7 @@ struct LocalizerOptions {
   // 1-sigmas if wider (0: the whole map). A global peak kilometres away from a
   // track the flow still holds is far likelier wrong than a kidnapping.
   double reinit_radius_m = 1000.0;
+  SearchWorkerOptions search_worker;  // when global searches run and count
   int reinit_after_failures = 3;    // consecutive outliers before a global search
   double reinit_sigma_m = 40.0;     // ... or a prediction this uncertain
   double fix_sigma_px = 1.0;        // 1-sigma of a registered fix, map px, where its match gives none

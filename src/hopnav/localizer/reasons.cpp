@@ -23,6 +23,8 @@ const char* name_of(Reason reason) {
     case Reason::reinit_not_confirmed: return "reinit_not_confirmed";
     case Reason::reinit_not_better_than_track: return "reinit_not_better_than_track";
     case Reason::global_peak_not_verified: return "global_peak_not_verified";
+    case Reason::first_fix_not_confirmed: return "first_fix_not_confirmed";
+    case Reason::global_search_late: return "global_search_late";
   }
   return "";
 }

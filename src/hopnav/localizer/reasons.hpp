@@ -31,9 +31,11 @@ enum class Reason {
   reinit_not_confirmed,
   reinit_not_better_than_track,
   global_peak_not_verified,
+  first_fix_not_confirmed,
+  global_search_late,
 };
 
-constexpr int kReasonCount = static_cast<int>(Reason::global_peak_not_verified) + 1;
+constexpr int kReasonCount = static_cast<int>(Reason::global_search_late) + 1;
 
 // "frame_out_of_order" and so on; "" for Reason::none.
 const char* name_of(Reason reason);

@@ -116,6 +116,7 @@ void LocalizerPipeline::run() {
 
 void LocalizerPipeline::start() {
   if (running_.exchange(true)) return;
+  localizer_.start_search_thread();
   if (options_.motion_thread) {
     moved_.reopen();
     registration_ = std::thread([this] { run_registration(); });
@@ -129,6 +130,7 @@ void LocalizerPipeline::stop() {
   // The worker has handed over its last frame: registration finishes them.
   moved_.close();
   if (registration_.joinable()) registration_.join();
+  localizer_.stop_search_thread();
 }
 
 PipelineCounters LocalizerPipeline::counters() const {

@@ -1,0 +1,67 @@
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "hopnav/config/hop_config.hpp"
+#include "hopnav/frame/frame_rectifier.hpp"
+#include "hopnav/geo/map.hpp"
+#include "hopnav/localizer/matcher.hpp"
+#include "hopnav/localizer/reasons.hpp"
+#include "hopnav/search/registrar.hpp"
+
+namespace hopnav {
+
+// One global search (first fix, re-initialisation) of one frame: everything
+// it needs, copied, so that it can run on another thread while the frames
+// after it are tracked.
+struct GlobalSearchRequest {
+  std::uint64_t id = 0;         // the localiser's, one per request
+  std::int64_t t_ns = 0;        // the searched frame's time
+  RectifiedFrame frame;         // a deep copy
+  int layout = 0;               // index into the localiser's HOG layouts
+  cv::Point2d offset_px;        // window centre minus the point below the camera, map px
+  cv::Point2d near_px;          // the vehicle's place it searches around (radius_px > 0)
+  double radius_px = 0.0;       // 0: the whole map
+};
+
+// What it found, for the searched frame (the localiser moves it on by the
+// flow to the frame that applies it).
+struct GlobalSearchResult {
+  std::uint64_t id = 0;
+  bool fixed = false;           // the peak passed the tests: match is a measurement
+  Reason reason = Reason::none;  // why not, when a test refused it (none: no peak at all)
+  LocalMatch match;             // centre: the window's centre at the peak, map px
+  cv::Point2d position_px;      // the vehicle's (match.centre minus the request's offset)
+  double md = 1.0;              // the deciding distance (verification's where there is one)
+  double psr = 0.0;
+  double search_ms = 0.0;       // wall time of the search
+};
+
+// The global search with its acceptance tests, on registrars and matchers of
+// its own (one per HOG layout), so that it shares no mutable state with the
+// localiser's local searches: the particle search's RNG, the HOG tiles, the
+// correlation's per-window energy cache stay on one thread each. A pure
+// function of its request: the same request gives the same result on any
+// thread, at any time.
+class GlobalSearcher {
+ public:
+  GlobalSearcher(const Map& map, const HopConfig& config, const std::vector<HogOptions>& layouts);
+  GlobalSearcher(const GlobalSearcher&) = delete;
+  GlobalSearcher& operator=(const GlobalSearcher&) = delete;
+
+  GlobalSearchResult search(const GlobalSearchRequest& request);
+
+ private:
+  struct Layout {
+    HopConfig config;
+    std::unique_ptr<Registrar> registrar;
+    std::unique_ptr<Matcher> matcher;  // refers to registrar
+  };
+  double global_min_psr_;
+  std::shared_ptr<SharedGlobalSearch> global_;  // one for every layout
+  std::vector<std::unique_ptr<Layout>> layouts_;
+};
+
+}  // namespace hopnav

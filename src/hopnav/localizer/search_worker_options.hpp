@@ -1,0 +1,30 @@
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace hopnav {
+class JsonReader;
+
+// When the localiser's global searches run and when their results count.
+struct SearchWorkerOptions {
+  // "inline": the frame that needs the search waits for it and uses it at
+  // once (the paper's loop). "background": the search runs beside the
+  // tracking (its own thread once the pipeline runs threaded) and its result
+  // is applied apply_after_s of sensor time later, by the first frame from
+  // then whose local search confirms it.
+  std::string schedule = "background";
+  // Frames are tracked by flow and local search meanwhile. The result is
+  // taken by sensor time, not by when the thread finishes, so the threaded
+  // node and the deterministic replay (hop-eval) apply it at the same frame
+  // and give the same positions; a search that has not finished by then
+  // makes that frame wait (counted: global_search_late). 0: the next frame.
+  double apply_after_s = 1.0;
+  // The search thread's niceness (Linux, 0-19): frames first, the search in
+  // the CPU time they leave.
+  int nice = 10;
+
+  void read(JsonReader& in);
+  nlohmann::json to_json() const;
+};
+
+}  // namespace hopnav
