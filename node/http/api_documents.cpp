@@ -22,6 +22,7 @@ nlohmann::json point_json(const TrackPoint& p) {
           {"md", number_or_null(p.md)},
           {"psr", number_or_null(p.psr)},
           {"level", p.level},
+          {"global_search_running", p.global_search_running},
           {"gps_distance_m", number_or_null(p.gps_distance_m)}};
 }
 

@@ -92,12 +92,14 @@ async function main() {
                   null, 'a tracking state in the status panel');
     const panel = await page.evaluate(() => {
       const f = (name) => document.querySelector(`[data-field="${name}"]`).textContent;
-      return { state: f('state'), connection: f('connection'), md: f('md'), rate: f('rate'), frames: f('frames') };
+      return { state: f('state'), connection: f('connection'), md: f('md'), rate: f('rate'), frames: f('frames'),
+               globalSearch: f('global_search') };
     });
     check(['registered', 'predicted'].includes(panel.state), `status panel state: ${panel.state}`);
     check(panel.connection === 'live', 'connection badge: live');
     check(/^[0-9.]+$/.test(panel.md), `MD shown: ${panel.md}`);
     check(/[0-9]+ received/.test(panel.frames), `frames: ${panel.frames}`);
+    check(['running', 'none'].includes(panel.globalSearch), `global search: ${panel.globalSearch}`);
 
     // Layout on a laptop and on a tablet: nothing wider than the screen,
     // map, panel and chart visible; a screenshot of each.

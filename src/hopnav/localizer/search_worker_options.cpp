@@ -7,7 +7,7 @@ namespace hopnav {
 void SearchWorkerOptions::read(JsonReader& in) {
   schedule = in.choice("schedule", schedule, {"inline", "background"}, "global searches: inline (the frame that needs one waits for it: the paper's loop) or background (beside the tracking; applied apply_after_s later by a frame whose local search confirms it)");
   apply_after_s = in.number("apply_after_s", apply_after_s, 0.0, 60.0, "background: a search's result is applied by the first frame this much sensor time after the frame it searched (the same frame in the node and in replay); a search not finished by then makes that frame wait");
-  nice = in.integer("nice", nice, 0, 19, "background: the search thread's niceness (Linux), so that frames come first");
+  nice = in.integer("nice", nice, 0, 19, "background: the search thread's niceness (Linux); above 0 frames come first, but other busy processes starve the search too");
 }
 
 nlohmann::json SearchWorkerOptions::to_json() const {

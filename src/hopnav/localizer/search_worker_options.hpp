@@ -19,9 +19,13 @@ struct SearchWorkerOptions {
   // and give the same positions; a search that has not finished by then
   // makes that frame wait (counted: global_search_late). 0: the next frame.
   double apply_after_s = 1.0;
-  // The search thread's niceness (Linux, 0-19): frames first, the search in
-  // the CPU time they leave.
-  int nice = 10;
+  // The search thread's niceness (Linux, 0-19). Above 0 the frames come
+  // first and the search gets the CPU time they leave, but any other busy
+  // process on the machine starves it too, and a search not done by its
+  // frame holds that frame and the queue behind it (seen at 10 with a build
+  // running beside the node: 7 of 20 frames dropped). 0 shares the cores
+  // fairly; a dedicated companion computer can afford more.
+  int nice = 0;
 
   void read(JsonReader& in);
   nlohmann::json to_json() const;

@@ -57,6 +57,9 @@ std::optional<TrackPoint> parse_fix(const nlohmann::json& j) {
   p.md = number_field(j, "md");
   p.psr = number_field(j, "psr");
   p.level = text_field(j, "level");
+  // Logs written before the field existed read as false.
+  const auto searching = j.find("global_search_running");
+  p.global_search_running = searching != j.end() && searching->is_boolean() && searching->get<bool>();
   p.gps_distance_m = number_field(j, "gps_distance_m");
   return p;
 }
@@ -96,6 +99,7 @@ void FlightLog::append(const TrackPoint& p) {
                                {"md", number_or_null(p.md)},
                                {"psr", number_or_null(p.psr)},
                                {"level", p.level},
+                               {"global_search_running", p.global_search_running},
                                {"gps_distance_m", number_or_null(p.gps_distance_m)}};
   write_line(line.dump());
   const auto now = std::chrono::steady_clock::now();

@@ -56,6 +56,7 @@ TrackPoint track_point(const Estimate& e, double gps_distance_m) {
   p.md = e.md;
   p.psr = e.psr;
   p.level = to_string(e.level);
+  p.global_search_running = e.global_search_running;
   p.gps_distance_m = gps_distance_m;
   return p;
 }

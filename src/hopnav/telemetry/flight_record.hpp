@@ -24,6 +24,7 @@ struct TrackPoint {
   std::string reason;  // for rejected frames
   double md = 0.0, psr = 0.0;
   std::string level;
+  bool global_search_running = false;  // a background global search ran beside the frame
   double gps_distance_m = 0.0;  // NaN without a GPS fix of that time
 };
 

@@ -42,6 +42,8 @@ export class StatusPanel {
     this.set('md', fix ? fixed(fix.md, 3) : '–');
     this.set('psr', fix ? fixed(fix.psr, 1) : '–');
     this.set('level', fix ? String(fix.level) : '–');
+    // The first fix or a re-initialisation being searched beside the tracking.
+    this.set('global_search', s.last_frame?.global_search_running ? 'running' : 'none');
     this.set('gps_distance', fix ? fixed(fix.gps_distance_m, 1, 'm') : '–');
     this.set('last_fix', ageText(s.seconds_since_fix));
     this.set('last_frame', ageText(s.seconds_since_frame));
