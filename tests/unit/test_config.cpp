@@ -38,6 +38,9 @@ TEST(Config, PaperPresetHasThePapersValues) {
   EXPECT_DOUBLE_EQ(c.search.sigma, 0.01);
   EXPECT_DOUBLE_EQ(c.search.distance_threshold, 0.75);
   EXPECT_EQ(c.search.refine, "none");
+  // The paper's loop: the frame that needs a global search waits for it.
+  EXPECT_EQ(c.localizer.search_worker.schedule, "inline");
+  EXPECT_EQ(HopConfig::from_preset("hopnav").localizer.search_worker.schedule, "background");
 }
 
 TEST(Config, RepositoryConfigFilesLoad) {
