@@ -27,8 +27,9 @@ GlobalSearchResult GlobalSearcher::search(const GlobalSearchRequest& request) {
     out.search_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return out;
   };
-  const Registration r =
-      layout.registrar->locate_global(request.frame.image, request.near_px + request.offset_px, request.radius_px);
+  // A matcher that verifies the peak itself needs no HOG MD there.
+  const Registration r = layout.registrar->locate_global(request.frame.image, request.near_px + request.offset_px,
+                                                         request.radius_px, !matcher.verifies_global_peaks());
   out.md = r.md;
   out.psr = r.psr;
   out.match.level = SearchLevel::global;

@@ -57,7 +57,7 @@ Registration Registrar::locate_near(const cv::Mat& frame, cv::Point2d predicted_
   return out;
 }
 
-Registration Registrar::locate_global(const cv::Mat& frame, cv::Point2d near, double radius_px) {
+Registration Registrar::locate_global(const cv::Mat& frame, cv::Point2d near, double radius_px, bool hog_md) {
   const cv::Mat window = frame_window(frame);
   cv::Rect allowed;
   if (radius_px > 0.0) {
@@ -75,6 +75,7 @@ Registration Registrar::locate_global(const cv::Mat& frame, cv::Point2d near, do
   out.best_centre = out.centre;
   out.position = map_.pixel_to_latlon(out.centre);
   out.psr = g.psr;
+  if (!hog_md) return out;
   // The same acceptance test as the local search: MD of HOG at the peak.
   const cv::Point at(static_cast<int>(std::lround(g.top_left.x)),
                      static_cast<int>(std::lround(g.top_left.y)));

@@ -53,7 +53,11 @@ class Registrar {
 
   Registration locate_near(const cv::Mat& frame_grey, cv::Point2d predicted_centre);
   // Whole map, or (radius_px > 0) only window centres within radius_px of `near`.
-  Registration locate_global(const cv::Mat& frame_grey, cv::Point2d near = {}, double radius_px = 0.0);
+  // `hog_md` false: no HOG MD at the peak (md 1, not fixed) for a caller that
+  // verifies the peak its own way; it spares building the HOG table there
+  // (0.6 s for the demo map's, on the first search).
+  Registration locate_global(const cv::Mat& frame_grey, cv::Point2d near = {}, double radius_px = 0.0,
+                             bool hog_md = true);
 
   HogTileCache& table() { return table_; }
   const HogTileCache& table() const { return table_; }
