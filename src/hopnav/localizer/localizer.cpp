@@ -355,7 +355,7 @@ void Localizer::stop_search_thread() { searches_.stop_thread(); }
 
 void Localizer::request_global(const FrameView& view, const FrameMotion& m, cv::Point2d near, double radius_m) {
   searches_.submit(global_request(view, m, near, radius_m, true));
-  pending_ = PendingSearch{Track{TrackState::registered, {0.0, 0.0}, cv::Matx22d::zeros(), 0.0, 0}, std::nullopt};
+  pending_ = PendingSearch{};  // flown from the origin, nothing collected
 }
 
 void Localizer::cancel_global() {
@@ -414,15 +414,8 @@ bool Localizer::apply_reinit(FrameView& view, const NearTrack& near, Estimate& e
   }
   // The policy of the inline schedule, on the answer moved to this frame;
   // its confirmation is this frame's local match there.
-  ReinitCandidate c;
-  c.distance_px = cv::norm(r.position_px + search.flown.position_px - near.track_px);
-  c.reach_px = std::max(config_.search.coarse_side / 2.0, kRadiusSigmas * track_.sigma_m() * map_.px_per_m());
-  c.md = r.md;
-  c.track_md_known = near.md_comparable;
-  c.track_md = near.md;
-  c.can_fall_back = held_by_flow_;
-  c.track_lost = near.lost;
-  if (judge_reinit(c, options_) == ReinitVerdict::refused) {
+  if (judge_reinit(reinit_candidate(r.position_px + search.flown.position_px, r.md, near), options_) ==
+      ReinitVerdict::refused) {
     count(Reason::reinit_not_better_than_track);
     return false;
   }
@@ -434,6 +427,19 @@ bool Localizer::apply_reinit(FrameView& view, const NearTrack& near, Estimate& e
   ++resets_;
   mark_fixed(*fix);
   return true;
+}
+
+ReinitCandidate Localizer::reinit_candidate(cv::Point2d fix_px, double md, const NearTrack& near) const {
+  // Held against the track as this frame's local search left it.
+  ReinitCandidate c;
+  c.distance_px = cv::norm(fix_px - near.track_px);
+  c.reach_px = std::max(config_.search.coarse_side / 2.0, kRadiusSigmas * track_.sigma_m() * map_.px_per_m());
+  c.md = md;
+  c.track_md_known = near.md_comparable;
+  c.track_md = near.md;
+  c.can_fall_back = held_by_flow_;
+  c.track_lost = near.lost;
+  return c;
 }
 
 double Localizer::reinit_radius_m(const Track& track) const {
@@ -552,14 +558,7 @@ bool Localizer::reinitialise(FrameView& view, const FrameMotion& m, const NearTr
     track_.state = TrackState::lost;
     return false;
   }
-  ReinitCandidate c;
-  c.distance_px = cv::norm(fix.position_px - near.track_px);
-  c.reach_px = std::max(config_.search.coarse_side / 2.0, kRadiusSigmas * before.sigma_m() * map_.px_per_m());
-  c.md = e.md;
-  c.track_md_known = near.md_comparable;
-  c.track_md = near.md;
-  c.can_fall_back = held_by_flow_;
-  c.track_lost = near.lost;
+  const ReinitCandidate c = reinit_candidate(fix.position_px, e.md, near);
   const ReinitVerdict verdict = judge_reinit(c, options_);
   if (verdict == ReinitVerdict::refused) {
     // Not lost: the track stands and the next frame tries again.

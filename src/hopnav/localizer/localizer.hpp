@@ -20,6 +20,7 @@
 #include "hopnav/localizer/global_searcher.hpp"
 #include "hopnav/localizer/matcher.hpp"
 #include "hopnav/localizer/reasons.hpp"
+#include "hopnav/localizer/reinit_policy.hpp"
 #include "hopnav/localizer/search_worker.hpp"
 #include "hopnav/localizer/sensor_buffer.hpp"
 #include "hopnav/localizer/uncertainty.hpp"
@@ -211,6 +212,8 @@ class Localizer {
   std::optional<Fix> confirm_global(FrameView& view, const GlobalSearchResult& r, const Track& flown, Estimate& e);
   bool background() const { return options_.search_worker.schedule == "background"; }
   double reinit_radius_m(const Track& track) const;
+  // A global fix at fix_px (MD md) as the re-initialisation policy judges it.
+  ReinitCandidate reinit_candidate(cv::Point2d fix_px, double md, const NearTrack& near) const;
 
   // One local match with the localiser's own tests on top (MD rise, gate).
   bool match_near(FrameView& view, const Track& track, Estimate& e, Fix* fix);

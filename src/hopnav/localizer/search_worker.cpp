@@ -82,7 +82,6 @@ std::optional<SearchWorker::Collected> SearchWorker::collect(std::int64_t t_ns) 
   const auto due = pending_->t_ns + static_cast<std::int64_t>(std::llround(options_.apply_after_s * 1e9));
   if (t_ns <= pending_->t_ns || t_ns < due) return std::nullopt;
   const auto start = Clock::now();
-  const std::uint64_t id = pending_->id;
   Collected out;
   if (thread_.joinable() && !stopping_) {
     out.late = !result_;
@@ -96,8 +95,7 @@ std::optional<SearchWorker::Collected> SearchWorker::collect(std::int64_t t_ns) 
     lock.lock();
     result_ = std::move(result);
   }
-  out.result = std::move(*result_);
-  out.result.id = id;
+  out.result = std::move(*result_);  // the thread keeps only the pending request's
   out.waited_ms = ms_since(start);
   pending_.reset();
   result_.reset();
