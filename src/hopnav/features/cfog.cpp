@@ -1,5 +1,6 @@
 #include "hopnav/features/cfog.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -40,38 +41,64 @@ std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& o, const 
   cv::Mat gx, gy;
   cv::Sobel(grey, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
   cv::Sobel(grey, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
-  const int n = o.orientations;
+  const int n = o.orientations, cols = grey.cols;
+  std::vector<float> cosines(static_cast<size_t>(n)), sines(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    cosines[static_cast<size_t>(k)] = static_cast<float>(std::cos(CV_PI * k / n));
+    sines[static_cast<size_t>(k)] = static_cast<float>(std::sin(CV_PI * k / n));
+  }
   std::vector<cv::Mat> planes(static_cast<size_t>(n));
-  const int ksize = 2 * static_cast<int>(std::ceil(kGaussianSigmas * o.sigma_px)) + 1;
-  for (int k = 0; k < n; ++k) {
-    const double angle = CV_PI * k / n;
-    cv::Mat p = std::cos(angle) * gx + std::sin(angle) * gy;
-    p = cv::abs(p);
-    if (o.sigma_px > 0.0) cv::GaussianBlur(p, p, cv::Size(ksize, ksize), o.sigma_px);
-    planes[static_cast<size_t>(k)] = p;
+  for (cv::Mat& p : planes) p.create(grey.size(), CV_32F);
+  // The projections and the [1, 2, 1] across orientations (cyclic: 0 and 180
+  // degrees are one direction) row by row, then the Gaussian in space: both
+  // are linear, so this order gives the same cube as blurring first, with one
+  // pass over the planes instead of several whole-plane temporaries.
+  std::vector<float> raw(static_cast<size_t>(n) * static_cast<size_t>(cols));
+  for (int y = 0; y < grey.rows; ++y) {
+    const float* row_x = gx.ptr<float>(y);
+    const float* row_y = gy.ptr<float>(y);
+    for (int k = 0; k < n; ++k) {
+      float* r = raw.data() + static_cast<size_t>(k) * static_cast<size_t>(cols);
+      const float c = cosines[static_cast<size_t>(k)], s = sines[static_cast<size_t>(k)];
+      for (int x = 0; x < cols; ++x) r[x] = std::fabs(c * row_x[x] + s * row_y[x]);
+    }
+    for (int k = 0; k < n; ++k) {
+      const float* before = raw.data() + static_cast<size_t>((k + n - 1) % n) * static_cast<size_t>(cols);
+      const float* here = raw.data() + static_cast<size_t>(k) * static_cast<size_t>(cols);
+      const float* after = raw.data() + static_cast<size_t>((k + 1) % n) * static_cast<size_t>(cols);
+      float* out = planes[static_cast<size_t>(k)].ptr<float>(y);
+      for (int x = 0; x < cols; ++x) out[x] = 0.25F * before[x] + 0.5F * here[x] + 0.25F * after[x];
+    }
   }
-  // [1, 2, 1] across orientations, cyclic (0 and 180 degrees are one direction).
-  std::vector<cv::Mat> smoothed(static_cast<size_t>(n));
-  cv::Mat energy = cv::Mat::zeros(grey.size(), CV_32F);
-  for (int k = 0; k < n; ++k) {
-    const cv::Mat& before = planes[static_cast<size_t>((k + n - 1) % n)];
-    const cv::Mat& after = planes[static_cast<size_t>((k + 1) % n)];
-    smoothed[static_cast<size_t>(k)] = 0.25 * before + 0.5 * planes[static_cast<size_t>(k)] + 0.25 * after;
-    cv::accumulateSquare(smoothed[static_cast<size_t>(k)], energy);
+  if (o.sigma_px > 0.0) {
+    const int ksize = 2 * static_cast<int>(std::ceil(kGaussianSigmas * o.sigma_px)) + 1;
+    for (cv::Mat& p : planes) cv::GaussianBlur(p, p, cv::Size(ksize, ksize), o.sigma_px);
   }
-  cv::Mat inverse_norm;
-  cv::sqrt(cv::max(energy, kFlatEnergy), inverse_norm);
-  cv::divide(1.0, inverse_norm, inverse_norm);
-  inverse_norm.setTo(0, energy < kFlatEnergy);
+  // Pixels the Sobel kernel and the Gaussian see an invalid pixel from.
+  cv::Mat usable;
   if (!valid.empty()) {
-    // The Sobel kernel and the Gaussian reach this far past an invalid pixel.
     const int reach = cfog_reach_px(o);
-    cv::Mat invalid;
-    cv::erode(valid, invalid, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1)));
-    inverse_norm.setTo(0, invalid == 0);
+    cv::erode(valid, usable, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1)));
   }
-  for (cv::Mat& p : smoothed) p = p.mul(inverse_norm);
-  return smoothed;
+  // Unit length per pixel (zero where flat or unusable).
+  std::vector<float> scale(static_cast<size_t>(cols));
+  for (int y = 0; y < grey.rows; ++y) {
+    std::fill(scale.begin(), scale.end(), 0.0F);
+    for (const cv::Mat& p : planes) {
+      const float* v = p.ptr<float>(y);
+      for (int x = 0; x < cols; ++x) scale[static_cast<size_t>(x)] += v[x] * v[x];
+    }
+    const uchar* ok = usable.empty() ? nullptr : usable.ptr<uchar>(y);
+    for (int x = 0; x < cols; ++x) {
+      const float energy = scale[static_cast<size_t>(x)];
+      scale[static_cast<size_t>(x)] = energy >= kFlatEnergy && (ok == nullptr || ok[x] != 0) ? 1.0F / std::sqrt(energy) : 0.0F;
+    }
+    for (cv::Mat& p : planes) {
+      float* v = p.ptr<float>(y);
+      for (int x = 0; x < cols; ++x) v[x] *= scale[static_cast<size_t>(x)];
+    }
+  }
+  return planes;
 }
 
 namespace {
@@ -103,30 +130,43 @@ cv::Mat summed_correlation(const std::vector<cv::Mat>& search, const std::vector
   return out(cv::Rect(0, 0, ss.width - ts.width + 1, ss.height - ts.height + 1)).clone();
 }
 
-// Per-plane integral images of a cube, for window sums and variances.
-struct CubeIntegrals {
-  std::vector<cv::Mat> sum, sum_sq;
-  explicit CubeIntegrals(const std::vector<cv::Mat>& cube) {
-    for (const cv::Mat& p : cube) {
-      sum.emplace_back();
-      sum_sq.emplace_back();
-      cv::integral(p, sum.back(), sum_sq.back(), CV_64F, CV_64F);
+// Window sums of a cube over a part of it, from integral images: one per
+// plane and one of the energy summed over the planes, which is all the
+// windows' variance needs.
+class CubeIntegrals {
+ public:
+  // `area`: the part of the cube the windows lie in.
+  CubeIntegrals(const std::vector<cv::Mat>& cube, cv::Rect area) : origin_(area.tl()) {
+    cv::Mat energy = cv::Mat::zeros(area.size(), CV_32F);
+    sums_.resize(cube.size());
+    for (size_t k = 0; k < cube.size(); ++k) {
+      cv::integral(cube[k](area), sums_[k], CV_64F);
+      cv::accumulateSquare(cube[k](area), energy);
     }
+    cv::integral(energy, energy_sum_, CV_64F);
   }
-  // sum_k of the variance sum of plane k over the w x h window at (x, y).
+  // The sum of plane k over the window at (x, y) of the whole cube.
+  double plane_sum(size_t k, int x, int y, cv::Size window) const { return box(sums_[k], x, y, window); }
+  // sum_k of the variance sum of plane k over the window at (x, y).
   double variance(int x, int y, cv::Size window) const {
-    const int x1 = x + window.width, y1 = y + window.height;
     const double n = static_cast<double>(window.area());
-    double v = 0.0;
-    for (size_t k = 0; k < sum.size(); ++k) {
-      const cv::Mat& s1 = sum[k];
-      const cv::Mat& s2 = sum_sq[k];
-      const double a = s1.at<double>(y1, x1) - s1.at<double>(y, x1) - s1.at<double>(y1, x) + s1.at<double>(y, x);
-      const double b = s2.at<double>(y1, x1) - s2.at<double>(y, x1) - s2.at<double>(y1, x) + s2.at<double>(y, x);
-      v += b - a * a / n;
+    double v = box(energy_sum_, x, y, window);
+    for (size_t k = 0; k < sums_.size(); ++k) {
+      const double a = plane_sum(k, x, y, window);
+      v -= a * a / n;
     }
     return v;
   }
+
+ private:
+  double box(const cv::Mat& integral, int x, int y, cv::Size window) const {
+    const int x0 = x - origin_.x, y0 = y - origin_.y, x1 = x0 + window.width, y1 = y0 + window.height;
+    return integral.at<double>(y1, x1) - integral.at<double>(y0, x1) - integral.at<double>(y1, x0) +
+           integral.at<double>(y0, x0);
+  }
+  cv::Point origin_;
+  std::vector<cv::Mat> sums_;
+  cv::Mat energy_sum_;
 };
 
 double template_variance_of(const std::vector<cv::Mat>& templ) {
@@ -142,7 +182,7 @@ double template_variance_of(const std::vector<cv::Mat>& templ) {
 // The zero-mean normalised correlation surface (-1 where the window is flat).
 cv::Mat score_surface(const std::vector<cv::Mat>& search, const std::vector<cv::Mat>& templ, double template_variance) {
   const cv::Mat correlation = summed_correlation(search, templ);
-  const CubeIntegrals integrals(search);
+  const CubeIntegrals integrals(search, cv::Rect(cv::Point(), search.front().size()));
   const cv::Size ts = templ.front().size();
   cv::Mat score(correlation.size(), CV_32F);
   for (int y = 0; y < score.rows; ++y) {
@@ -188,25 +228,30 @@ std::vector<cv::Mat> halved(const std::vector<cv::Mat>& cube) {
   return out;
 }
 
-// Zero-mean normalised correlation of the template at one top-left of the
-// search cube, computed directly (for a few places around a coarse peak).
+// Zero-mean normalised correlation of the template at top-lefts of the
+// search cube within `radius` of `centre`, computed directly (for the few
+// places a climb from a coarse peak visits).
 class DirectScore {
  public:
-  DirectScore(const std::vector<cv::Mat>& search, const std::vector<cv::Mat>& templ, double template_variance)
-      : search_(search), integrals_(search), template_variance_(template_variance) {
-    for (const cv::Mat& p : templ) {
-      zero_mean_.emplace_back();
-      cv::subtract(p, cv::mean(p), zero_mean_.back());
-    }
-    size_ = templ.front().size();
-    limit_ = cv::Size(search.front().cols - size_.width, search.front().rows - size_.height);
+  DirectScore(const std::vector<cv::Mat>& search, const std::vector<cv::Mat>& templ, double template_variance,
+              cv::Point centre, int radius)
+      : search_(search),
+        templ_(templ),
+        size_(templ.front().size()),
+        reach_(reachable(search.front().size(), size_, centre, radius)),
+        integrals_(search, cv::Rect(reach_.tl(), reach_.size() + size_ - cv::Size(1, 1))),
+        template_variance_(template_variance) {
+    for (const cv::Mat& p : templ) template_means_.push_back(cv::mean(p)[0]);
   }
-  bool inside(cv::Point p) const { return p.x >= 0 && p.y >= 0 && p.x <= limit_.width && p.y <= limit_.height; }
+  bool inside(cv::Point p) const { return reach_.contains(p); }
   double at(cv::Point p) {
     const auto key = std::make_pair(p.x, p.y);
     if (const auto it = cache_.find(key); it != cache_.end()) return it->second;
+    // sum (t - mean t) s = sum t s - mean t * sum s: no zero-mean copy of the template.
     double c = 0.0;
-    for (size_t k = 0; k < zero_mean_.size(); ++k) c += zero_mean_[k].dot(search_[k](cv::Rect(p, size_)));
+    for (size_t k = 0; k < templ_.size(); ++k) {
+      c += templ_[k].dot(search_[k](cv::Rect(p, size_))) - template_means_[k] * integrals_.plane_sum(k, p.x, p.y, size_);
+    }
     const double v = integrals_.variance(p.x, p.y, size_);
     const double s = v > 0.0 ? c / std::sqrt(template_variance_ * v) : -1.0;
     cache_[key] = s;
@@ -214,11 +259,18 @@ class DirectScore {
   }
 
  private:
+  // The top-lefts within radius of centre where the template lies inside.
+  static cv::Rect reachable(cv::Size search, cv::Size templ, cv::Point centre, int radius) {
+    const cv::Rect all(0, 0, search.width - templ.width + 1, search.height - templ.height + 1);
+    return cv::Rect(centre - cv::Point(radius, radius), cv::Size(2 * radius + 1, 2 * radius + 1)) & all;
+  }
   const std::vector<cv::Mat>& search_;
+  const std::vector<cv::Mat>& templ_;
+  cv::Size size_;
+  cv::Rect reach_;
   CubeIntegrals integrals_;
   double template_variance_;
-  std::vector<cv::Mat> zero_mean_;
-  cv::Size size_, limit_;
+  std::vector<double> template_means_;
   std::map<std::pair<int, int>, double> cache_;
 };
 
@@ -281,8 +333,9 @@ CfogMatch cfog_match(const std::vector<cv::Mat>& search, const std::vector<cv::M
   cv::Point at;
   cv::minMaxLoc(coarse, nullptr, nullptr, nullptr, &at);
   m.psr = psr_of(coarse, at, std::max(1, o.psr_exclusion_px / 2));
-  DirectScore fine(search, templ, template_variance);
   cv::Point best(std::min(2 * at.x, ss.width - ts.width), std::min(2 * at.y, ss.height - ts.height));
+  // The climb and the neighbours of where it ends stay this close to its start.
+  DirectScore fine(search, templ, template_variance, best, kMaxClimbSteps + 1);
   for (int step = 0; step < kMaxClimbSteps; ++step) {
     cv::Point next = best;
     for (int dy = -1; dy <= 1; ++dy) {
