@@ -7,7 +7,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake pkg-config ninja-build
-  libopencv-dev libeigen3-dev libgdal-dev gdal-bin
+  libopencv-dev libeigen3-dev libgdal-dev gdal-bin python3-gdal
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcpp-httplib-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools

@@ -20,6 +20,7 @@ add_library(hopnav_core
   hopnav/frame/camera_model.cpp
   hopnav/frame/frame_rectifier.cpp
   hopnav/geo/georaster.cpp
+  hopnav/geo/tile_folder.cpp
   hopnav/geo/map.cpp
   hopnav/geo/map_options.cpp
   hopnav/geo/tile_renderer.cpp
@@ -65,6 +66,8 @@ target_compile_definitions(hopnav_core PUBLIC HOPNAV_SOURCE_DIR="${HOPNAV_SOURCE
 # memory-mapped map cache and the GeoTIFF writer.
 add_library(hopnav_maps
   hopnav/geo/map_builder.cpp
+  hopnav/geo/map_ingest.cpp
+  hopnav/geo/source_raster.cpp
   hopnav/geo/map_cache.cpp
   hopnav/geo/map_writer.cpp
 )
@@ -110,6 +113,7 @@ function(hopnav_program name source)
 endfunction()
 
 hopnav_program(hop-locate apps/hop_locate.cpp hopnav_maps)
+hopnav_program(hopnav-map apps/hopnav_map.cpp hopnav_maps)
 hopnav_program(hop-demo apps/hop_demo.cpp hopnav_eval)
 hopnav_program(hop-make-large-map apps/hop_make_large_map.cpp hopnav_sim)
 hopnav_program(hop-sim apps/hop_sim.cpp hopnav_sim)

@@ -101,7 +101,7 @@ TEST(MapCache, ADamagedFileIsAnErrorNamingIt) {
     hopnav::build_map(o);
     FAIL() << "no error";
   } catch (const hopnav::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("demo.hopmap' is not a hopnav map cache"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("demo.hopmap' is not a hopnav map file"), std::string::npos) << e.what();
   }
   fs::remove(dir / "demo.hopmap");
   hopnav::build_map(o);

@@ -23,6 +23,19 @@ class QuietErrors {
   }
 };
 
+// GDAL's errors on other threads (the warper's workers) go to its global
+// handler, not to a QuietErrors of the calling thread: while one of these
+// lives they are recorded instead of printed. One at a time per process.
+class ThreadErrors {
+ public:
+  ThreadErrors();
+  ~ThreadErrors();
+  ThreadErrors(const ThreadErrors&) = delete;
+  ThreadErrors& operator=(const ThreadErrors&) = delete;
+  // The first failure recorded (empty: none).
+  std::string first_failure() const;
+};
+
 struct TransformDeleter {
   void operator()(OGRCoordinateTransformation* t) const {
     OGRCoordinateTransformation::DestroyCT(t);

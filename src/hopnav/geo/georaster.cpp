@@ -7,6 +7,7 @@
 
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/gdal_handles.hpp"
+#include "hopnav/geo/tile_folder.hpp"
 
 namespace hopnav {
 namespace gdal {
@@ -20,6 +21,32 @@ GDALDatasetUniquePtr open_raster(const std::string& path) {
   register_drivers_once();
   return GDALDatasetUniquePtr(GDALDataset::FromHandle(
       GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
+}
+
+namespace {
+std::mutex thread_errors_lock;
+std::string thread_errors_first;
+
+void record_thread_error(CPLErr level, CPLErrorNum, const char* message) {
+  if (level < CE_Failure) return;
+  const std::lock_guard<std::mutex> guard(thread_errors_lock);
+  if (thread_errors_first.empty() && message != nullptr) thread_errors_first = message;
+}
+}  // namespace
+
+ThreadErrors::ThreadErrors() {
+  {
+    const std::lock_guard<std::mutex> guard(thread_errors_lock);
+    thread_errors_first.clear();
+  }
+  CPLSetErrorHandler(record_thread_error);
+}
+
+ThreadErrors::~ThreadErrors() { CPLSetErrorHandler(CPLDefaultErrorHandler); }
+
+std::string ThreadErrors::first_failure() const {
+  const std::lock_guard<std::mutex> guard(thread_errors_lock);
+  return thread_errors_first;
 }
 
 OGRSpatialReference wgs84_lonlat() {
@@ -64,16 +91,37 @@ std::string crs_from_prj_sidecar(const std::filesystem::path& raster) {
 
 }  // namespace
 
-RasterInfo inspect_raster(const std::string& path) {
+namespace {
+
+// A tile folder as a GDAL virtual raster in memory (/vsimem/), kept for the
+// process: every later open of the source reads it.
+std::string tile_folder_dataset(const std::string& folder, double px_per_m) {
+  const TileFolder tiles = read_tile_folder(folder, px_per_m);
+  const std::string xml = tile_folder_vrt(tiles);
+  static std::mutex lock;
+  static int next = 0;
+  const std::lock_guard<std::mutex> guard(lock);
+  const std::string name = "/vsimem/hopnav_tiles_" + std::to_string(next++) + ".vrt";
+  gdal::register_drivers_once();
+  auto* buffer = static_cast<GByte*>(CPLMalloc(xml.size()));
+  std::copy(xml.begin(), xml.end(), buffer);
+  VSIFCloseL(VSIFileFromMemBuffer(name.c_str(), buffer, static_cast<vsi_l_offset>(xml.size()), TRUE));
+  return name;
+}
+
+}  // namespace
+
+RasterInfo inspect_raster(const std::string& path, double px_per_m) {
   if (!std::filesystem::exists(path)) throw Error("geo: map raster '" + path + "' does not exist");
+  RasterInfo info;
+  info.path = path;
+  info.dataset = is_tile_folder(path) ? tile_folder_dataset(path, px_per_m) : path;
   gdal::QuietErrors quiet;
-  GDALDatasetUniquePtr ds = gdal::open_raster(path);
+  GDALDatasetUniquePtr ds = gdal::open_raster(info.dataset);
   if (!ds) {
     throw Error("geo: '" + path + "' is not a raster GDAL can read: " +
                 gdal::QuietErrors::last_message());
   }
-  RasterInfo info;
-  info.path = path;
   info.width = ds->GetRasterXSize();
   info.height = ds->GetRasterYSize();
   const int bands = ds->GetRasterCount();

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -29,11 +30,6 @@ struct Mapping {
   }
 };
 
-nlohmann::json grid_to_json(const MapGrid& g) {
-  return {{"lat", g.centre.lat}, {"lon", g.centre.lon}, {"px_per_m", g.px_per_m}, {"width", g.width},
-          {"height", g.height}, {"origin_east", g.origin_east}, {"origin_north", g.origin_north}};
-}
-
 MapGrid grid_from_json(const nlohmann::json& j) {
   MapGrid g;
   g.centre = {j.at("lat").get<double>(), j.at("lon").get<double>()};
@@ -45,7 +41,118 @@ MapGrid grid_from_json(const nlohmann::json& j) {
   return g;
 }
 
+// The header's JSON and the file's mapping, after checking the preamble.
+struct OpenedFile {
+  std::shared_ptr<Mapping> mapping;
+  nlohmann::json header;
+  size_t header_start = 0, header_length = 0;
+};
+
+// Nothing when the file does not exist; raises on a file that is not a map file.
+std::optional<OpenedFile> open_map_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  struct stat st {};
+  const bool stat_ok = ::fstat(fd, &st) == 0;
+  OpenedFile f;
+  f.mapping = std::make_shared<Mapping>();
+  if (stat_ok && st.st_size > 0) {
+    f.mapping->length = static_cast<size_t>(st.st_size);
+    // Private: a write through a pixel header copies the page, never the file.
+    f.mapping->address = ::mmap(nullptr, f.mapping->length, PROT_READ | PROT_WRITE, MAP_PRIVATE, fd, 0);
+  }
+  const int map_errno = errno;
+  ::close(fd);
+  const std::string where = "geo: map file '" + path + "'";
+  if (f.mapping->address == MAP_FAILED) {
+    throw Error(where + " cannot be mapped: " + (stat_ok && st.st_size > 0 ? std::strerror(map_errno) : "it is empty"));
+  }
+  const auto* bytes = static_cast<const char*>(f.mapping->address);
+  uint64_t header_length = 0;
+  if (f.mapping->length < sizeof kMagic + sizeof header_length || std::memcmp(bytes, kMagic, sizeof kMagic) != 0) {
+    throw Error(where + " is not a hopnav map file");
+  }
+  std::memcpy(&header_length, bytes + sizeof kMagic, sizeof header_length);
+  f.header_start = sizeof kMagic + sizeof header_length;
+  if (header_length > kMaxHeader || f.header_start + header_length > f.mapping->length) {
+    throw Error(where + " has a damaged header");
+  }
+  f.header_length = static_cast<size_t>(header_length);
+  try {
+    f.header = nlohmann::json::parse(bytes + f.header_start, bytes + f.header_start + header_length);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(where + " has a damaged header: " + e.what());
+  }
+  return f;
+}
+
+// The map over an opened file's pixels.
+Map map_of(const OpenedFile& f, const std::string& path) {
+  const std::string where = "geo: map file '" + path + "'";
+  MapGrid grid;
+  bool colour = false;
+  std::vector<std::string> sources;
+  try {
+    grid = grid_from_json(f.header.at("grid"));
+    colour = f.header.value("colour", false);
+    sources = f.header.value("sources", std::vector<std::string>{});
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(where + " has a damaged header: " + e.what());
+  }
+  if (grid.width <= 0 || grid.height <= 0) throw Error(where + " has an empty grid");
+  const MapFileLayout at = MapFileLayout::of(grid, f.header_length, colour);
+  if (at.total > f.mapping->length) throw Error(where + " is cut short");
+  auto* base = static_cast<uchar*>(f.mapping->address);
+  cv::Mat grey(grid.height, grid.width, CV_8UC1, base + at.grey_at);
+  cv::Mat valid(grid.height, grid.width, CV_8UC1, base + at.valid_at);
+  Map map(grid, grey, valid, std::move(sources), f.mapping);
+  if (colour) map.set_colour(cv::Mat(grid.height, grid.width, CV_8UC3, base + at.colour_at));
+  return map;
+}
+
 }  // namespace
+
+nlohmann::json map_grid_to_json(const MapGrid& g) {
+  return {{"lat", g.centre.lat}, {"lon", g.centre.lon}, {"px_per_m", g.px_per_m}, {"width", g.width},
+          {"height", g.height}, {"origin_east", g.origin_east}, {"origin_north", g.origin_north}};
+}
+
+MapFileLayout MapFileLayout::of(const MapGrid& grid, size_t header_bytes, bool colour) {
+  const size_t pixels = static_cast<size_t>(grid.width) * static_cast<size_t>(grid.height);
+  MapFileLayout l;
+  l.header_start = sizeof kMagic + sizeof(uint64_t);
+  l.grey_at = round_up(l.header_start + header_bytes);
+  l.valid_at = round_up(l.grey_at + pixels);
+  l.colour_at = round_up(l.valid_at + pixels);
+  l.total = colour ? l.colour_at + 3 * pixels : l.valid_at + pixels;
+  return l;
+}
+
+std::string map_file_preamble(const std::string& header) {
+  const uint64_t length = header.size();
+  std::string out(kMagic, sizeof kMagic);
+  out.append(reinterpret_cast<const char*>(&length), sizeof length);
+  return out;
+}
+
+bool is_map_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[sizeof kMagic] = {};
+  return in.read(magic, sizeof magic) && std::memcmp(magic, kMagic, sizeof kMagic) == 0;
+}
+
+nlohmann::json read_map_file_header(const std::string& path) {
+  auto f = open_map_file(path);
+  if (!f) throw Error("geo: map file '" + path + "' does not exist");
+  (void)map_of(*f, path);  // checks the grid and the size
+  return f->header;
+}
+
+Map load_map_file(const std::string& path) {
+  auto f = open_map_file(path);
+  if (!f) throw Error("geo: map file '" + path + "' does not exist");
+  return map_of(*f, path);
+}
 
 nlohmann::json map_cache_key(const MapOptions& o) {
   nlohmann::json inputs = nlohmann::json::array();
@@ -57,7 +164,9 @@ nlohmann::json map_cache_key(const MapOptions& o) {
                       {"size", ec ? -1 : static_cast<long long>(size)},
                       {"mtime_ns", ec ? 0 : static_cast<long long>(time.time_since_epoch().count())}});
   }
-  return {{"format", 1},
+  return {{"format", 2},
+          {"area", o.area ? map_area_text(*o.area) : ""},
+          {"colour", o.colour},
           {"inputs", inputs},
           {"px_per_m", o.px_per_m},
           {"nodata", o.nodata ? nlohmann::json(*o.nodata) : nlohmann::json(nullptr)},
@@ -65,76 +174,42 @@ nlohmann::json map_cache_key(const MapOptions& o) {
 }
 
 std::optional<Map> load_map_cache(const std::string& path, const nlohmann::json& key) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return std::nullopt;
-  struct stat st {};
-  const bool stat_ok = ::fstat(fd, &st) == 0;
-  auto mapping = std::make_shared<Mapping>();
-  if (stat_ok && st.st_size > 0) {
-    mapping->length = static_cast<size_t>(st.st_size);
-    // Private: a write through a pixel header copies the page, never the file.
-    mapping->address = ::mmap(nullptr, mapping->length, PROT_READ | PROT_WRITE, MAP_PRIVATE, fd, 0);
-  }
-  ::close(fd);
-  const std::string where = "geo: map cache '" + path + "'";
-  if (mapping->address == MAP_FAILED) throw Error(where + " cannot be mapped");
-  const auto* bytes = static_cast<const char*>(mapping->address);
-  uint64_t header_length = 0;
-  if (mapping->length < sizeof kMagic + sizeof header_length ||
-      std::memcmp(bytes, kMagic, sizeof kMagic) != 0) {
-    throw Error(where + " is not a hopnav map cache");
-  }
-  std::memcpy(&header_length, bytes + sizeof kMagic, sizeof header_length);
-  const size_t header_start = sizeof kMagic + sizeof header_length;
-  if (header_length > kMaxHeader || header_start + header_length > mapping->length) {
-    throw Error(where + " has a damaged header");
-  }
-  nlohmann::json header;
-  MapGrid grid;
-  try {
-    header = nlohmann::json::parse(bytes + header_start, bytes + header_start + header_length);
-    if (header.at("key") != key) return std::nullopt;  // made from other inputs or options
-    grid = grid_from_json(header.at("grid"));
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(where + " has a damaged header: " + e.what());
-  }
-  if (grid.width <= 0 || grid.height <= 0) throw Error(where + " has an empty grid");
-  const size_t pixels = static_cast<size_t>(grid.width) * static_cast<size_t>(grid.height);
-  const size_t grey_at = round_up(header_start + header_length);
-  const size_t valid_at = round_up(grey_at + pixels);
-  if (valid_at + pixels > mapping->length) throw Error(where + " is cut short");
-  auto* base = static_cast<uchar*>(mapping->address);
-  cv::Mat grey(grid.height, grid.width, CV_8UC1, base + grey_at);
-  cv::Mat valid(grid.height, grid.width, CV_8UC1, base + valid_at);
-  std::vector<std::string> sources = header.value("sources", std::vector<std::string>{});
-  return Map(grid, grey, valid, std::move(sources), mapping);
+  auto f = open_map_file(path);
+  if (!f) return std::nullopt;
+  if (!f->header.contains("key") || f->header["key"] != key) return std::nullopt;  // made from other inputs or options
+  return map_of(*f, path);
 }
 
 void write_map_cache(const Map& map, const std::string& path, const nlohmann::json& key) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("geo: cannot write the map cache '" + tmp + "'");
-    const std::string header =
-        nlohmann::json{{"key", key}, {"grid", grid_to_json(map.grid())}, {"sources", map.sources()}}.dump();
-    const uint64_t header_length = header.size();
-    out.write(kMagic, sizeof kMagic);
-    out.write(reinterpret_cast<const char*>(&header_length), sizeof header_length);
-    out.write(header.data(), static_cast<std::streamsize>(header.size()));
-    auto pad_to_page = [&] {
-      const auto at = static_cast<size_t>(out.tellp());
-      const std::string zeros(round_up(at) - at, '\0');
+    if (!out) throw Error("geo: cannot write the map file '" + tmp + "'");
+    const bool colour = !map.colour().empty();
+    const std::string header = nlohmann::json{{"key", key},
+                                              {"grid", map_grid_to_json(map.grid())},
+                                              {"sources", map.sources()},
+                                              {"colour", colour}}
+                                   .dump();
+    const MapFileLayout at = MapFileLayout::of(map.grid(), header.size(), colour);
+    out << map_file_preamble(header) << header;
+    auto pad_to = [&](size_t offset) {
+      const auto here = static_cast<size_t>(out.tellp());
+      const std::string zeros(offset - here, '\0');
       out.write(zeros.data(), static_cast<std::streamsize>(zeros.size()));
     };
-    for (const cv::Mat* m : {&map.grey(), &map.valid()}) {
-      pad_to_page();
-      for (int y = 0; y < m->rows; ++y) out.write(m->ptr<char>(y), m->cols);
+    const std::pair<const cv::Mat*, size_t> rasters[] = {
+        {&map.grey(), at.grey_at}, {&map.valid(), at.valid_at}, {&map.colour(), at.colour_at}};
+    for (const auto& [m, offset] : rasters) {
+      if (m->empty()) continue;
+      pad_to(offset);
+      for (int y = 0; y < m->rows; ++y) out.write(m->ptr<char>(y), static_cast<std::streamsize>(m->cols * m->elemSize()));
     }
-    if (!out.flush()) throw Error("geo: writing the map cache '" + tmp + "' failed");
+    if (!out.flush()) throw Error("geo: writing the map file '" + tmp + "' failed");
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error("geo: cannot move the map cache into '" + path + "': " + ec.message());
+  if (ec) throw Error("geo: cannot move the map file into '" + path + "': " + ec.message());
 }
 
 }  // namespace hopnav

@@ -7,9 +7,27 @@
 namespace hopnav {
 class JsonReader;
 
+// A lat/lon box, degrees WGS84.
+struct MapArea {
+  double south = 0.0, west = 0.0, north = 0.0, east = 0.0;
+};
+
+// "S,W,N,E" (degrees) as a MapArea; "" gives none. Raises hopnav::Error on
+// anything else (not four numbers, south >= north, west >= east, off the globe).
+std::optional<MapArea> parse_map_area(const std::string& text);
+std::string map_area_text(const MapArea& area);
+
 // How the reference map is built from one or several georeferenced rasters.
 struct MapOptions {
-  std::vector<std::string> rasters;  // GeoTIFF, JPEG2000, VRT, PNG/JPEG + world file + .prj
+  // A map file made by `hopnav-map ingest` (or a cache file): used as it is;
+  // the other options then do not apply.
+  std::string file;
+  // GeoTIFF/COG, JPEG2000, VRT, PNG/JPEG + world file + .prj, MBTiles,
+  // GeoPackage, a folder of {z}/{x}/{y} tiles.
+  std::vector<std::string> rasters;
+  // Only this part of the rasters (e.g. the flight's area out of a country's
+  // mosaic); none: all of them.
+  std::optional<MapArea> area;
   // Pixels per metre of the map grid; 0 takes the finest input. The paper's
   // Google map was 3.15 px/m.
   double px_per_m = 0.0;

@@ -1,0 +1,413 @@
+#include "hopnav/geo/map_ingest.hpp"
+
+#include <fcntl.h>
+#include <gdal_utils.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <iomanip>
+#include <limits>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <sstream>
+
+#include "hopnav/core/error.hpp"
+#include "hopnav/geo/map_cache.hpp"
+
+namespace hopnav {
+namespace {
+
+// Warp buffers of one strip (every band of one input in 32-bit floats):
+// what bounds the ingestion's memory besides GDAL's block cache.
+constexpr double kStripBytes = 64.0 * 1024 * 1024;
+// GDAL's block cache while ingesting (its default is 5 % of the RAM).
+constexpr GIntBig kGdalCacheBytes = 256LL * 1024 * 1024;
+// Percentiles of the linear stretch that brings >8-bit inputs to 8 bits:
+// robust to a few saturated or dark outliers.
+constexpr double kStretchLowPercent = 0.5;
+constexpr double kStretchHighPercent = 99.5;
+// The percentiles are found in a histogram of this many bins, then exactly
+// among the values of their bins.
+constexpr int kHistogramBins = 1 << 16;
+// A JSON header is rewritten at the end (coverage, time) into this much room
+// beyond its first version.
+constexpr size_t kHeaderRoom = 1024;
+
+// GDAL's block cache bounded while one of these lives.
+class BoundedGdalCache {
+ public:
+  BoundedGdalCache() : before_(GDALGetCacheMax64()) {
+    if (before_ > kGdalCacheBytes) GDALSetCacheMax64(kGdalCacheBytes);
+  }
+  ~BoundedGdalCache() { GDALSetCacheMax64(before_); }
+  BoundedGdalCache(const BoundedGdalCache&) = delete;
+  BoundedGdalCache& operator=(const BoundedGdalCache&) = delete;
+
+ private:
+  GIntBig before_;
+};
+
+// A file written at offsets, removed unless kept.
+class OutputFile {
+ public:
+  explicit OutputFile(std::string path) : path_(std::move(path)) {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw Error("geo: cannot write '" + path_ + "': " + std::strerror(errno));
+  }
+  ~OutputFile() {
+    if (fd_ >= 0) ::close(fd_);
+    if (!kept_) {
+      std::error_code ec;
+      std::filesystem::remove(path_, ec);
+    }
+  }
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  void resize(size_t bytes) {
+    if (::ftruncate(fd_, static_cast<off_t>(bytes)) != 0) fail("cannot size");
+  }
+  void write(size_t offset, const void* data, size_t bytes) {
+    const auto* p = static_cast<const char*>(data);
+    while (bytes > 0) {
+      const ssize_t n = ::pwrite(fd_, p, bytes, static_cast<off_t>(offset));
+      if (n <= 0) fail("cannot write");
+      p += n, offset += static_cast<size_t>(n), bytes -= static_cast<size_t>(n);
+    }
+  }
+  void read(size_t offset, void* data, size_t bytes) const {
+    auto* p = static_cast<char*>(data);
+    while (bytes > 0) {
+      const ssize_t n = ::pread(fd_, p, bytes, static_cast<off_t>(offset));
+      if (n <= 0) fail("cannot read back");
+      p += n, offset += static_cast<size_t>(n), bytes -= static_cast<size_t>(n);
+    }
+  }
+  // Rows of a raster (cols x rows of `elem` bytes) stored row after row at `base`.
+  void write_rows(size_t base, int first_row, const cv::Mat& rows) {
+    const size_t row_bytes = static_cast<size_t>(rows.cols) * rows.elemSize();
+    for (int y = 0; y < rows.rows; ++y) write(base + static_cast<size_t>(first_row + y) * row_bytes, rows.ptr(y), row_bytes);
+  }
+  void read_rows(size_t base, int first_row, cv::Mat& rows) const {
+    const size_t row_bytes = static_cast<size_t>(rows.cols) * rows.elemSize();
+    for (int y = 0; y < rows.rows; ++y) read(base + static_cast<size_t>(first_row + y) * row_bytes, rows.ptr(y), row_bytes);
+  }
+  void keep_as(const std::string& final_path) {
+    if (::fsync(fd_) != 0) fail("cannot flush");
+    ::close(fd_);
+    fd_ = -1;
+    std::error_code ec;
+    std::filesystem::rename(path_, final_path, ec);
+    if (ec) throw Error("geo: cannot move the map file into '" + final_path + "': " + ec.message());
+    kept_ = true;
+  }
+
+ private:
+  [[noreturn]] void fail(const char* what) const {
+    throw Error("geo: " + std::string(what) + " '" + path_ + "': " + std::strerror(errno));
+  }
+  std::string path_;
+  int fd_ = -1;
+  bool kept_ = false;
+};
+
+struct Strip {
+  int first_row = 0;
+  MapGrid grid;  // the strip's rows of the map grid
+};
+
+struct Warped {
+  cv::Mat grey;   // CV_32F, input units
+  cv::Mat valid;  // CV_8U 0/255
+  cv::Mat bgr;    // CV_32FC3, input units, when the input has colour bands and colour is asked
+};
+
+Warped warp_onto(const SourceRaster& r, const MapGrid& grid, const OGRSpatialReference& local,
+                 const MapOptions& options, const std::string& method) {
+  gdal::QuietErrors quiet;
+  gdal::ThreadErrors workers;
+  const auto what_failed = [&] {
+    const std::string own = gdal::QuietErrors::last_message();
+    return own.empty() ? workers.first_failure() : own;
+  };
+  GDALDatasetUniquePtr src = gdal::open_raster(r.info.dataset);
+  if (!src) throw Error("geo: '" + r.info.path + "' cannot be reopened");
+
+  GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
+  const int bands = r.info.colour_bands + 1;  // + the destination alpha
+  GDALDatasetUniquePtr dst(mem->Create("", grid.width, grid.height, bands, GDT_Float32, nullptr));
+  if (!dst) throw Error("geo: cannot allocate a " + std::to_string(grid.width) + "x" + std::to_string(grid.height) + " strip");
+  double gt[6] = {grid.origin_east, 1.0 / grid.px_per_m, 0.0, grid.origin_north, 0.0, -1.0 / grid.px_per_m};
+  dst->SetGeoTransform(gt);
+  dst->SetSpatialRef(&local);
+
+  // The PNG driver does not hand GDALWarp the .prj CRS; give it explicitly.
+  std::vector<std::string> args = {"-r", method, "-dstalpha", "-wo", "DST_ALPHA_MAX=1", "-s_srs", r.info.crs_wkt,
+                                   "-multi", "-wo", "NUM_THREADS=ALL_CPUS"};
+  if (options.nodata) {
+    std::ostringstream v;
+    v << std::setprecision(17) << *options.nodata;
+    args.insert(args.end(), {"-srcnodata", v.str()});
+  }
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  GDALWarpAppOptions* wopts = GDALWarpAppOptionsNew(argv.data(), nullptr);
+  GDALDatasetH src_handle = GDALDataset::ToHandle(src.get());
+  int usage_error = 0;
+  GDALDatasetH out = GDALWarp(nullptr, GDALDataset::ToHandle(dst.get()), 1, &src_handle, wopts, &usage_error);
+  GDALWarpAppOptionsFree(wopts);
+  if (out == nullptr || usage_error != 0) {
+    throw Error("geo: '" + r.info.path + "' cannot be resampled onto the map grid (truncated or damaged?): " + what_failed());
+  }
+  auto read_band = [&](int b) {
+    cv::Mat m(grid.height, grid.width, CV_32F);
+    if (dst->GetRasterBand(b)->RasterIO(GF_Read, 0, 0, grid.width, grid.height, m.data, grid.width, grid.height,
+                                        GDT_Float32, 0, 0) != CE_None) {
+      throw Error("geo: '" + r.info.path + "' cannot be read (truncated or damaged?): " + what_failed());
+    }
+    return m;
+  };
+  Warped w;
+  if (r.info.colour_bands >= 3) {
+    // ITU-R BT.601 luma, as cv::cvtColor uses for RGB -> grey.
+    const cv::Mat red = read_band(1), green = read_band(2), blue = read_band(3);
+    w.grey = 0.299f * red + 0.587f * green + 0.114f * blue;
+    if (options.colour) cv::merge(std::vector<cv::Mat>{blue, green, red}, w.bgr);
+  } else {
+    w.grey = read_band(1);
+  }
+  w.valid = read_band(bands) > 0.5f;
+  if (const std::string failure = what_failed(); CPLGetLastErrorType() >= CE_Failure || !workers.first_failure().empty()) {
+    // GDALWarp reports a source block it could not read but may carry on.
+    throw Error("geo: '" + r.info.path + "' cannot be read (truncated or damaged?): " + failure);
+  }
+  return w;
+}
+
+// An input's extent in local metres, to skip the strips it does not reach.
+struct Extent {
+  double min_e = 0, max_e = 0, min_n = 0, max_n = 0;
+  bool overlaps(const MapGrid& g) const {
+    const double e0 = g.origin_east, e1 = g.origin_east + g.width / g.px_per_m;
+    const double n1 = g.origin_north, n0 = g.origin_north - g.height / g.px_per_m;
+    return min_e <= e1 && max_e >= e0 && min_n <= n1 && max_n >= n0;
+  }
+};
+
+Extent extent_of(const SourceRaster& r, const OGRSpatialReference& local, double margin_m) {
+  Extent x{std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(),
+           std::numeric_limits<double>::max(), -std::numeric_limits<double>::max()};
+  for (const auto& p : outline_in(r, local)) {
+    x.min_e = std::min(x.min_e, p.x - margin_m), x.max_e = std::max(x.max_e, p.x + margin_m);
+    x.min_n = std::min(x.min_n, p.y - margin_m), x.max_n = std::max(x.max_n, p.y + margin_m);
+  }
+  return x;
+}
+
+// The exact low and high percentiles of the valid grey values, read back
+// strip by strip: a histogram finds each one's bin, a second pass its value
+// among that bin's values.
+class StretchFinder {
+ public:
+  StretchFinder(double lo, double hi, long long count) : lo_(lo), hi_(hi), count_(count), bins_(kHistogramBins, 0) {}
+  int bin_of(float v) const {
+    if (!(hi_ > lo_)) return 0;
+    const double b = (static_cast<double>(v) - lo_) / (hi_ - lo_) * kHistogramBins;
+    return std::clamp(static_cast<int>(b), 0, kHistogramBins - 1);
+  }
+  void count(float v) { ++bins_[static_cast<size_t>(bin_of(v))]; }
+  // The rank (0-based, as nth_element) of a percentile, its bin and the rank within it.
+  struct Target {
+    long long rank = 0;
+    int bin = 0;
+    long long within = 0;
+    std::vector<float> values;
+  };
+  Target target(double percent) const {
+    Target t;
+    t.rank = static_cast<long long>(percent / 100.0 * static_cast<double>(count_ - 1));
+    long long before = 0;
+    for (int b = 0; b < kHistogramBins; ++b) {
+      if (before + bins_[static_cast<size_t>(b)] > t.rank) {
+        t.bin = b;
+        t.within = t.rank - before;
+        return t;
+      }
+      before += bins_[static_cast<size_t>(b)];
+    }
+    t.bin = kHistogramBins - 1;
+    return t;
+  }
+  static double value_of(Target& t) {
+    std::nth_element(t.values.begin(), t.values.begin() + t.within, t.values.end());
+    return t.values[static_cast<size_t>(t.within)];
+  }
+
+ private:
+  double lo_, hi_;
+  long long count_;
+  std::vector<long long> bins_;
+};
+
+std::string iso_time_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  std::ostringstream s;
+  s << std::put_time(&utc, "%Y-%m-%dT%H:%M:%SZ");
+  return s.str();
+}
+
+}  // namespace
+
+void ingest_map_file(const IngestRequest& request) {
+  const auto started = std::chrono::steady_clock::now();
+  const std::vector<SourceRaster>& inputs = *request.inputs;
+  const MapOptions& options = *request.options;
+  const MapGrid& grid = request.grid;
+  const auto report = [&](const std::string& step, double done) {
+    if (request.progress) request.progress(step, done);
+  };
+  BoundedGdalCache bounded_cache;
+  const OGRSpatialReference local = local_crs(grid);
+
+  bool all_8bit = true, colour = options.colour;
+  std::vector<std::string> sources, methods;
+  std::vector<Extent> extents;
+  const double margin_m = 2.0 / grid.px_per_m;
+  for (const auto& r : inputs) {
+    all_8bit = all_8bit && r.info.is_8bit;
+    colour = colour && r.info.colour_bands >= 3;
+    sources.push_back(r.info.path);
+    methods.push_back(resampling_for(options, input_metres_per_pixel(r, local), grid.px_per_m));
+    extents.push_back(extent_of(r, local, margin_m));
+  }
+  colour = colour && all_8bit;  // deeper colour inputs would need their own stretch: keep grey
+
+  nlohmann::json made = request.made;
+  made["at"] = iso_time_now();
+  made["resampling"] = methods;
+  made["coverage"] = 0.0;
+  made["seconds"] = 0.0;
+  const auto header_of = [&] {
+    return nlohmann::json{{"key", request.key}, {"grid", map_grid_to_json(grid)}, {"sources", sources},
+                          {"colour", colour}, {"made", made}}.dump();
+  };
+  const size_t header_bytes = header_of().size() + kHeaderRoom;
+  const MapFileLayout at = MapFileLayout::of(grid, header_bytes, colour);
+  OutputFile out(request.path + ".tmp." + std::to_string(::getpid()));
+  out.resize(at.total);
+  // A >8-bit map is stretched once every value is known: its float grey waits here.
+  std::unique_ptr<OutputFile> deep;
+  if (!all_8bit) {
+    deep = std::make_unique<OutputFile>(request.path + ".grey32.tmp." + std::to_string(::getpid()));
+    deep->resize(static_cast<size_t>(grid.width) * static_cast<size_t>(grid.height) * sizeof(float));
+  }
+
+  const double px_bytes = sizeof(float) * 4.0 * 2.0;  // up to 3 colour bands + alpha, warped and composed
+  const int rows_per_strip = std::clamp(static_cast<int>(kStripBytes / (px_bytes * grid.width)), 1, grid.height);
+  const int strips = (grid.height + rows_per_strip - 1) / rows_per_strip;
+  long long valid_pixels = 0;
+  double lo = std::numeric_limits<double>::max(), hi = -lo;
+  for (int s = 0; s < strips; ++s) {
+    Strip strip;
+    strip.first_row = s * rows_per_strip;
+    strip.grid = grid;
+    strip.grid.height = std::min(rows_per_strip, grid.height - strip.first_row);
+    strip.grid.origin_north = grid.origin_north - strip.first_row / grid.px_per_m;
+    cv::Mat grey(strip.grid.height, grid.width, CV_32F, cv::Scalar(0));
+    cv::Mat valid(strip.grid.height, grid.width, CV_8U, cv::Scalar(0));
+    cv::Mat bgr;
+    if (colour) bgr = cv::Mat(strip.grid.height, grid.width, CV_32FC3, cv::Scalar::all(0));
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      if (!extents[i].overlaps(strip.grid)) continue;
+      Warped w = warp_onto(inputs[i], strip.grid, local, options, methods[i]);
+      const cv::Mat take = w.valid & ~valid;  // the first listed input wins in overlaps
+      w.grey.copyTo(grey, take);
+      if (colour) w.bgr.copyTo(bgr, take);
+      valid |= w.valid;
+    }
+    grey.setTo(0, ~valid);
+    valid_pixels += cv::countNonZero(valid);
+    out.write_rows(at.valid_at, strip.first_row, valid);
+    if (colour) {
+      cv::Mat bgr8;
+      bgr.convertTo(bgr8, CV_8UC3);
+      out.write_rows(at.colour_at, strip.first_row, bgr8);
+    }
+    if (all_8bit) {
+      cv::Mat grey8;
+      grey.convertTo(grey8, CV_8U);  // rounds and saturates
+      out.write_rows(at.grey_at, strip.first_row, grey8);
+    } else {
+      if (cv::countNonZero(valid) > 0) {
+        double strip_lo = 0, strip_hi = 0;
+        cv::minMaxLoc(grey, &strip_lo, &strip_hi, nullptr, nullptr, valid);
+        lo = std::min(lo, strip_lo), hi = std::max(hi, strip_hi);
+      }
+      deep->write_rows(0, strip.first_row, grey);
+    }
+    report("resampling", static_cast<double>(s + 1) / strips);
+  }
+  if (valid_pixels == 0) throw Error("geo: no input raster covers the map grid (or the area asked)");
+
+  if (!all_8bit) {
+    // Read the float grey back strip by strip: the histogram, the percentiles'
+    // bins' values, then the stretch.
+    StretchFinder finder(lo, hi, valid_pixels);
+    const auto each_strip = [&](const std::string& step, const std::function<void(int, cv::Mat&, cv::Mat&)>& f) {
+      for (int s = 0; s < strips; ++s) {
+        const int first = s * rows_per_strip, rows = std::min(rows_per_strip, grid.height - first);
+        cv::Mat grey(rows, grid.width, CV_32F), valid(rows, grid.width, CV_8U);
+        deep->read_rows(0, first, grey);
+        out.read_rows(at.valid_at, first, valid);
+        f(first, grey, valid);
+        report(step, static_cast<double>(s + 1) / strips);
+      }
+    };
+    const auto each_valid = [](const cv::Mat& grey, const cv::Mat& valid, const std::function<void(float)>& f) {
+      for (int y = 0; y < grey.rows; ++y) {
+        const float* g = grey.ptr<float>(y);
+        const uchar* v = valid.ptr<uchar>(y);
+        for (int x = 0; x < grey.cols; ++x) {
+          if (v[x]) f(g[x]);
+        }
+      }
+    };
+    each_strip("stretch: histogram", [&](int, cv::Mat& g, cv::Mat& v) { each_valid(g, v, [&](float x) { finder.count(x); }); });
+    StretchFinder::Target low = finder.target(kStretchLowPercent), high = finder.target(kStretchHighPercent);
+    each_strip("stretch: percentiles", [&](int, cv::Mat& g, cv::Mat& v) {
+      each_valid(g, v, [&](float x) {
+        const int b = finder.bin_of(x);
+        if (b == low.bin) low.values.push_back(x);
+        if (b == high.bin) high.values.push_back(x);
+      });
+    });
+    const double from = StretchFinder::value_of(low);
+    const double to = std::max<double>(StretchFinder::value_of(high), from + 1e-6);
+    made["stretch"] = {from, to};
+    each_strip("stretch: 8 bits", [&](int first, cv::Mat& g, cv::Mat&) {
+      cv::Mat grey8;
+      g.convertTo(grey8, CV_8U, 255.0 / (to - from), -from * 255.0 / (to - from));
+      out.write_rows(at.grey_at, first, grey8);
+    });
+  }
+  made["coverage"] = static_cast<double>(valid_pixels) / (static_cast<double>(grid.width) * grid.height);
+  made["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::string header = header_of();
+  if (header.size() > header_bytes) throw Error("geo: map file header outgrew its room");
+  header.append(header_bytes - header.size(), ' ');  // JSON allows trailing blanks
+  const std::string preamble = map_file_preamble(header);
+  out.write(0, preamble.data(), preamble.size());
+  out.write(at.header_start, header.data(), header.size());
+  out.keep_as(request.path);
+}
+
+}  // namespace hopnav
