@@ -7,9 +7,11 @@
 # from the VRT an MBTiles file (gdal_translate) and an XYZ folder
 # (gdal2tiles.py, the zoom just finer than the map). Each is ingested by
 # `hopnav-map ingest` and the map file's first global fix found cold (page
-# cache dropped where allowed) by hop-locate on a 208-px crop of the second
-# date. Peak RSS is the whole process's (GNU time). Prints a table and writes
-# it to build/large/maps.md. Sources are made once; maps are ingested anew.
+# cache dropped where allowed) by hop-locate on a 208-px crop of the mosaic
+# itself (this measures loading and searching a map this size, not matching
+# across dates: evaluation.md does that). Peak RSS is the whole process's (GNU time). Prints a table of every
+# size and format measured so far and writes it to build/large/maps.md.
+# Sources are made once; maps are ingested anew.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sizes=("$@")
@@ -31,7 +33,6 @@ while 1/(2*20037508.342789244/(256*2**z)*math.cos(math.radians(lat)))<ppm: z+=1
 print(z)" "$1" "$px_per_m"
 }
 
-rows=()
 for n in "${sizes[@]}"; do
   dir="$out/$n"
   src="$dir/sources"
@@ -63,9 +64,9 @@ for n in "${sizes[@]}"; do
     gdal2tiles.py -q -z "$zoom" --xyz --processes=2 "$src/map.vrt" "$src/xyz" >/dev/null
     touch "$src/xyz.done"
   fi
-  # A crop of the second date, 208 px, centred at a known map pixel.
+  # A 208-px crop of the mosaic, centred at a known map pixel.
   cx=$(( side * 3 / 5 )); cy=$(( side * 2 / 5 ))
-  gdal_translate -q -of PNG -srcwin $((cx - 104)) $((cy - 104)) 208 208 "$dir/world.tif" "$dir/crop.png"
+  gdal_translate -q -of PNG -srcwin $((cx - 104)) $((cy - 104)) 208 208 "$dir/map.tif" "$dir/crop.png"
   for f in $formats; do
     case $f in
       vrt) source="$src/map.vrt" ;;
@@ -82,16 +83,16 @@ for n in "${sizes[@]}"; do
     drop_caches
     echo "== $n Mpx from $f: first global fix, cold"
     /usr/bin/time -f "%e %M" -o "$src/$f.fix.time" \
-      build/bin/hop-locate --map "$map" --image "$dir/crop.png" > "$src/$f.fix.txt"
+      build/bin/hop-locate --map "$map" --image "$dir/crop.png" > "$src/$f.fix.txt" || true
     read -r ingest_s ingest_kb < "$src/$f.ingest.time"
-    read -r fix_s fix_kb < "$src/$f.fix.time"
+    fix_s=$(tail -1 "$src/$f.fix.time" | cut -d' ' -f1); fix_kb=$(tail -1 "$src/$f.fix.time" | cut -d' ' -f2)
     # The crop's centre on the map file's grid (the VRT's grid is the mosaic's own).
-    error=$(python3 - "$src/$f.fix.txt" "$map" "$dir/world.tif" "$cx" "$cy" <<'PY'
+    error=$(python3 - "$src/$f.fix.txt" "$map" "$dir/map.tif" "$cx" "$cy" <<'PY'
 import subprocess, sys
 fix = dict(l.split(": ", 1) for l in open(sys.argv[1]).read().split("\n") if ": " in l)
 if fix.get("status") != "fixed":
-    print("no fix"); sys.exit()
-# Where the crop centre is in lat/lon (world.tif's georeference), then on the map file.
+    print("no fix (" + fix.get("status", "error") + ")"); sys.exit()
+# Where the crop centre is in lat/lon (map.tif's georeference).
 info = subprocess.run(["gdaltransform", "-t_srs", "EPSG:4326", sys.argv[3]], input=f"{sys.argv[4]} {sys.argv[5]}\n",
                       capture_output=True, text=True).stdout.split()
 lon, lat = float(info[0]), float(info[1])
@@ -102,11 +103,13 @@ print(f"{math.hypot(dlat, dlon):.1f} m")
 PY
 )
     mpx=$(build/bin/hopnav-map info "$map" | sed -n 's/^size .*(\([0-9.]*\) Mpx).*/\1/p')
-    rows+=("| $mpx Mpx from $f | $ingest_s s | $((ingest_kb / 1024)) MiB | $fix_s s | $((fix_kb / 1024)) MiB | $error |")
+    echo "| $n | $mpx Mpx from $f | $ingest_s s | $((ingest_kb / 1024)) MiB | $fix_s s | $((fix_kb / 1024)) MiB | $error |" \
+      > "$src/$f.row"
   done
 done
+# Every size and format measured so far, smallest first.
 {
   echo "| map | ingest | ingest peak RSS | first global fix, cold | its peak RSS | fix error |"
   echo "|---|---|---|---|---|---|"
-  printf '%s\n' "${rows[@]}"
+  cat "$out"/*/sources/*.row 2>/dev/null | sort -t'|' -k2,2n -s | cut -d'|' -f1,3-
 } | tee "$table"

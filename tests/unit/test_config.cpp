@@ -155,3 +155,15 @@ TEST(Config, TrackerKeysAreReadEchoedAndBounded) {
                 .find("'localizer.tracker.lk_window_px'"),
             std::string::npos);
 }
+
+TEST(Config, MapFileAndAreaAreReadAndPathsAreRelativeToTheConfig) {
+  const HopConfig c = HopConfig::from_json(json{{"map", {{"file", "maps/city.hopmap"}, {"area", "60.4,22.4,60.5,22.5"}}}},
+                                           "/etc/hopnav");
+  EXPECT_EQ(c.map.file, "/etc/hopnav/maps/city.hopmap");
+  ASSERT_TRUE(c.map.area.has_value());
+  EXPECT_DOUBLE_EQ(c.map.area->north, 60.5);
+  EXPECT_EQ(c.to_json()["map"]["area"], "60.4,22.4,60.5,22.5");
+  EXPECT_NE(error_of([] { HopConfig::from_json(json{{"map", {{"area", "60.5,22.4,60.4,22.5"}}}}, "."); })
+                .find("is empty or off the globe"),
+            std::string::npos);
+}

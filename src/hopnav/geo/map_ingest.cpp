@@ -35,6 +35,8 @@ constexpr double kStretchHighPercent = 99.5;
 // The percentiles are found in a histogram of this many bins, then exactly
 // among the values of their bins.
 constexpr int kHistogramBins = 1 << 16;
+// A warped 8-bit source alpha at least this high had only data behind it.
+constexpr float kFullSourceAlpha = 254.5F;
 // A JSON header is rewritten at the end (coverage, time) into this much room
 // beyond its first version.
 constexpr size_t kHeaderRoom = 1024;
@@ -128,7 +130,9 @@ struct Warped {
   cv::Mat bgr;    // CV_32FC3, input units, when the input has colour bands and colour is asked
 };
 
-Warped warp_onto(const SourceRaster& r, const MapGrid& grid, const OGRSpatialReference& local,
+// `src` is r's dataset, open for the whole ingestion: its block cache keeps
+// the source blocks (tiles) that the next strip needs again.
+Warped warp_onto(const SourceRaster& r, GDALDataset* src, const MapGrid& grid, const OGRSpatialReference& local,
                  const MapOptions& options, const std::string& method) {
   gdal::QuietErrors quiet;
   gdal::ThreadErrors workers;
@@ -136,11 +140,15 @@ Warped warp_onto(const SourceRaster& r, const MapGrid& grid, const OGRSpatialRef
     const std::string own = gdal::QuietErrors::last_message();
     return own.empty() ? workers.first_failure() : own;
   };
-  GDALDatasetUniquePtr src = gdal::open_raster(r.info.dataset);
-  if (!src) throw Error("geo: '" + r.info.path + "' cannot be reopened");
-
   GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
-  const int bands = r.info.colour_bands + 1;  // + the destination alpha
+  // A source alpha band would send GDAL's warper down its general kernel
+  // (per-pixel source density: 3-5x slower on MBTiles and tile folders).
+  // It is warped as a plain band instead, and a map pixel is data where every
+  // source pixel behind it was (warped alpha at full): a pixel next to no
+  // data, which would mix the 0 behind it into its value, is no data itself.
+  // Sources without alpha get the warper's own destination alpha.
+  const bool source_alpha = r.info.has_alpha;
+  const int bands = r.info.colour_bands + 1;  // + the warped source alpha or the destination alpha
   GDALDatasetUniquePtr dst(mem->Create("", grid.width, grid.height, bands, GDT_Float32, nullptr));
   if (!dst) throw Error("geo: cannot allocate a " + std::to_string(grid.width) + "x" + std::to_string(grid.height) + " strip");
   double gt[6] = {grid.origin_east, 1.0 / grid.px_per_m, 0.0, grid.origin_north, 0.0, -1.0 / grid.px_per_m};
@@ -148,8 +156,12 @@ Warped warp_onto(const SourceRaster& r, const MapGrid& grid, const OGRSpatialRef
   dst->SetSpatialRef(&local);
 
   // The PNG driver does not hand GDALWarp the .prj CRS; give it explicitly.
-  std::vector<std::string> args = {"-r", method, "-dstalpha", "-wo", "DST_ALPHA_MAX=1", "-s_srs", r.info.crs_wkt,
-                                   "-multi", "-wo", "NUM_THREADS=ALL_CPUS"};
+  std::vector<std::string> args = {"-r", method, "-s_srs", r.info.crs_wkt, "-multi", "-wo", "NUM_THREADS=ALL_CPUS"};
+  if (source_alpha) {
+    args.emplace_back("-nosrcalpha");
+  } else {
+    args.insert(args.end(), {"-dstalpha", "-wo", "DST_ALPHA_MAX=1"});
+  }
   if (options.nodata) {
     std::ostringstream v;
     v << std::setprecision(17) << *options.nodata;
@@ -159,7 +171,7 @@ Warped warp_onto(const SourceRaster& r, const MapGrid& grid, const OGRSpatialRef
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   GDALWarpAppOptions* wopts = GDALWarpAppOptionsNew(argv.data(), nullptr);
-  GDALDatasetH src_handle = GDALDataset::ToHandle(src.get());
+  GDALDatasetH src_handle = GDALDataset::ToHandle(src);
   int usage_error = 0;
   GDALDatasetH out = GDALWarp(nullptr, GDALDataset::ToHandle(dst.get()), 1, &src_handle, wopts, &usage_error);
   GDALWarpAppOptionsFree(wopts);
@@ -183,7 +195,8 @@ Warped warp_onto(const SourceRaster& r, const MapGrid& grid, const OGRSpatialRef
   } else {
     w.grey = read_band(1);
   }
-  w.valid = read_band(bands) > 0.5f;
+  // Full alpha: 255 in the source's units (less half a level of rounding), 1 for the warper's own.
+  w.valid = read_band(bands) > (source_alpha ? kFullSourceAlpha : 0.5f);
   if (const std::string failure = what_failed(); CPLGetLastErrorType() >= CE_Failure || !workers.first_failure().empty()) {
     // GDALWarp reports a source block it could not read but may carry on.
     throw Error("geo: '" + r.info.path + "' cannot be read (truncated or damaged?): " + failure);
@@ -281,8 +294,14 @@ void ingest_map_file(const IngestRequest& request) {
   bool all_8bit = true, colour = options.colour;
   std::vector<std::string> sources, methods;
   std::vector<Extent> extents;
+  std::vector<GDALDatasetUniquePtr> opened;
   const double margin_m = 2.0 / grid.px_per_m;
   for (const auto& r : inputs) {
+    {
+      gdal::QuietErrors quiet;
+      opened.push_back(gdal::open_raster(r.info.dataset));
+    }
+    if (!opened.back()) throw Error("geo: '" + r.info.path + "' cannot be reopened");
     all_8bit = all_8bit && r.info.is_8bit;
     colour = colour && r.info.colour_bands >= 3;
     sources.push_back(r.info.path);
@@ -328,7 +347,7 @@ void ingest_map_file(const IngestRequest& request) {
     if (colour) bgr = cv::Mat(strip.grid.height, grid.width, CV_32FC3, cv::Scalar::all(0));
     for (size_t i = 0; i < inputs.size(); ++i) {
       if (!extents[i].overlaps(strip.grid)) continue;
-      Warped w = warp_onto(inputs[i], strip.grid, local, options, methods[i]);
+      Warped w = warp_onto(inputs[i], opened[i].get(), strip.grid, local, options, methods[i]);
       const cv::Mat take = w.valid & ~valid;  // the first listed input wins in overlaps
       w.grey.copyTo(grey, take);
       if (colour) w.bgr.copyTo(bgr, take);
