@@ -48,6 +48,7 @@ add_library(hopnav_core
   hopnav/search/correlation_signal.cpp
   hopnav/search/feature_search.cpp
   hopnav/search/global_search.cpp
+  hopnav/search/map_pyramid.cpp
   hopnav/search/global_search_options.cpp
   hopnav/search/ncc_search.cpp
   hopnav/search/particle_search.cpp

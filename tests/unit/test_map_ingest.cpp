@@ -16,6 +16,7 @@
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_builder.hpp"
 #include "hopnav/geo/map_cache.hpp"
+#include "hopnav/search/map_pyramid.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -176,6 +177,12 @@ TEST_F(MapIngest, ALargeMosaicIngestsUnderAMemoryLimitNoWholeMapBufferFitsIn) {
   const hopnav::Map map = hopnav::load_map_file(at("tiled.hopmap"));
   EXPECT_EQ(map.width(), grid.width);
   EXPECT_GT(cv::countNonZero(map.valid()), 0.9 * pixels);
+  // The global search's levels, made strip by strip, equal the whole map halved.
+  ASSERT_FALSE(map.levels().empty());
+  const hopnav::PyramidLevel& coarsest = map.levels().back();
+  const hopnav::PyramidLevel whole = hopnav::halve_map(map.grey(), map.valid(), coarsest.halvings);
+  EXPECT_EQ(cv::norm(coarsest.grey, whole.grey, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(coarsest.valid, whole.valid, cv::NORM_INF), 0.0);
   // The stretch spans the grey range: the percentiles were found over all of it.
   double lo = 0, hi = 0;
   cv::minMaxLoc(map.grey(), &lo, &hi, nullptr, nullptr, map.valid());
@@ -320,6 +327,36 @@ TEST_F(MapIngest, TheMapToolIngestsReusesDescribesAndRefuses) {
   EXPECT_NE(bad.output.find("missing.tif' does not exist"), std::string::npos) << bad.output;
   EXPECT_EQ(run(tool + " ingest --out " + at("x.hopmap")).status, 1);
   EXPECT_EQ(run(tool + " info " + hopnav::test::demo_map_raster()).status, 1);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(MapPyramid, HalvingStripByStripEqualsHalvingTheWholeMap) {
+  hopnav::MapOptions o;
+  o.rasters = {hopnav::test::demo_map_raster()};
+  o.px_per_m = 0.1;
+  const hopnav::Map map = hopnav::build_map(o);  // 785 px: odd, with no data in its corners
+  ASSERT_EQ(map.width() % 2, 1);
+  ASSERT_LT(cv::countNonZero(map.valid()), static_cast<int>(map.valid().total()));
+  const hopnav::PyramidLevel whole = hopnav::halve_map(map.grey(), map.valid(), 1);
+  for (const int rows : {1, 2, 37, 100}) {
+    for (int first = 0; first < whole.grey.rows; first += rows) {
+      const int n = std::min(rows, whole.grey.rows - first);
+      const cv::Range need = hopnav::halving_support(first, n, map.height());
+      cv::Mat g, v;
+      hopnav::halve_map_rows(map.grey().rowRange(need), map.valid().rowRange(need), need.start, map.height(), first, n, g,
+                             v);
+      ASSERT_EQ(cv::norm(g, whole.grey.rowRange(first, first + n), cv::NORM_INF), 0.0) << rows << " rows at " << first;
+      ASSERT_EQ(cv::norm(v, whole.valid.rowRange(first, first + n), cv::NORM_INF), 0.0) << rows << " rows at " << first;
+    }
+  }
+  // Too little context is refused rather than computed wrong.
+  cv::Mat g, v;
+  EXPECT_THROW(hopnav::halve_map_rows(map.grey().rowRange(100, 140), map.valid().rowRange(100, 140), 100, map.height(),
+                                      50, 20, g, v),
+               hopnav::Error);
 }
 
 }  // namespace

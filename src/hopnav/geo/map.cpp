@@ -64,6 +64,18 @@ void Map::set_colour(cv::Mat bgr) {
   colour_ = std::move(bgr);
 }
 
+void Map::set_levels(std::vector<PyramidLevel> levels) {
+  for (const PyramidLevel& l : levels) {
+    // Each halving rounds up: ceil(side / 2^k).
+    const auto side = [&](int full) { return l.halvings >= 1 && l.halvings < 31 ? (full + (1 << l.halvings) - 1) >> l.halvings : -1; };
+    if (l.grey.type() != CV_8UC1 || l.valid.type() != CV_8UC1 || l.valid.size() != l.grey.size() ||
+        l.grey.cols != side(grey_.cols) || l.grey.rows != side(grey_.rows)) {
+      throw Error("geo: a pyramid level does not match the map");
+    }
+  }
+  levels_ = std::move(levels);
+}
+
 Map::~Map() = default;
 Map::Map(Map&&) noexcept = default;
 Map& Map::operator=(Map&&) noexcept = default;

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "hopnav/search/map_pyramid.hpp"
+
 namespace hopnav {
 
 struct LatLon {
@@ -46,6 +48,10 @@ class Map {
   // BGR 8-bit when built with MapOptions::colour from colour inputs, else empty.
   const cv::Mat& colour() const { return colour_; }
   void set_colour(cv::Mat bgr);
+  // Halved copies kept with the map (a map file's), for the global search's
+  // coarse level; empty when the map has none (the search then makes its own).
+  const std::vector<PyramidLevel>& levels() const { return levels_; }
+  void set_levels(std::vector<PyramidLevel> levels);
   const std::vector<std::string>& sources() const { return sources_; }
   int width() const { return grid_.width; }
   int height() const { return grid_.height; }
@@ -67,6 +73,7 @@ class Map {
   cv::Mat grey_;
   cv::Mat valid_;
   cv::Mat colour_;
+  std::vector<PyramidLevel> levels_;
   std::vector<std::string> sources_;
   std::shared_ptr<const void> storage_;  // owns grey_/valid_'s pixels when they are not cv-owned
   std::unique_ptr<Projection> projection_;

@@ -129,6 +129,9 @@ Map ingest_to_temporary(const std::vector<SourceRaster>& inputs, const MapGrid& 
   const Map mapped = load_map_file(path);
   Map map(mapped.grid(), mapped.grey().clone(), mapped.valid().clone(), mapped.sources());
   if (!mapped.colour().empty()) map.set_colour(mapped.colour().clone());
+  std::vector<PyramidLevel> levels;
+  for (const PyramidLevel& l : mapped.levels()) levels.push_back({l.halvings, l.grey.clone(), l.valid.clone()});
+  map.set_levels(std::move(levels));
   return map;
 }
 

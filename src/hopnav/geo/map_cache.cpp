@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "hopnav/core/error.hpp"
+#include "hopnav/search/global_search.hpp"
 
 namespace hopnav {
 namespace {
@@ -91,22 +92,32 @@ Map map_of(const OpenedFile& f, const std::string& path) {
   const std::string where = "geo: map file '" + path + "'";
   MapGrid grid;
   bool colour = false;
+  int levels = 0;
   std::vector<std::string> sources;
   try {
     grid = grid_from_json(f.header.at("grid"));
     colour = f.header.value("colour", false);
+    levels = f.header.value("levels", 0);
     sources = f.header.value("sources", std::vector<std::string>{});
   } catch (const nlohmann::json::exception& e) {
     throw Error(where + " has a damaged header: " + e.what());
   }
   if (grid.width <= 0 || grid.height <= 0) throw Error(where + " has an empty grid");
-  const MapFileLayout at = MapFileLayout::of(grid, f.header_length, colour);
+  constexpr int kMostLevels = 30;
+  if (levels < 0 || levels > kMostLevels) throw Error(where + " has a damaged header: levels " + std::to_string(levels));
+  const MapFileLayout at = MapFileLayout::of(grid, f.header_length, colour, levels);
   if (at.total > f.mapping->length) throw Error(where + " is cut short");
   auto* base = static_cast<uchar*>(f.mapping->address);
   cv::Mat grey(grid.height, grid.width, CV_8UC1, base + at.grey_at);
   cv::Mat valid(grid.height, grid.width, CV_8UC1, base + at.valid_at);
   Map map(grid, grey, valid, std::move(sources), f.mapping);
   if (colour) map.set_colour(cv::Mat(grid.height, grid.width, CV_8UC3, base + at.colour_at));
+  std::vector<PyramidLevel> halved;
+  for (size_t k = 0; k < at.levels.size(); ++k) {
+    const auto& l = at.levels[k];
+    halved.push_back({static_cast<int>(k) + 1, cv::Mat(l.size, CV_8UC1, base + l.grey_at), cv::Mat(l.size, CV_8UC1, base + l.valid_at)});
+  }
+  map.set_levels(std::move(halved));
   return map;
 }
 
@@ -117,7 +128,7 @@ nlohmann::json map_grid_to_json(const MapGrid& g) {
           {"height", g.height}, {"origin_east", g.origin_east}, {"origin_north", g.origin_north}};
 }
 
-MapFileLayout MapFileLayout::of(const MapGrid& grid, size_t header_bytes, bool colour) {
+MapFileLayout MapFileLayout::of(const MapGrid& grid, size_t header_bytes, bool colour, int levels) {
   const size_t pixels = static_cast<size_t>(grid.width) * static_cast<size_t>(grid.height);
   MapFileLayout l;
   l.header_start = sizeof kMagic + sizeof(uint64_t);
@@ -125,7 +136,20 @@ MapFileLayout MapFileLayout::of(const MapGrid& grid, size_t header_bytes, bool c
   l.valid_at = round_up(l.grey_at + pixels);
   l.colour_at = round_up(l.valid_at + pixels);
   l.total = colour ? l.colour_at + 3 * pixels : l.valid_at + pixels;
+  cv::Size size(grid.width, grid.height);
+  for (int k = 1; k <= levels; ++k) {
+    size = cv::Size((size.width + 1) / 2, (size.height + 1) / 2);
+    const size_t n = static_cast<size_t>(size.area());
+    Level level{size, round_up(l.total), 0};
+    level.valid_at = round_up(level.grey_at + n);
+    l.total = level.valid_at + n;
+    l.levels.push_back(level);
+  }
   return l;
+}
+
+int map_file_levels(const MapGrid& grid) {
+  return GlobalSearch::levels_for(cv::Size(grid.width, grid.height), GlobalSearchOptions());
 }
 
 std::string map_file_preamble(const std::string& header) {
@@ -186,20 +210,33 @@ void write_map_cache(const Map& map, const std::string& path, const nlohmann::js
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw Error("geo: cannot write the map file '" + tmp + "'");
     const bool colour = !map.colour().empty();
+    const int levels = map_file_levels(map.grid());
     const std::string header = nlohmann::json{{"key", key},
                                               {"grid", map_grid_to_json(map.grid())},
                                               {"sources", map.sources()},
-                                              {"colour", colour}}
+                                              {"colour", colour},
+                                              {"levels", levels}}
                                    .dump();
-    const MapFileLayout at = MapFileLayout::of(map.grid(), header.size(), colour);
+    const MapFileLayout at = MapFileLayout::of(map.grid(), header.size(), colour, levels);
+    std::vector<PyramidLevel> halved;
+    for (int k = 1; k <= levels; ++k) {
+      const PyramidLevel& before = halved.empty() ? PyramidLevel{0, map.grey(), map.valid()} : halved.back();
+      PyramidLevel next = halve_map(before.grey, before.valid, 1);
+      next.halvings = k;
+      halved.push_back(next);
+    }
     out << map_file_preamble(header) << header;
     auto pad_to = [&](size_t offset) {
       const auto here = static_cast<size_t>(out.tellp());
       const std::string zeros(offset - here, '\0');
       out.write(zeros.data(), static_cast<std::streamsize>(zeros.size()));
     };
-    const std::pair<const cv::Mat*, size_t> rasters[] = {
+    std::vector<std::pair<const cv::Mat*, size_t>> rasters = {
         {&map.grey(), at.grey_at}, {&map.valid(), at.valid_at}, {&map.colour(), at.colour_at}};
+    for (size_t k = 0; k < halved.size(); ++k) {
+      rasters.emplace_back(&halved[k].grey, at.levels[k].grey_at);
+      rasters.emplace_back(&halved[k].valid, at.levels[k].valid_at);
+    }
     for (const auto& [m, offset] : rasters) {
       if (m->empty()) continue;
       pad_to(offset);

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hopnav/geo/map.hpp"
 #include "hopnav/geo/map_options.hpp"
@@ -20,12 +21,23 @@ namespace hopnav {
 // else is not used.
 nlohmann::json map_cache_key(const MapOptions& options);
 
-// Where each raster lies in a map file with a header of `header_bytes`.
+// Where each raster lies in a map file with a header of `header_bytes`:
+// grey, validity, colour (optional), then `levels` halvings of the map for
+// the global search (geo/map_pyramid.hpp), each its grey and validity.
 struct MapFileLayout {
+  struct Level {
+    cv::Size size;
+    size_t grey_at = 0, valid_at = 0;
+  };
   size_t header_start = 0;  // the JSON header's first byte
   size_t grey_at = 0, valid_at = 0, colour_at = 0, total = 0;
-  static MapFileLayout of(const MapGrid& grid, size_t header_bytes, bool colour);
+  std::vector<Level> levels;  // levels[k - 1]: halved k times
+  static MapFileLayout of(const MapGrid& grid, size_t header_bytes, bool colour, int levels = 0);
 };
+
+// The halvings a map file of this grid stores: the global search's coarse
+// level with its default options, and every level above it.
+int map_file_levels(const MapGrid& grid);
 
 // The file's leading bytes for a header of exactly `header` (magic + length).
 std::string map_file_preamble(const std::string& header);

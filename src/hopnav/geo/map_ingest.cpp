@@ -19,6 +19,7 @@
 
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_cache.hpp"
+#include "hopnav/search/map_pyramid.hpp"
 
 namespace hopnav {
 namespace {
@@ -269,6 +270,32 @@ class StretchFinder {
   std::vector<long long> bins_;
 };
 
+// The map's halvings for the global search, each made strip by strip from
+// the one before it as the file holds it (map_pyramid.hpp: the strips equal
+// the whole image halved at once).
+void write_levels(OutputFile& out, const MapFileLayout& at, cv::Size full,
+                  const std::function<void(const std::string&, double)>& report) {
+  for (size_t k = 0; k < at.levels.size(); ++k) {
+    const cv::Size in = k == 0 ? full : at.levels[k - 1].size;
+    const size_t in_grey = k == 0 ? at.grey_at : at.levels[k - 1].grey_at;
+    const size_t in_valid = k == 0 ? at.valid_at : at.levels[k - 1].valid_at;
+    const MapFileLayout::Level& level = at.levels[k];
+    // Input strips of about kStripBytes / 8 (grey and validity, pyrDown's buffers).
+    const int rows = std::clamp(static_cast<int>(kStripBytes / 8.0 / (2.0 * in.width)), 1, level.size.height);
+    for (int first = 0; first < level.size.height; first += rows) {
+      const int n = std::min(rows, level.size.height - first);
+      const cv::Range need = halving_support(first, n, in.height);
+      cv::Mat grey(need.size(), in.width, CV_8U), valid(need.size(), in.width, CV_8U), g, v;
+      out.read_rows(in_grey, need.start, grey);
+      out.read_rows(in_valid, need.start, valid);
+      halve_map_rows(grey, valid, need.start, in.height, first, n, g, v);
+      out.write_rows(level.grey_at, first, g);
+      out.write_rows(level.valid_at, first, v);
+    }
+    report("pyramid", static_cast<double>(k + 1) / static_cast<double>(at.levels.size()));
+  }
+}
+
 std::string iso_time_now() {
   const std::time_t now = std::time(nullptr);
   std::tm utc{};
@@ -315,12 +342,13 @@ void ingest_map_file(const IngestRequest& request) {
   made["resampling"] = methods;
   made["coverage"] = 0.0;
   made["seconds"] = 0.0;
+  const int levels = map_file_levels(grid);
   const auto header_of = [&] {
     return nlohmann::json{{"key", request.key}, {"grid", map_grid_to_json(grid)}, {"sources", sources},
-                          {"colour", colour}, {"made", made}}.dump();
+                          {"colour", colour}, {"levels", levels}, {"made", made}}.dump();
   };
   const size_t header_bytes = header_of().size() + kHeaderRoom;
-  const MapFileLayout at = MapFileLayout::of(grid, header_bytes, colour);
+  const MapFileLayout at = MapFileLayout::of(grid, header_bytes, colour, levels);
   OutputFile out(request.path + ".tmp." + std::to_string(::getpid()));
   out.resize(at.total);
   // A >8-bit map is stretched once every value is known: its float grey waits here.
@@ -418,6 +446,7 @@ void ingest_map_file(const IngestRequest& request) {
       out.write_rows(at.grey_at, first, grey8);
     });
   }
+  write_levels(out, at, cv::Size(grid.width, grid.height), report);
   made["coverage"] = static_cast<double>(valid_pixels) / (static_cast<double>(grid.width) * grid.height);
   made["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::string header = header_of();

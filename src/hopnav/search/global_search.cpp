@@ -49,27 +49,6 @@ cv::Point2d subpixel_peak(const cv::Mat& score, const cv::Mat& searchable, cv::P
   return p;
 }
 
-// Halve an image `levels` times (Gaussian pyramid); the mask keeps a pixel
-// only where all the pixels it summarises had data.
-void downsample(const cv::Mat& grey, const cv::Mat& valid, int levels, cv::Mat& grey_out,
-                cv::Mat& valid_out) {
-  grey_out = grey;
-  valid_out = valid;
-  for (int i = 0; i < levels; ++i) {
-    cv::Mat g, v;
-    cv::pyrDown(grey_out, g);
-    // Eroding costs a second of a 250 Mpx map; an all-valid mask stays so.
-    if (cv::countNonZero(valid_out) == static_cast<int>(valid_out.total())) {
-      v = cv::Mat(g.size(), CV_8U, cv::Scalar(255));
-    } else {
-      cv::erode(valid_out, v, cv::Mat::ones(5, 5, CV_8U));
-      cv::resize(v, v, g.size(), 0, 0, cv::INTER_NEAREST);
-    }
-    grey_out = g;
-    valid_out = v;
-  }
-}
-
 int levels_above_floor(cv::Size map, int frame, int min_frame) {
   int levels = 0;
   double pixels = static_cast<double>(map.area());
@@ -131,15 +110,19 @@ void GlobalSearch::prepare(Level& level, const cv::Mat& grey, const cv::Mat& val
   }
 }
 
-GlobalSearch::GlobalSearch(const cv::Mat& map_grey, const cv::Mat& map_valid,
-                           GlobalSearchOptions options)
+int GlobalSearch::levels_for(cv::Size map, const GlobalSearchOptions& options) {
+  return options.pyramid_levels >= 0 ? options.pyramid_levels : auto_levels(map, kAutoFrame);
+}
+
+GlobalSearch::GlobalSearch(const cv::Mat& map_grey, const cv::Mat& map_valid, GlobalSearchOptions options,
+                           const std::vector<PyramidLevel>& stored)
     : options_(std::move(options)) {
   if (map_grey.type() != CV_8UC1 || map_valid.size() != map_grey.size() || map_grey.empty()) {
     throw Error("global search: the map must be 8-bit grey with a validity mask");
   }
   // The automatic level is chosen for a typical 192 px frame; locate() uses
   // fewer halvings when a frame is smaller.
-  level_ = options_.pyramid_levels >= 0 ? options_.pyramid_levels : auto_levels(map_grey.size(), kAutoFrame);
+  level_ = levels_for(map_grey.size(), options_);
   map_grey_ = map_grey;
   map_valid_ = map_valid;
   full_.size = map_grey.size();
@@ -147,9 +130,10 @@ GlobalSearch::GlobalSearch(const cv::Mat& map_grey, const cv::Mat& map_valid,
     prepare(full_, map_grey, map_valid, 0);
     return;
   }
-  cv::Mat grey, valid;
-  downsample(map_grey, map_valid, level_, grey, valid);
-  prepare(coarse_, grey, valid, level_);
+  // A map file's stored level spares reading the whole map to make it.
+  const auto at = std::find_if(stored.begin(), stored.end(), [&](const PyramidLevel& l) { return l.halvings == level_; });
+  const PyramidLevel coarse = at != stored.end() ? *at : halve_map(map_grey, map_valid, level_);
+  prepare(coarse_, coarse.grey, coarse.valid, level_);
 }
 
 cv::Mat GlobalSearch::inverse_energy_in(const Level& level, cv::Size window, cv::Rect out) {

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "hopnav/search/global_search_options.hpp"
+#include "hopnav/search/map_pyramid.hpp"
 
 namespace hopnav {
 
@@ -26,7 +27,13 @@ struct GlobalResult {
 // memory of its coarse level.
 class GlobalSearch {
  public:
-  GlobalSearch(const cv::Mat& map_grey, const cv::Mat& map_valid, GlobalSearchOptions options);
+  // `stored`: levels of the map already halved (a map file's); the one the
+  // search correlates is otherwise made from the whole map.
+  GlobalSearch(const cv::Mat& map_grey, const cv::Mat& map_valid, GlobalSearchOptions options,
+               const std::vector<PyramidLevel>& stored = {});
+
+  // The halvings of the level it correlates on a map of this size.
+  static int levels_for(cv::Size map, const GlobalSearchOptions& options);
 
   // frame_grey: 8-bit grey, north-up at map scale, not larger than the map.
   // Not thread-safe: the map's energy under a window is cached per frame size.

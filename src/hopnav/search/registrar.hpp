@@ -31,7 +31,7 @@ class SharedGlobalSearch {
  public:
   SharedGlobalSearch(const Map& map, GlobalSearchOptions options) : map_(map), options_(std::move(options)) {}
   GlobalSearch& get() {
-    if (!search_) search_ = std::make_unique<GlobalSearch>(map_.grey(), map_.valid(), options_);
+    if (!search_) search_ = std::make_unique<GlobalSearch>(map_.grey(), map_.valid(), options_, map_.levels());
     return *search_;
   }
 
