@@ -68,6 +68,8 @@ target_compile_definitions(hopnav_core PUBLIC HOPNAV_SOURCE_DIR="${HOPNAV_SOURCE
 add_library(hopnav_maps
   hopnav/geo/map_builder.cpp
   hopnav/geo/map_ingest.cpp
+  hopnav/geo/output_file.cpp
+  hopnav/geo/strip_warper.cpp
   hopnav/geo/source_raster.cpp
   hopnav/geo/map_cache.cpp
   hopnav/geo/map_writer.cpp

@@ -1,0 +1,32 @@
+#pragma once
+// Private to geo/: one source raster resampled onto (a strip of) the map grid
+// by GDAL's warper.
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "hopnav/geo/map.hpp"
+#include "hopnav/geo/map_options.hpp"
+#include "hopnav/geo/source_raster.hpp"
+
+namespace hopnav {
+
+struct Warped {
+  cv::Mat grey;   // CV_32F, input units (BT.601 luma of colour bands)
+  cv::Mat valid;  // CV_8U 0/255
+  cv::Mat bgr;    // CV_32FC3, input units, when the input has colour bands and options.colour
+};
+
+// `src` is r's dataset, open for the whole ingestion: its block cache keeps
+// the source blocks (tiles) that the next strip needs again. Raises
+// hopnav::Error naming the file when it cannot be read (truncated, damaged).
+Warped warp_onto(const SourceRaster& r, GDALDataset* src, const MapGrid& grid, const OGRSpatialReference& local,
+                 const MapOptions& options, const std::string& method);
+
+// An input's extent in local metres (grown by a margin), to skip the strips it does not reach.
+struct Extent {
+  double min_e = 0, max_e = 0, min_n = 0, max_n = 0;
+  bool overlaps(const MapGrid& g) const;
+};
+Extent extent_of(const SourceRaster& r, const OGRSpatialReference& local, double margin_m);
+
+}  // namespace hopnav
