@@ -72,11 +72,9 @@ int ingest(const hopnav::cli::Args& args, const std::vector<std::string>& source
   o.px_per_m = args.number("px-per-m", 0.0, 0.0, 1000.0);
   o.area = hopnav::parse_map_area(args.one("area"));
   if (args.has("nodata")) o.nodata = args.number("nodata", 0.0);
-  o.resampling = args.one("resampling", o.resampling);
-  if (o.resampling != "auto" && o.resampling != "nearest" && o.resampling != "bilinear" && o.resampling != "cubic" &&
-      o.resampling != "average") {
-    throw hopnav::Error("--resampling must be auto, nearest, bilinear, cubic or average");
-  }
+  const std::vector<std::string> resampling = args.list("resampling", o.resampling, hopnav::map_resampling_methods());
+  if (resampling.size() != 1) throw hopnav::Error("--resampling takes one method");
+  o.resampling = resampling.front();
   o.max_megapixels = args.number("max-megapixels", 2000.0, 0.001, 100000.0);
   const std::string out = args.one("out");
   const auto started = std::chrono::steady_clock::now();

@@ -31,18 +31,11 @@ void check_grid_size(double width, double height, const MapOptions& options) {
   throw Error(msg.str());
 }
 
-struct Bounds {
-  double min_x = std::numeric_limits<double>::max(), max_x = -std::numeric_limits<double>::max();
-  double min_y = std::numeric_limits<double>::max(), max_y = -std::numeric_limits<double>::max();
-  void add(cv::Point2d p) {
-    min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x);
-    min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
-  }
-  Bounds clipped(const Bounds& o) const {
-    return {std::max(min_x, o.min_x), std::min(max_x, o.max_x), std::max(min_y, o.min_y), std::min(max_y, o.max_y)};
-  }
-  bool empty() const { return !(max_x > min_x && max_y > min_y); }
-};
+Bounds combined(Bounds a, const Bounds& b) {
+  a.add({b.min_x, b.min_y});
+  a.add({b.max_x, b.max_y});
+  return a;
+}
 
 // The area's outline (south, west, north, east in degrees) in `to`.
 Bounds area_in(const MapArea& area, const OGRSpatialReference& to) {
@@ -65,9 +58,7 @@ Bounds area_in(const MapArea& area, const OGRSpatialReference& to) {
 MapGrid plan_grid(const std::vector<SourceRaster>& inputs, const MapOptions& options) {
   const OGRSpatialReference lonlat = gdal::wgs84_lonlat();
   Bounds degrees;
-  for (const auto& r : inputs) {
-    for (const auto& p : outline_in(r, lonlat)) degrees.add(p);
-  }
+  for (const auto& r : inputs) degrees = combined(degrees, bounds_in(r, lonlat));
   if (options.area) {
     const Bounds asked{options.area->west, options.area->east, options.area->south, options.area->north};
     degrees = degrees.clipped(asked);
@@ -83,7 +74,7 @@ MapGrid plan_grid(const std::vector<SourceRaster>& inputs, const MapOptions& opt
   Bounds metres;
   for (const auto& r : inputs) {
     finest = std::max(finest, 1.0 / input_metres_per_pixel(r, local));
-    for (const auto& p : outline_in(r, local)) metres.add(p);
+    metres = combined(metres, bounds_in(r, local));
   }
   if (options.area) metres = metres.clipped(area_in(*options.area, local));
   grid.px_per_m = options.px_per_m > 0.0 ? options.px_per_m : finest;
@@ -143,8 +134,7 @@ Map ingested_map(const MapOptions& options, const MapGrid* grid, const MapProgre
     if (map && (!grid || map->grid() == *grid)) return std::move(*map);  // a cache on another grid is stale here
   }
   const std::vector<SourceRaster> inputs = locate_sources(options);
-  const MapGrid on = grid ? *grid : plan_grid(inputs, options);
-  check_grid_size(on.width, on.height, options);
+  const MapGrid on = grid ? *grid : plan_grid(inputs, options);  // both checked against max_megapixels
   if (options.cache_file.empty()) return ingest_to_temporary(inputs, on, options, progress);
   IngestRequest r{&inputs, on, &options, map_cache_key(options), made_by(options), options.cache_file, progress};
   ingest_map_file(r);

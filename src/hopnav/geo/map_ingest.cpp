@@ -52,6 +52,14 @@ class BoundedGdalCache {
   GIntBig before_;
 };
 
+// Whether a box of local metres reaches the grid (a strip of the map).
+bool reaches(const Bounds& local_metres, const MapGrid& g) {
+  const Bounds grid{g.origin_east, g.origin_east + g.width / g.px_per_m, g.origin_north - g.height / g.px_per_m,
+                    g.origin_north};
+  return local_metres.min_x <= grid.max_x && local_metres.max_x >= grid.min_x && local_metres.min_y <= grid.max_y &&
+         local_metres.max_y >= grid.min_y;
+}
+
 struct Strip {
   int first_row = 0;
   MapGrid grid;  // the strip's rows of the map grid
@@ -152,7 +160,7 @@ void ingest_map_file(const IngestRequest& request) {
 
   bool all_8bit = true, colour = options.colour;
   std::vector<std::string> sources, methods;
-  std::vector<Extent> extents;
+  std::vector<Bounds> extents;  // in local metres, with a margin: to skip the strips an input misses
   std::vector<GDALDatasetUniquePtr> opened;
   const double margin_m = 2.0 / grid.px_per_m;
   for (const auto& r : inputs) {
@@ -165,7 +173,7 @@ void ingest_map_file(const IngestRequest& request) {
     colour = colour && r.info.colour_bands >= 3;
     sources.push_back(r.info.path);
     methods.push_back(resampling_for(options, input_metres_per_pixel(r, local), grid.px_per_m));
-    extents.push_back(extent_of(r, local, margin_m));
+    extents.push_back(bounds_in(r, local).grown(margin_m));
   }
   colour = colour && all_8bit;  // deeper colour inputs would need their own stretch: keep grey
 
@@ -206,7 +214,7 @@ void ingest_map_file(const IngestRequest& request) {
     cv::Mat bgr;
     if (colour) bgr = cv::Mat(strip.grid.height, grid.width, CV_32FC3, cv::Scalar::all(0));
     for (size_t i = 0; i < inputs.size(); ++i) {
-      if (!extents[i].overlaps(strip.grid)) continue;
+      if (!reaches(extents[i], strip.grid)) continue;
       Warped w = warp_onto(inputs[i], opened[i].get(), strip.grid, local, options, methods[i]);
       const cv::Mat take = w.valid & ~valid;  // the first listed input wins in overlaps
       w.grey.copyTo(grey, take);
@@ -214,7 +222,8 @@ void ingest_map_file(const IngestRequest& request) {
       valid |= w.valid;
     }
     grey.setTo(0, ~valid);
-    valid_pixels += cv::countNonZero(valid);
+    const int strip_valid = cv::countNonZero(valid);
+    valid_pixels += strip_valid;
     out.write_rows(at.valid_at, strip.first_row, valid);
     if (colour) {
       cv::Mat bgr8;
@@ -226,7 +235,7 @@ void ingest_map_file(const IngestRequest& request) {
       grey.convertTo(grey8, CV_8U);  // rounds and saturates
       out.write_rows(at.grey_at, strip.first_row, grey8);
     } else {
-      if (cv::countNonZero(valid) > 0) {
+      if (strip_valid > 0) {
         double strip_lo = 0, strip_hi = 0;
         cv::minMaxLoc(grey, &strip_lo, &strip_hi, nullptr, nullptr, valid);
         lo = std::min(lo, strip_lo), hi = std::max(hi, strip_hi);

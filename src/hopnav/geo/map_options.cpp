@@ -7,6 +7,11 @@
 
 namespace hopnav {
 
+const std::vector<std::string>& map_resampling_methods() {
+  static const std::vector<std::string> methods = {"auto", "nearest", "bilinear", "cubic", "average"};
+  return methods;
+}
+
 std::string map_area_text(const MapArea& a) {
   std::ostringstream s;
   s.precision(10);
@@ -40,7 +45,7 @@ void MapOptions::read(JsonReader& in) {
   rasters = in.texts("rasters", rasters, "the map imagery: GeoTIFF/COG, JPEG2000, VRT, PNG/JPEG with world file and .prj, MBTiles, GeoPackage, a folder of {z}/{x}/{y} tiles; paths relative to the config file; several are mosaicked, finest first");
   px_per_m = in.number("px_per_m", px_per_m, 0.0, 1000.0, "grid resolution of the map; 0 = the finest input's (paper: 3.15 px/m)");
   nodata = in.optional_number("nodata", nodata, -1.0e12, 1.0e12, "input value meaning \"no data\" when a file declares none; null = none");
-  resampling = in.choice("resampling", resampling, {"auto", "nearest", "bilinear", "cubic", "average"}, "onto the map grid: auto = area average where the input is finer, else bilinear");
+  resampling = in.choice("resampling", resampling, map_resampling_methods(), "onto the map grid: auto = area average where the input is finer, else bilinear");
   max_megapixels = in.number("max_megapixels", max_megapixels, 0.001, 2000.0, "largest map grid built; a bigger one (a wrong world file, a px_per_m far finer than the imagery) is an error before anything is allocated");
   georeference_sigma_m = in.number("georeference_sigma_m", georeference_sigma_m, 0.0, 1e5, "the imagery's own horizontal georeference error, 1-sigma, m; every fix's covariance includes it (0 = the map is exact)");
   area = parse_map_area(in.text("area", area ? map_area_text(*area) : "", "only this part of the rasters, \"S,W,N,E\" in degrees; empty = all of them"));

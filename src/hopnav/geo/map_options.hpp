@@ -17,6 +17,9 @@ struct MapArea {
 std::optional<MapArea> parse_map_area(const std::string& text);
 std::string map_area_text(const MapArea& area);
 
+// MapOptions::resampling's choices.
+const std::vector<std::string>& map_resampling_methods();
+
 // How the reference map is built from one or several georeferenced rasters.
 struct MapOptions {
   // A map file made by `hopnav-map ingest` (or a cache file): used as it is;

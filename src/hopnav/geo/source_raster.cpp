@@ -58,6 +58,12 @@ std::vector<cv::Point2d> outline_in(const SourceRaster& r, const OGRSpatialRefer
   return transform_points(r, to, pts);
 }
 
+Bounds bounds_in(const SourceRaster& r, const OGRSpatialReference& to) {
+  Bounds b;
+  for (const auto& p : outline_in(r, to)) b.add(p);
+  return b;
+}
+
 OGRSpatialReference local_crs(const MapGrid& grid) {
   OGRSpatialReference srs;
   srs.importFromProj4(grid.proj_definition().c_str());

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <iomanip>
-#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -86,22 +85,6 @@ Warped warp_onto(const SourceRaster& r, GDALDataset* src, const MapGrid& grid, c
     throw Error("geo: '" + r.info.path + "' cannot be read (truncated or damaged?): " + failure);
   }
   return w;
-}
-
-bool Extent::overlaps(const MapGrid& g) const {
-  const double e0 = g.origin_east, e1 = g.origin_east + g.width / g.px_per_m;
-  const double n1 = g.origin_north, n0 = g.origin_north - g.height / g.px_per_m;
-  return min_e <= e1 && max_e >= e0 && min_n <= n1 && max_n >= n0;
-}
-
-Extent extent_of(const SourceRaster& r, const OGRSpatialReference& local, double margin_m) {
-  Extent x{std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(),
-           std::numeric_limits<double>::max(), -std::numeric_limits<double>::max()};
-  for (const auto& p : outline_in(r, local)) {
-    x.min_e = std::min(x.min_e, p.x - margin_m), x.max_e = std::max(x.max_e, p.x + margin_m);
-    x.min_n = std::min(x.min_n, p.y - margin_m), x.max_n = std::max(x.max_n, p.y + margin_m);
-  }
-  return x;
 }
 
 }  // namespace hopnav

@@ -22,11 +22,4 @@ struct Warped {
 Warped warp_onto(const SourceRaster& r, GDALDataset* src, const MapGrid& grid, const OGRSpatialReference& local,
                  const MapOptions& options, const std::string& method);
 
-// An input's extent in local metres (grown by a margin), to skip the strips it does not reach.
-struct Extent {
-  double min_e = 0, max_e = 0, min_n = 0, max_n = 0;
-  bool overlaps(const MapGrid& g) const;
-};
-Extent extent_of(const SourceRaster& r, const OGRSpatialReference& local, double margin_m);
-
 }  // namespace hopnav

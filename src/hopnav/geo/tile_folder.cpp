@@ -38,10 +38,7 @@ bool is_tile_image(const fs::path& p) {
   return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".webp";
 }
 
-struct Tile {
-  int x = 0, y = 0;  // XYZ numbering
-  std::string path;
-};
+using Tile = TileFolder::Tile;
 
 // Every tile under folder/z, in XYZ numbering (TMS rows flipped).
 std::vector<Tile> tiles_at(const fs::path& zoom_dir, int zoom, bool tms) {
@@ -71,10 +68,14 @@ TileShape shape_of(const std::string& path) {
   return {ds->GetRasterXSize(), ds->GetRasterYSize(), ds->GetRasterCount()};
 }
 
+// Mercator metres of one tile pixel at a zoom (true on the equator).
+double mercator_metres_per_px(int zoom, int tile_px) {
+  return 2.0 * kMercatorHalfExtent / (tile_px * std::ldexp(1.0, zoom));
+}
+
 // Pixels per metre on the ground of a zoom's tiles at latitude `lat_deg`.
 double ground_px_per_m(int zoom, int tile_px, double lat_deg) {
-  const double metres_per_px = 2.0 * kMercatorHalfExtent / (tile_px * std::ldexp(1.0, zoom));
-  return 1.0 / (metres_per_px * std::cos(lat_deg * kPi / 180.0));
+  return 1.0 / (mercator_metres_per_px(zoom, tile_px) * std::cos(lat_deg * kPi / 180.0));
 }
 
 // Latitude of the middle of tile rows [min_y, max_y] at a zoom.
@@ -135,11 +136,9 @@ TileFolder read_tile_folder(const std::string& folder, double px_per_m) {
     if (here.empty()) continue;
     tiles = std::move(here);
     out.zoom = zoom;
-    const TileShape first = shape_of(tiles.front().path);
-    out.tile_px = first.width;
-    int min_y = tiles.front().y, max_y = tiles.back().y;
+    const double lat = latitude_of_rows(zoom, tiles.front().y, tiles.back().y);
     if (px_per_m > 0.0 &&
-        ground_px_per_m(zoom, first.width, latitude_of_rows(zoom, min_y, max_y)) >= px_per_m * (1.0 - kZoomTolerance)) {
+        ground_px_per_m(zoom, shape_of(tiles.front().path).width, lat) >= px_per_m * (1.0 - kZoomTolerance)) {
       break;
     }
   }
@@ -164,14 +163,13 @@ TileFolder read_tile_folder(const std::string& folder, double px_per_m) {
     out.min_x = std::min(out.min_x, t.x), out.max_x = std::max(out.max_x, t.x);
     out.min_y = std::min(out.min_y, t.y), out.max_y = std::max(out.max_y, t.y);
   }
-  out.tiles = static_cast<int>(tiles.size());
+  out.tiles = std::move(tiles);
   return out;
 }
 
 std::string tile_folder_vrt(const TileFolder& f) {
-  const fs::path root(f.folder);
-  const std::vector<Tile> tiles = tiles_at(root / std::to_string(f.zoom), f.zoom, f.tms);
-  const double res = 2.0 * kMercatorHalfExtent / (f.tile_px * std::ldexp(1.0, f.zoom));
+  const std::vector<Tile>& tiles = f.tiles;
+  const double res = mercator_metres_per_px(f.zoom, f.tile_px);
   const int width = (f.max_x - f.min_x + 1) * f.tile_px, height = (f.max_y - f.min_y + 1) * f.tile_px;
   const bool alpha_in_tiles = f.bands == 2 || f.bands == 4;
   const int colour_bands = alpha_in_tiles ? f.bands - 1 : f.bands;

@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <vector>
 
 namespace hopnav {
 
@@ -8,13 +9,17 @@ namespace hopnav {
 // y counted from the north (XYZ) or, when the folder holds gdal2tiles'
 // tilemapresource.xml, from the south (TMS).
 struct TileFolder {
+  struct Tile {
+    int x = 0, y = 0;  // XYZ numbering (TMS rows already flipped)
+    std::string path;  // absolute
+  };
   std::string folder;
   int zoom = 0;
   bool tms = false;
   int tile_px = 0;  // tiles are square, all of one size
   int bands = 0;    // of every tile
   int min_x = 0, max_x = 0, min_y = 0, max_y = 0;  // XYZ numbering at `zoom`
-  int tiles = 0;    // present (missing ones are no data)
+  std::vector<Tile> tiles;  // those present at `zoom` (missing ones are no data)
 };
 
 // True when `path` is a directory (then it can only be a tile folder).
