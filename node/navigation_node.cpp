@@ -7,6 +7,7 @@
 #include "hopnav/geo/geodesy.hpp"
 #include "hopnav/localizer/uncertainty.hpp"
 #include "sensor_msgs/msg/NavSatStatus.h"
+#include "hopnav/geo/terrain_io.hpp"
 #include "messages/output_messages.hpp"
 #include "messages/stamp.hpp"
 
@@ -18,7 +19,7 @@ constexpr std::int64_t kGpsMatchNs = 500000000;  // a GPS fix this close in time
 NavigationNode::NavigationNode(const NodeConfig& config, const Map& map)
     : config_(config),
       imu_frame_(messages::imu_frame_from_string(config.node.imu_frame)),
-      localizer_(map, config.hop) {
+      localizer_(map, config.hop, load_map_terrain(config.hop.map, map.grid())) {
   if (config_.hop.flight_log.enabled) {
     flight_log_ = std::make_unique<FlightLog>(
         config_.hop.flight_log, nlohmann::json{{"namespace", config_.node.vehicle_namespace},

@@ -22,6 +22,7 @@ add_library(hopnav_core
   hopnav/geo/georaster.cpp
   hopnav/geo/tile_folder.cpp
   hopnav/geo/map.cpp
+  hopnav/geo/terrain.cpp
   hopnav/geo/map_options.cpp
   hopnav/geo/tile_renderer.cpp
   hopnav/localizer/localizer.cpp
@@ -71,6 +72,7 @@ add_library(hopnav_maps
   hopnav/geo/output_file.cpp
   hopnav/geo/strip_warper.cpp
   hopnav/geo/source_raster.cpp
+  hopnav/geo/terrain_io.cpp
   hopnav/geo/map_cache.cpp
   hopnav/geo/map_writer.cpp
 )
@@ -81,6 +83,10 @@ add_library(hopnav_sim
   hopnav/sim/dataset.cpp
   hopnav/sim/dataset_timeline.cpp
   hopnav/sim/frame_renderer.cpp
+  hopnav/sim/frame_timing.cpp
+  hopnav/sim/motion_blur.cpp
+  hopnav/sim/noise_profile.cpp
+  hopnav/sim/synthetic_terrain.cpp
   hopnav/sim/mosaic.cpp
   hopnav/sim/photometric.cpp
   hopnav/sim/placement.cpp

@@ -74,6 +74,14 @@ int run(int argc, char** argv) {
     std::printf("\n");
     report["methods"][r.name] = r.to_json();
   }
+  std::printf("\ndrift (RMSE over the true path flown; end: the last frame's error; steep: frames over relief "
+              "above %.0f %% of the height):\n", 100 * hopnav::MethodReport::kSteepReliefShare);
+  for (const auto& r : reports) {
+    std::printf("%-10s path %8.1f m  drift %6.2f %%  end %8.2f m", r.name.c_str(), r.path_length_m, r.drift_percent,
+                r.end_error_m);
+    if (r.steep_frames > 0) std::printf("  steep %d frames, rmse %.2f m", r.steep_frames, r.rmse_steep_m);
+    std::printf("\n");
+  }
   std::printf("\nper stage (median ms; global: mean per frame; cpu: the frame's CPU time, median): ");
   for (const auto& r : reports) {
     std::printf("%s rectify %.2f flow %.2f search %.2f global %.2f cpu %.2f; ", r.name.c_str(), r.rectify_ms, r.flow_ms,

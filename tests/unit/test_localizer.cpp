@@ -8,6 +8,7 @@
 #include "hopnav/config/json_reader.hpp"
 #include "hopnav/eval/evaluator.hpp"
 #include "hopnav/geo/map_builder.hpp"
+#include "hopnav/geo/terrain.hpp"
 #include "hopnav/localizer/localizer.hpp"
 #include "hopnav/sim/frame_renderer.hpp"
 #include "hopnav/sim/simulator.hpp"
@@ -389,4 +390,45 @@ TEST(Reasons, EveryReasonHasItsOwnName) {
   }
   EXPECT_EQ(names.size(), static_cast<size_t>(hopnav::kReasonCount - 1));
   EXPECT_STREQ(hopnav::name_of(hopnav::Reason::none), "");
+}
+
+// map.dem: the height above the ground is the altitude input minus the
+// terrain under the track. The flight is rendered 2000 m above its ground; the
+// barometer reads that plus a ramp of terrain rising 20 m per km eastward.
+TEST(LocalizerTerrain, HeightAboveGroundIsTheAltitudeMinusTheTerrainUnderTheTrack) {
+  const hopnav::Map& map = demo().map;
+  const hopnav::MapGrid tg = hopnav::terrain_grid(map.grid(), 0.05);
+  cv::Mat ramp(tg.height, tg.width, CV_32F);
+  auto terrain_at = [&](double east) { return 0.02 * (east - tg.origin_east); };
+  for (int r = 0; r < tg.height; ++r)
+    for (int c = 0; c < tg.width; ++c) ramp.at<float>(r, c) = static_cast<float>(terrain_at(tg.origin_east + (c + 0.5) / tg.px_per_m));
+  auto terrain = std::make_shared<const hopnav::Terrain>(tg, ramp);
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  hopnav::Localizer loc(map, config, terrain);
+  const Flight f = straight_flight(8, 100, 0.0);
+  const auto q = hopnav::attitude_quaternion(0, 0, M_PI / 2);
+  auto feed = [&](int k) {
+    const double east = map.pixel_to_local(f.truth_px[static_cast<size_t>(k)]).x;
+    for (int i = -5; i <= 5; ++i) {
+      const std::int64_t t = k * 2 * kSecond + i * kSecond / 10 + 3000000;
+      loc.feed_attitude(t, q, Eigen::Vector3d::Zero());
+      loc.feed_altitude(t + 1000000, 2000.0 + terrain_at(east));
+    }
+  };
+  feed(0);
+  // Before a fix the vehicle may be anywhere: the map's mean ground.
+  const hopnav::FrameMotion first = loc.motion(50000000, f.frames[0]);
+  const double east0 = map.pixel_to_local(f.truth_px[0]).x;
+  EXPECT_NEAR(first.altitude_m, 2000.0 + terrain_at(east0) - cv::mean(ramp)[0], 1.0);
+  int registered = 0;
+  for (int k = 1; k < 7; ++k) {
+    feed(k);
+    registered += loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]).state == hopnav::TrackState::registered;
+  }
+  EXPECT_GE(registered, 4);
+  feed(7);
+  // Once tracked, the ground under the track: the true height, to the ramp's
+  // change over the 160 m the vehicle moves per frame (3 m).
+  const hopnav::FrameMotion tracked = loc.motion(7 * 2 * kSecond + 50000000, f.frames[7]);
+  EXPECT_NEAR(tracked.altitude_m, 2000.0, 4.0);
 }

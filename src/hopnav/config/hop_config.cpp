@@ -67,6 +67,7 @@ HopConfig HopConfig::from_json(const nlohmann::json& j, const std::string& base_
   for (auto& r : c.map.rasters) r = resolve_path(r, base_dir);
   if (!c.map.cache_file.empty()) c.map.cache_file = resolve_path(c.map.cache_file, base_dir);
   if (!c.map.file.empty()) c.map.file = resolve_path(c.map.file, base_dir);
+  if (!c.map.dem.empty()) c.map.dem = resolve_path(c.map.dem, base_dir);
   read_section(in, "hog", c.hog);
   read_section(in, "hog_cache", c.hog_cache);
   read_section(in, "search", c.search);

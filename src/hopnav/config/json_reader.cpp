@@ -199,6 +199,25 @@ std::vector<int> JsonReader::integers(const std::string& key, const std::vector<
   return out;
 }
 
+std::vector<double> JsonReader::numbers(const std::string& key, const std::vector<double>& current, double min,
+                                        double max, const char* meaning) {
+  const nlohmann::json* value = find(key);
+  if (value == nullptr) {
+    record(key, "numbers", current, range_text(min, max), meaning);
+    return current;
+  }
+  const std::string wanted = "config: '" + key_path(key) + "' must be an array of numbers in " + range_text(min, max);
+  if (!value->is_array()) throw Error(wanted);
+  std::vector<double> out;
+  for (const auto& item : *value) {
+    if (!item.is_number()) throw Error(wanted);
+    const auto v = item.get<double>();
+    if (!std::isfinite(v) || v < min || v > max) throw Error(wanted);
+    out.push_back(v);
+  }
+  return out;
+}
+
 JsonReader JsonReader::child(const std::string& key) {
   const nlohmann::json* value = find(key);
   return JsonReader(value == nullptr ? empty_object() : *value, key_path(key));

@@ -45,6 +45,9 @@ class JsonReader {
   // An array of integers, each in [min, max].
   std::vector<int> integers(const std::string& key, const std::vector<int>& current, int min, int max,
                             const char* meaning = "");
+  // An array of finite numbers, each in [min, max].
+  std::vector<double> numbers(const std::string& key, const std::vector<double>& current, double min, double max,
+                              const char* meaning = "");
 
   // While a Recording is alive, every reader on its thread appends each key
   // it is asked for (the reference reads an empty configuration).

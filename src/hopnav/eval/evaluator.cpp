@@ -7,6 +7,7 @@
 #include "hopnav/config/json_reader.hpp"
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_builder.hpp"
+#include "hopnav/geo/terrain_io.hpp"
 #include "hopnav/core/statistics.hpp"
 #include "hopnav/pipeline/localizer_pipeline.hpp"
 #include "hopnav/sim/dataset_timeline.hpp"
@@ -47,13 +48,13 @@ HopConfig with_dataset_camera(HopConfig config, const Dataset& d) {
 }
 
 const std::vector<std::string>& method_names() {
-  static const std::vector<std::string> names = {"hop", "hop_no_of", "of_only", "hog", "cfog", "ncc", "gncc", "orb", "sift"};
+  static const std::vector<std::string> names = {"hop", "hop_dem", "hop_no_of", "of_only", "hog", "cfog", "ncc", "gncc", "orb", "sift"};
   return names;
 }
 
 LocalizerOptions method_options(const std::string& method, const LocalizerOptions& configured) {
   LocalizerOptions o = configured;
-  if (method == "hop") return o;
+  if (method == "hop" || method == "hop_dem") return o;
   if (method == "hop_no_of") {
     o.motion = "none";
     return o;
@@ -82,7 +83,7 @@ LocalizerOptions method_options(const std::string& method, const LocalizerOption
     o.matcher = method;
     return o;
   }
-  throw Error("eval: unknown method '" + method + "' (hop, hop_no_of, of_only, hog, cfog, ncc, gncc, orb, sift)");
+  throw Error("eval: unknown method '" + method + "' (hop, hop_dem, hop_no_of, of_only, hog, cfog, ncc, gncc, orb, sift)");
 }
 
 HopConfig method_config(const std::string& method, const Dataset& d, const HopConfig& config) {
@@ -90,6 +91,13 @@ HopConfig method_config(const std::string& method, const Dataset& d, const HopCo
   // The dataset's map is the scenario's, and so is its georeference error.
   c.map.georeference_sigma_m = dataset_map_options(d).georeference_sigma_m;
   c.localizer = method_options(method, config.localizer);
+  if (method == "hop_dem") {
+    // HOP given the terrain the flight was rendered over, as map.dem.
+    const nlohmann::json& t = d.meta.value("terrain", nlohmann::json());
+    if (!t.is_object()) throw Error("eval: method 'hop_dem' needs a dataset rendered over terrain (scenario 'terrain')");
+    c.map.dem = d.folder + "/" + t.at("dem").get<std::string>();
+    c.map.dem_altitude_zero_m = t.at("altitude_zero_m").get<double>();
+  }
   return c;
 }
 
@@ -122,14 +130,34 @@ nlohmann::json CovarianceConsistency::to_json() const {
           {"nees_mean", nees_mean}, {"nees_median", nees_median}};
 }
 
+std::vector<double> frame_relief_m(const Dataset& d, const Map& map) {
+  std::vector<double> relief(d.groundtruth.size(), 0.0);
+  const nlohmann::json& t = d.meta.value("terrain", nlohmann::json());
+  if (!t.is_object()) return relief;
+  const double terrain_ppm = d.meta.at("scenario").at("terrain").at("px_per_m").get<double>();
+  const Terrain terrain = load_terrain(d.folder + "/" + t.at("dem").get<std::string>(), terrain_grid(map.grid(), terrain_ppm));
+  const CameraOptions camera = dataset_camera(d);
+  const double half_per_m = std::max(camera.width / camera.fx, camera.height / camera.fy) / 2.0;
+  for (size_t k = 0; k < d.groundtruth.size(); ++k) {
+    const GroundTruthRecord& g = d.groundtruth[k];
+    const cv::Point2d en = map.pixel_to_local({g.map_x_px, g.map_y_px});
+    relief[k] = terrain.relief_around(en, g.alt_m * half_per_m);
+  }
+  return relief;
+}
+
 MethodReport run_method(const std::string& method, const Dataset& d, const Map& map, const HopConfig& config,
                         const EvalProgress& progress) {
   const HopConfig configured = method_config(method, d, config);
   const LocalizerOptions& options = configured.localizer;
-  Localizer localizer(map, configured);
+  Localizer localizer(map, configured, load_map_terrain(configured.map, map.grid()));
   MethodReport report;
   report.name = method;
   std::vector<double> errors, times, cpu_times, rectify, flow, search;
+  const std::vector<double> relief = frame_relief_m(d, map);
+  double steep_sum2 = 0.0;
+  cv::Point2d last_truth;
+  bool have_truth = false;
   double global_total = 0.0;
   int failures = 0;
   bool fixed_once = false;
@@ -154,6 +182,13 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
       out.error_m = cv::norm(out.estimate.map_px - out.truth_px) / map.px_per_m();
       if (fixed_once) {
         errors.push_back(out.error_m);
+        report.end_error_m = out.error_m;
+        if (have_truth) report.path_length_m += cv::norm(out.truth_px - last_truth) / map.px_per_m();
+        last_truth = out.truth_px, have_truth = true;
+        if (relief[k] > MethodReport::kSteepReliefShare * d.groundtruth[k].alt_m) {
+          ++report.steep_frames;
+          steep_sum2 += out.error_m * out.error_m;
+        }
         const bool registered = out.estimate.state == TrackState::registered;
         failures += !registered;
         // The error on (east, north) axes, as the covariance.
@@ -193,6 +228,8 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
     report.p95_m = percentile(errors, 95);
     report.max_m = *std::max_element(errors.begin(), errors.end());
     report.failure_rate = options.register_frames ? failures / static_cast<double>(errors.size()) : 1.0;
+    if (report.path_length_m > 0.0) report.drift_percent = 100.0 * report.rmse_m / report.path_length_m;
+    if (report.steep_frames > 0) report.rmse_steep_m = std::sqrt(steep_sum2 / report.steep_frames);
   }
   if (!times.empty()) {
     report.ms_median = percentile(times, 50);
@@ -221,6 +258,11 @@ nlohmann::json MethodReport::to_json() const {
           {"registered", registered},
           {"wrong_fixes", wrong_fixes},
           {"wrong_fix_rate", wrong_fix_rate},
+          {"path_length_m", path_length_m},
+          {"drift_percent", drift_percent},
+          {"end_error_m", end_error_m},
+          {"steep_frames", steep_frames},
+          {"rmse_steep_m", rmse_steep_m},
           {"covariance", covariance.to_json()},
           {"covariance_registered", covariance_registered.to_json()},
           {"covariance_predicted", covariance_predicted.to_json()},

@@ -51,6 +51,15 @@ struct MethodReport {
   // kWrongFixPx map px and kWrongFixSigmas of the fix's own 1-sigma.
   int registered = 0, wrong_fixes = 0;
   double wrong_fix_rate = 0;
+  // Dead reckoning's yardstick: the true path flown over the scored frames,
+  // the RMSE as a share of it (the paper's flow alone: 169 m over 1.65 km,
+  // ~10 %), and the last scored frame's error.
+  double path_length_m = 0, drift_percent = 0, end_error_m = 0;
+  // Frames over steep ground (terrain relief under the footprint above
+  // kSteepReliefShare of the height; datasets rendered over terrain only).
+  static constexpr double kSteepReliefShare = 0.1;
+  int steep_frames = 0;
+  double rmse_steep_m = 0;
   static constexpr double kWrongFixPx = 3.0;
   static constexpr double kWrongFixSigmas = 3.0;
   // Every estimate, the registered ones, the predicted (and lost) ones.

@@ -1,6 +1,7 @@
 #include "hopnav/frame/camera_model.hpp"
 
 #include "hopnav/config/json_reader.hpp"
+#include "hopnav/core/error.hpp"
 
 namespace hopnav {
 
@@ -14,10 +15,16 @@ void CameraOptions::read(JsonReader& in) {
   cx = in.number("cx", cx, -kMaxCentre, kMaxCentre, "principal point, x, px");
   cy = in.number("cy", cy, -kMaxCentre, kMaxCentre, "principal point, y, px");
   rate_hz = in.number("rate_hz", rate_hz, 0.01, kMaxRate, "nominal frame rate");
+  constexpr double kMaxCoefficient = 100.0;
+  distortion = in.numbers("distortion", distortion, -kMaxCoefficient, kMaxCoefficient,
+                          "lens distortion k1 k2 p1 p2 [k3] (OpenCV's Brown model); [] = none");
+  if (!distortion.empty() && distortion.size() != 4 && distortion.size() != 5) {
+    throw Error("config: '" + in.key_path("distortion") + "' takes 4 or 5 coefficients (k1 k2 p1 p2 [k3])");
+  }
 }
 
 nlohmann::json CameraOptions::to_json() const {
-  return {{"width", width}, {"height", height}, {"fx", fx}, {"fy", fy}, {"cx", cx}, {"cy", cy}, {"rate_hz", rate_hz}};
+  return {{"width", width}, {"height", height}, {"fx", fx}, {"fy", fy}, {"cx", cx}, {"cy", cy}, {"rate_hz", rate_hz}, {"distortion", distortion}};
 }
 
 Eigen::Matrix3d body_from_camera() {

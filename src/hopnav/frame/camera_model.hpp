@@ -17,6 +17,9 @@ struct CameraOptions {
   // The paper's Chameleon calibration (1280 x 960) scaled to 640 x 480.
   double fx = 464.528, fy = 464.039, cx = 311.025, cy = 217.922;
   double rate_hz = 5.0;
+  // Brown model k1 k2 p1 p2 [k3] (OpenCV's order); empty: an ideal pinhole.
+  // Frames are undistorted with it as they are rectified.
+  std::vector<double> distortion;
 
   void read(JsonReader& in);
   nlohmann::json to_json() const;

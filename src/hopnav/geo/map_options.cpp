@@ -49,6 +49,8 @@ void MapOptions::read(JsonReader& in) {
   max_megapixels = in.number("max_megapixels", max_megapixels, 0.001, 2000.0, "largest map grid built; a bigger one (a wrong world file, a px_per_m far finer than the imagery) is an error before anything is allocated");
   georeference_sigma_m = in.number("georeference_sigma_m", georeference_sigma_m, 0.0, 1e5, "the imagery's own horizontal georeference error, 1-sigma, m; every fix's covariance includes it (0 = the map is exact)");
   area = parse_map_area(in.text("area", area ? map_area_text(*area) : "", "only this part of the rasters, \"S,W,N,E\" in degrees; empty = all of them"));
+  dem = in.text("dem", dem, "ground heights under the map (DEM/DSM raster, any GDAL format, metres); the height above ground is then the altitude input minus the terrain under the footprint; empty = flat ground; path relative to the config file");
+  dem_altitude_zero_m = in.number("dem_altitude_zero_m", dem_altitude_zero_m, -1e4, 1e5, "the DEM height at which the altitude input reads 0 (a barometer zeroed at take-off: the take-off ground's height)");
   cache_file = in.text("cache_file", cache_file, "keeps the built map on disk and memory-maps it when it was made from the same rasters (path, size, time) and options; empty = no cache");
 }
 
@@ -63,6 +65,8 @@ nlohmann::json MapOptions::to_json() const {
   j["max_megapixels"] = max_megapixels;
   j["cache_file"] = cache_file;
   j["georeference_sigma_m"] = georeference_sigma_m;
+  j["dem"] = dem;
+  j["dem_altitude_zero_m"] = dem_altitude_zero_m;
   return j;
 }
 

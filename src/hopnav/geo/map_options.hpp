@@ -56,6 +56,14 @@ struct MapOptions {
   // stated accuracy, or measured against surveyed points). Every fix carries
   // it in its covariance; 0 claims the map is exact.
   double georeference_sigma_m = 0.0;
+  // Ground heights under the map (a DEM or DSM raster, any GDAL format and
+  // CRS, metres): the localiser then takes the height above the ground as the
+  // altitude input minus the terrain under the footprint, above
+  // dem_altitude_zero_m. Empty: flat ground, the altitude input is the height.
+  std::string dem;
+  // The DEM height at which the altitude input reads 0 (for a barometer
+  // zeroed at take-off: the take-off ground's height in the DEM).
+  double dem_altitude_zero_m = 0.0;
   // Also keep a BGR image (when every input has colour bands): for rendering
   // simulated colour frames. Not a configuration key: the simulator sets it.
   bool colour = false;

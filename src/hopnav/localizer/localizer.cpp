@@ -15,6 +15,8 @@ namespace hopnav {
 namespace {
 // Sensor readings kept for interpolation: a few seconds at IMU rates.
 constexpr size_t kSensorCapacity = 1000;
+// Never closer to the ground than this (a DEM above the vehicle is wrong).
+constexpr double kMinHeightM = 1.0;
 // Without a usable flow estimate the prediction's 1-sigma grows by this.
 constexpr double kNoFlowSigmaM = 5.0;
 // Frames whose grey levels are nearly all at one end are saturated or black.
@@ -39,8 +41,9 @@ std::string to_string(TrackState s) {
   return "lost";
 }
 
-Localizer::Localizer(const Map& map, const HopConfig& config)
-    : map_(map),
+Localizer::Localizer(const Map& map, const HopConfig& config, std::shared_ptr<const Terrain> terrain)
+    : terrain_(std::move(terrain)),
+      map_(map),
       config_(config),
       options_(config.localizer),
       camera_(config.camera),
@@ -225,6 +228,29 @@ FrameMotion Localizer::reject_motion(FrameMotion m, Reason reason) const {
   return m;
 }
 
+double Localizer::height_above_ground(double altitude_m) const {
+  if (!terrain_) return altitude_m;
+  std::optional<cv::Point2d> probe;
+  {
+    std::lock_guard<std::mutex> lock(probe_mutex_);
+    probe = terrain_probe_en_;
+  }
+  // Before the first fix the vehicle may be anywhere on the map: the map's
+  // mean ground is the best guess.
+  const MapGrid& g = terrain_->grid();
+  const cv::Point2d centre(g.origin_east + g.width / g.px_per_m / 2.0, g.origin_north - g.height / g.px_per_m / 2.0);
+  const cv::Point2d at = probe.value_or(centre);
+  const double whole_map = std::max(g.width, g.height) / g.px_per_m;
+  // The footprint's half-size follows the height, which follows the ground
+  // under the footprint: two rounds settle it.
+  double height = altitude_m - (probe ? terrain_->height_at(at) : terrain_->mean_around(at, whole_map));
+  for (int round = 0; round < 2 && probe; ++round) {
+    const double half_m = std::max(height, kMinHeightM) * std::max(camera_.width / camera_.fx, camera_.height / camera_.fy) / 2.0;
+    height = altitude_m - terrain_->mean_around(at, half_m);
+  }
+  return std::max(height, kMinHeightM);
+}
+
 FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   const auto start = Clock::now();
   const double cpu_start = thread_cpu_ms();
@@ -244,8 +270,9 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   const auto gap = static_cast<std::int64_t>(options_.max_sensor_gap_s * 1e9);
   const auto attitude = attitude_.at(t_ns, gap);
   if (!attitude) return reject_motion(m, Reason::no_attitude_at_frame_time);
-  const auto altitude = altitude_.at(t_ns, gap);
-  if (!altitude) return reject_motion(m, Reason::no_altitude_at_frame_time);
+  const auto measured_altitude = altitude_.at(t_ns, gap);
+  if (!measured_altitude) return reject_motion(m, Reason::no_altitude_at_frame_time);
+  const std::optional<double> altitude = height_above_ground(*measured_altitude);
 
   const double since_last_s = static_cast<double>(t_ns - last_frame_ns_) * 1e-9;
   if (have_previous_ && since_last_s > options_.max_frame_gap_s) {
@@ -265,7 +292,7 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   m.window_offset_px = {offset_m.x * map_.px_per_m(), -offset_m.y * map_.px_per_m()};
   m.altitude_m = *altitude;
   m.rectified = rectify_frame(grey, camera_, attitude->attitude, *altitude, map_.px_per_m(), side,
-                              options_.distortion, offset_m);
+                              camera_.distortion, offset_m);
   m.times.rectify_ms = ms_since(t);
   m.layout = choose_layout(m.rectified, hog_layouts_, options_.min_coverage);
   // A frame too small for every window (very low altitude, steep tilt)
@@ -340,6 +367,10 @@ Estimate Localizer::register_motion(const FrameMotion& m) {
   // An unconfirmed jump is not published: the track it may replace is,
   // until the next frame's local search confirms it.
   describe(e, fallback_ && fallback_->jump ? fallback_->track : track_);
+  if (terrain_ && e.has_position) {
+    std::lock_guard<std::mutex> lock(probe_mutex_);
+    terrain_probe_en_ = map_.pixel_to_local(e.map_px);
+  }
   e.resets = resets_;
   e.global_search_running = pending_.has_value();
   e.times.total_ms = m.times.total_ms + ms_since(start);

@@ -1,4 +1,5 @@
 #pragma once
+#include "hopnav/geo/terrain.hpp"
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <array>
@@ -125,7 +126,9 @@ class Localizer {
  public:
   // Configured by config.localizer (the method), config.camera (the frames'
   // intrinsics) and the registration sections.
-  Localizer(const Map& map, const HopConfig& config);
+  // `terrain`: map.dem's heights above the altitude input's zero
+  // (load_map_terrain); null: flat ground, the altitude input is the height.
+  Localizer(const Map& map, const HopConfig& config, std::shared_ptr<const Terrain> terrain = nullptr);
   // The matchers refer to registrars it owns: not copyable or movable.
   Localizer(const Localizer&) = delete;
   Localizer& operator=(const Localizer&) = delete;
@@ -232,6 +235,11 @@ class Localizer {
   void remember_md(Layout& layout, double md) const;
   void describe(Estimate& e, const Track& track) const;
 
+  // The height above the ground under the frame's footprint: the altitude
+  // input minus the terrain there (map.dem), around where the track last was.
+  double height_above_ground(double altitude_m) const;
+
+  std::shared_ptr<const Terrain> terrain_;  // heights above the altitude's zero (map.dem), or null
   const Map& map_;
   HopConfig config_;
   LocalizerOptions options_;
@@ -243,6 +251,11 @@ class Localizer {
   AttitudeBuffer attitude_;
   ScalarBuffer altitude_;
   mutable std::mutex counts_mutex_;
+  // map.dem's heights above its altitude zero (null: flat ground), and where
+  // the registration stage last put the vehicle (local metres): the motion
+  // stage reads the terrain there, a frame or two behind when pipelined.
+  mutable std::mutex probe_mutex_;
+  std::optional<cv::Point2d> terrain_probe_en_;
   std::array<int, kReasonCount> counts_{};
 
   // The motion stage's own state.

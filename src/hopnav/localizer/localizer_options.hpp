@@ -91,7 +91,6 @@ struct LocalizerOptions {
   // flow across the gap nor a search square around the old place can be
   // trusted. The node also reports "lost" while no frame has come for this long.
   double max_frame_gap_s = 5.0;
-  std::vector<double> distortion;   // k1 k2 p1 p2 [k3] of the camera, empty: none
   TrackerOptions tracker;
 
   void read(JsonReader& in);

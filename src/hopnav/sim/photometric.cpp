@@ -19,6 +19,29 @@ PhotometricModel::PhotometricModel(const NoiseOptions& noise, double start_s, do
     gammas_.push_back(noise.gamma[0] == noise.gamma[1] ? noise.gamma[0] : gamma(rng));
     for (auto& c : channel_gains_) c.push_back(noise.colour_shift > 0.0 ? shift(rng) : 1.0);
   }
+  if (noise.exposure_step_ev > 0.0 && noise.exposure_step_interval_s > 0.0) {
+    // Auto-exposure steps at Poisson times, each up or down one step, kept
+    // within kMaxExposureSteps of the start (the scene's brightness does not
+    // run away).
+    constexpr int kMaxExposureSteps = 2;
+    std::exponential_distribution<double> wait(1.0 / noise.exposure_step_interval_s);
+    std::bernoulli_distribution up(0.5);
+    int level = 0;
+    for (double t = start_s + wait(rng); t < end_s; t += wait(rng)) {
+      level += (up(rng) ? 1 : -1);
+      if (std::abs(level) > kMaxExposureSteps) level -= 2 * (level > 0 ? 1 : -1);
+      exposure_steps_.push_back({t, std::pow(2.0, level * noise.exposure_step_ev)});
+    }
+  }
+}
+
+double PhotometricModel::exposure_at(double t) const {
+  double factor = 1.0;
+  for (const auto& step : exposure_steps_) {
+    if (step.first > t) break;
+    factor = step.second;
+  }
+  return factor;
 }
 
 double PhotometricModel::interpolate(const std::vector<double>& values, double t) const {
@@ -37,7 +60,7 @@ cv::Scalar PhotometricModel::colour_gains_at(double t) const {
 cv::Mat PhotometricModel::apply(const cv::Mat& frame, double t, std::mt19937_64& rng) const {
   // Gain, gamma and colour gains act on each grey level alike: one lookup
   // table per channel, 8-bit in, float out.
-  const double gamma = gamma_at(t), gain = gain_at(t);
+  const double gamma = gamma_at(t), gain = gain_at(t) * exposure_at(t);
   const cv::Scalar channel = frame.channels() == 3 ? colour_gains_at(t) : cv::Scalar::all(1.0);
   cv::Mat lut(1, 256, CV_MAKETYPE(CV_32F, frame.channels()));
   for (int v = 0; v < 256; ++v) {

@@ -1,6 +1,7 @@
 #pragma once
 #include <opencv2/core.hpp>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "hopnav/sim/scenario.hpp"
@@ -8,7 +9,7 @@
 namespace hopnav {
 
 // Photometric change and sensor effects of the simulated camera, in order:
-// gain, gamma and (on colour frames) a per-channel colour shift, all drawn
+// gain (times the auto-exposure's steps), gamma and (on colour frames) a per-channel colour shift, all drawn
 // per segment of noise.segment_s seconds and drifting linearly between
 // segments; vignetting; blur; Gaussian noise; JPEG.
 class PhotometricModel {
@@ -21,6 +22,9 @@ class PhotometricModel {
   double gain_at(double t) const;
   double gamma_at(double t) const;
   cv::Scalar colour_gains_at(double t) const;  // (b, g, r)
+  // The auto-exposure's factor on the gain at t (1 before its first step).
+  double exposure_at(double t) const;
+  const std::vector<std::pair<double, double>>& exposure_steps() const { return exposure_steps_; }
 
  private:
   double interpolate(const std::vector<double>& values, double t) const;
@@ -29,6 +33,7 @@ class PhotometricModel {
   double start_;
   std::vector<double> gains_, gammas_;  // one per segment boundary
   std::vector<double> channel_gains_[3];
+  std::vector<std::pair<double, double>> exposure_steps_;  // (time, factor from then on)
 };
 
 }  // namespace hopnav

@@ -60,6 +60,8 @@ Scenario Scenario::from_json(const nlohmann::json& j, const std::string& base) {
   c.finish();
 
   JsonReader n = in.child("noise");
+  s.noise_profile = n.choice("profile", s.noise_profile, {"clean", "realistic"});
+  s.noise = hopnav::noise_profile(s.noise_profile);
   NoiseOptions& no = s.noise;
   no.image_sigma = n.number("image_sigma", no.image_sigma, 0.0, 255.0);
   no.blur_px = n.number("blur_px", no.blur_px, 0.0, 50.0);
@@ -74,7 +76,30 @@ Scenario Scenario::from_json(const nlohmann::json& j, const std::string& base) {
   no.gyro_sigma_dps = n.number("gyro_sigma_dps", no.gyro_sigma_dps, 0.0, 1000.0);
   no.altitude_sigma_m = n.number("altitude_sigma_m", no.altitude_sigma_m, 0.0, 1000.0);
   no.altitude_bias_m = n.number("altitude_bias_m", no.altitude_bias_m, -1e4, 1e4);
+  no.line_delay_us = n.number("line_delay_us", no.line_delay_us, 0.0, 1e4);
+  no.exposure_ms = n.number("exposure_ms", no.exposure_ms, 0.0, 1000.0);
+  no.exposure_step_ev = n.number("exposure_step_ev", no.exposure_step_ev, 0.0, 4.0);
+  no.exposure_step_interval_s = n.number("exposure_step_interval_s", no.exposure_step_interval_s, 0.0, 1e6);
+  no.gyro_bias_dps = n.number("gyro_bias_dps", no.gyro_bias_dps, 0.0, 100.0);
+  no.gyro_bias_walk_dps_per_sqrt_s = n.number("gyro_bias_walk_dps_per_sqrt_s", no.gyro_bias_walk_dps_per_sqrt_s, 0.0, 10.0);
+  no.tilt_error_deg = n.number("tilt_error_deg", no.tilt_error_deg, 0.0, 90.0);
+  no.heading_error_deg = n.number("heading_error_deg", no.heading_error_deg, 0.0, 180.0);
+  no.attitude_error_tau_s = n.number("attitude_error_tau_s", no.attitude_error_tau_s, 0.01, 1e6);
+  no.altitude_walk_m_per_sqrt_s = n.number("altitude_walk_m_per_sqrt_s", no.altitude_walk_m_per_sqrt_s, 0.0, 100.0);
+  no.camera_time_offset_ms = n.number("camera_time_offset_ms", no.camera_time_offset_ms, -1000.0, 1000.0);
+  no.frame_jitter_ms = n.number("frame_jitter_ms", no.frame_jitter_ms, 0.0, 1000.0);
+  no.frame_drop_rate = n.number("frame_drop_rate", no.frame_drop_rate, 0.0, 0.9);
   n.finish();
+
+  JsonReader tr_in = in.child("terrain");
+  TerrainOptions& te = s.terrain;
+  te.dem = tr_in.text("dem", te.dem);
+  if (!te.dem.empty()) te.dem = resolve_path(te.dem, base);
+  te.relief_m = tr_in.number("relief_m", te.relief_m, 0.0, 10000.0);
+  te.wavelength_m = tr_in.number("wavelength_m", te.wavelength_m, 10.0, 1e6);
+  te.hurst = tr_in.number("hurst", te.hurst, 0.1, 1.0);
+  te.px_per_m = tr_in.number("px_per_m", te.px_per_m, 0.001, 100.0);
+  tr_in.finish();
   in.finish();
   return s;
 }
@@ -109,7 +134,19 @@ nlohmann::json Scenario::to_json() const {
             {"vignetting", noise.vignetting}, {"colour_shift", noise.colour_shift}, {"segment_s", noise.segment_s},
             {"attitude_sigma_deg", noise.attitude_sigma_deg}, {"yaw_bias_deg", noise.yaw_bias_deg},
             {"gyro_sigma_dps", noise.gyro_sigma_dps}, {"altitude_sigma_m", noise.altitude_sigma_m},
-            {"altitude_bias_m", noise.altitude_bias_m}}}};
+            {"altitude_bias_m", noise.altitude_bias_m}, {"profile", noise_profile},
+            {"line_delay_us", noise.line_delay_us},
+            {"exposure_ms", noise.exposure_ms}, {"exposure_step_ev", noise.exposure_step_ev},
+            {"exposure_step_interval_s", noise.exposure_step_interval_s}, {"gyro_bias_dps", noise.gyro_bias_dps},
+            {"gyro_bias_walk_dps_per_sqrt_s", noise.gyro_bias_walk_dps_per_sqrt_s},
+            {"tilt_error_deg", noise.tilt_error_deg}, {"heading_error_deg", noise.heading_error_deg},
+            {"attitude_error_tau_s", noise.attitude_error_tau_s},
+            {"altitude_walk_m_per_sqrt_s", noise.altitude_walk_m_per_sqrt_s},
+            {"camera_time_offset_ms", noise.camera_time_offset_ms}, {"frame_jitter_ms", noise.frame_jitter_ms},
+            {"frame_drop_rate", noise.frame_drop_rate}}},
+          {"terrain",
+           {{"dem", terrain.dem}, {"relief_m", terrain.relief_m}, {"wavelength_m", terrain.wavelength_m},
+            {"hurst", terrain.hurst}, {"px_per_m", terrain.px_per_m}}}};
 }
 
 }  // namespace hopnav

@@ -2,6 +2,7 @@
 #include <array>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "hopnav/frame/camera_model.hpp"
 #include "hopnav/geo/map_options.hpp"
@@ -38,6 +39,41 @@ struct NoiseOptions {
   double gyro_sigma_dps = 0.0;
   double altitude_sigma_m = 0.0;
   double altitude_bias_m = 0.0;
+
+  // The errors that make dead reckoning drift (docs/simulator.md, "Realistic
+  // profile", gives each one's typical value and its source). 0 / empty: none.
+  // Camera
+  // (lens distortion is the camera's: camera.distortion, rendered and handed on)
+  double line_delay_us = 0.0;           // rolling shutter: delay between consecutive rows
+  double exposure_ms = 0.0;             // motion blur over the exposure
+  double exposure_step_ev = 0.0;        // auto-exposure steps of this size ...
+  double exposure_step_interval_s = 0.0;  // ... at this mean interval (Poisson)
+  // Sensors
+  double gyro_bias_dps = 0.0;                  // turn-on bias, per axis, 1 sigma
+  double gyro_bias_walk_dps_per_sqrt_s = 0.0;  // the bias's random walk
+  double tilt_error_deg = 0.0;        // AHRS roll and pitch error, 1 sigma ...
+  double heading_error_deg = 0.0;     // ... its yaw error ...
+  double attitude_error_tau_s = 60.0;  // ... both correlated over this time (Gauss-Markov)
+  double altitude_walk_m_per_sqrt_s = 0.0;     // barometric drift (random walk from 0 at the start)
+  double camera_time_offset_ms = 0.0;          // frame stamps minus true capture times
+  double frame_jitter_ms = 0.0;                // capture time's spread around the nominal rate, 1 sigma
+  double frame_drop_rate = 0.0;                // share of frames never delivered
+};
+
+// The values of one noise profile: "clean" (every error 0) or "realistic"
+// (a small multirotor's, docs/simulator.md). A scenario's noise section
+// starts from its "profile" and its own keys override.
+NoiseOptions noise_profile(const std::string& name);
+
+// Relief under the flight (docs/simulator.md, "Terrain").
+struct TerrainOptions {
+  std::string dem;              // a DEM/DSM raster (any GDAL format), metres
+  double relief_m = 0.0;        // else, when > 0: synthetic relief of this height range over the imagery ...
+  double wavelength_m = 800.0;  // ... its largest hills' size ...
+  double hurst = 0.8;           // ... and roughness (fractal Hurst exponent; real terrain 0.7-0.9)
+  double px_per_m = 0.5;        // the heights' grid (no finer than the map's)
+
+  bool enabled() const { return !dem.empty() || relief_m > 0.0; }
 };
 
 // A scenario file (../shared/docs/evaluation.md); relative paths resolve
@@ -50,6 +86,8 @@ struct Scenario {
   TrajectoryOptions trajectory;
   CameraOptions camera;
   NoiseOptions noise;
+  std::string noise_profile = "clean";
+  TerrainOptions terrain;
   double imu_rate_hz = 50.0;
   double altitude_rate_hz = 20.0;
   int max_frames = 0;  // 0: all
