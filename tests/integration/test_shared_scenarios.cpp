@@ -16,10 +16,16 @@ namespace fs = std::filesystem;
 
 TEST(SharedScenarios, EveryStandardScenarioLoadsUnderItsName) {
   HOPNAV_REQUIRE_SHARED_DATA();
-  for (const char* name : {"turku-single", "levir-2date", "sentinel-2date", "demo", "levir-high", "levir-low"}) {
+  for (const char* name : {"turku-single", "levir-2date", "sentinel-2date", "demo", "levir-high", "levir-low",
+                           "levir-hills", "clean/turku-single", "clean/levir-2date", "clean/sentinel-2date",
+                           "clean/levir-high", "clean/levir-low"}) {
     const hopnav::Scenario s =
         hopnav::Scenario::load(hopnav::test::repo_path(std::string("config/scenarios/") + name + ".json"));
-    EXPECT_EQ(s.name, name);
+    const std::string stem = fs::path(name).filename().string();
+    EXPECT_EQ(s.name, stem);
+    // The standard flights use the realistic profile, their clean/ twins and the demo the clean one.
+    const bool clean = std::string(name).rfind("clean/", 0) == 0 || stem == "demo";
+    EXPECT_EQ(s.noise_profile, clean ? "clean" : "realistic") << name;
     for (const auto& r : s.map.rasters) EXPECT_TRUE(fs::exists(r)) << r;
     for (const auto& r : s.world.rasters) EXPECT_TRUE(fs::exists(r)) << r;
     if (s.trajectory.kind == "log") {
@@ -81,14 +87,17 @@ TEST(SharedScenarios, TurkuFlightIsPlacedOnTheMapAndRendered) {
 // share of the frames is registered, and no fix is far off. (Optical flow
 // alone from the same first fix barely drifts over 12 s of a rendered flight,
 // so it is no yardstick here; the whole flight's is in docs/evaluation.md.)
-// Measured: 40 % of the frames registered, largest error 4.7 m.
+// Measured: 40 % of the frames registered, largest error 4.7 m. The clean
+// profile's flight (the realistic one flies this stretch, the log's most
+// aggressive manoeuvre, with its flow breaking under the rolling shutter and
+// the AHRS errors: docs/evaluation.md has that whole flight).
 TEST(SharedScenarios, LowAltitudeTwoDateFlightRegistersWithTheDefaultConfig) {
   HOPNAV_REQUIRE_SHARED_DATA();
-  nlohmann::json j = hopnav::read_json_file(hopnav::test::repo_path("config/scenarios/levir-2date.json"));
+  nlohmann::json j = hopnav::read_json_file(hopnav::test::repo_path("config/scenarios/clean/levir-2date.json"));
   j["max_frames"] = 60;
   j["trajectory"]["from_index"] = 3200;  // cruising over the first tile
   j["trajectory"]["to_index"] = 3600;
-  const hopnav::Scenario s = hopnav::Scenario::from_json(j, hopnav::test::repo_path("config/scenarios"));
+  const hopnav::Scenario s = hopnav::Scenario::from_json(j, hopnav::test::repo_path("config/scenarios/clean"));
   const fs::path out = fs::temp_directory_path() / ("hopnav_levir_low_" + std::to_string(::getpid()));
   const auto summary = hopnav::simulate(s, out.string(), nullptr);
   EXPECT_LT(summary.mean_altitude_m, 95.0);
@@ -100,6 +109,7 @@ TEST(SharedScenarios, LowAltitudeTwoDateFlightRegistersWithTheDefaultConfig) {
               summary.mean_altitude_m, hop.registered, hop.scored, hop.rmse_m, hop.max_m, hop.wrong_fixes);
   EXPECT_EQ(hop.rejected.count("registration_frame_does_not_cover_the_window"), 0u);
   EXPECT_EQ(hop.windows.count(0), 0u) << "a frame was not matched for its window";
+  EXPECT_GT(hop.scored, 40) << "the first fix came late";
   EXPECT_GE(hop.registered, hop.scored / 4) << "registered " << hop.registered << " of " << hop.scored;
   EXPECT_LT(hop.max_m, 8.0);
 }

@@ -6,19 +6,25 @@
 #include <cmath>
 #include <filesystem>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "hopnav/config/json_reader.hpp"
 #include "hopnav/core/error.hpp"
 #include "hopnav/core/statistics.hpp"
+#include "hopnav/eval/evaluator.hpp"
 #include "hopnav/geo/terrain_io.hpp"
+#include "hopnav/sim/dataset.hpp"
 #include "hopnav/sim/frame_renderer.hpp"
 #include "hopnav/sim/frame_timing.hpp"
 #include "hopnav/sim/motion_blur.hpp"
 #include "hopnav/sim/photometric.hpp"
 #include "hopnav/sim/scenario.hpp"
 #include "hopnav/sim/sensors.hpp"
+#include "hopnav/sim/simulator.hpp"
 #include "hopnav/sim/synthetic_terrain.hpp"
 #include "hopnav/sim/trajectory.hpp"
+#include "support/demo_dataset.hpp"
 #include "support/demo_maps.hpp"
 
 namespace fs = std::filesystem;
@@ -323,4 +329,65 @@ TEST(SimRealism, RealisticProfileSetsEveryErrorAndKeysOverrideIt) {
   EXPECT_EQ(hopnav::Scenario::from_json(s.to_json(), "/tmp").noise.heading_error_deg, 5.0);
   j["terrain"]["hills"] = 3;
   EXPECT_THROW(hopnav::Scenario::from_json(j, "/tmp"), hopnav::Error);
+}
+
+// The demo flight with every error on and 300 m of synthetic hills: still one
+// set of bytes per seed, the terrain handed on as a DEM, the barometer zeroed
+// over the first frame's ground, and hop-eval's drift figures from the truth.
+TEST(SimRealism, RealisticFlightOverTerrainIsDeterministicAndHandsItsGroundOn) {
+  nlohmann::json j = hopnav::read_json_file(hopnav::test::repo_path("config/scenarios/demo.json"));
+  j["max_frames"] = 10;
+  j["noise"] = {{"profile", "realistic"}};
+  j["camera"]["distortion"] = {-0.34976, 0.13707, 0.00064, -0.00018, 0.0};
+  j["terrain"] = {{"relief_m", 300.0}, {"wavelength_m", 6000.0}, {"px_per_m", 0.02}};
+  const hopnav::Scenario s = hopnav::Scenario::from_json(j, hopnav::test::repo_path("config/scenarios"));
+  const fs::path a = fs::temp_directory_path() / ("hopnav_real_a_" + std::to_string(::getpid()));
+  const fs::path b = fs::temp_directory_path() / ("hopnav_real_b_" + std::to_string(::getpid()));
+  hopnav::simulate(s, a.string(), nullptr);
+  hopnav::simulate(s, b.string(), nullptr);
+  const hopnav::Dataset da = hopnav::read_dataset(a.string()), db = hopnav::read_dataset(b.string());
+  ASSERT_EQ(da.frames.size(), db.frames.size());
+  for (size_t k = 0; k < da.frames.size(); ++k) {
+    EXPECT_EQ(cv::norm(cv::imread(da.frame_path(da.frames[k]), cv::IMREAD_UNCHANGED),
+                       cv::imread(db.frame_path(db.frames[k]), cv::IMREAD_UNCHANGED), cv::NORM_INF), 0.0);
+  }
+  EXPECT_EQ(da.meta.dump(), db.meta.dump());
+  // Handed on: the lens and the ground.
+  EXPECT_EQ(da.meta["camera"]["distortion"].size(), 5u);
+  ASSERT_TRUE(da.meta["terrain"].is_object());
+  EXPECT_TRUE(da.meta["terrain"]["synthetic"].get<bool>());
+  EXPECT_NEAR(da.meta["terrain"]["relief_m"].get<double>(), 300.0, 1e-3);
+  const hopnav::Map map = hopnav::dataset_map(da);
+  const hopnav::Terrain ground = hopnav::load_terrain(a.string() + "/terrain.tif", hopnav::terrain_grid(map.grid(), 0.02));
+  // The barometer reads 0 over the first frame's ground: its first reading is
+  // that frame's true height above the ground, to the noise (0.3 m).
+  const hopnav::GroundTruthRecord& g0 = da.groundtruth.front();
+  const double zero = da.meta["terrain"]["altitude_zero_m"].get<double>();
+  EXPECT_NEAR(ground.height_at(map.pixel_to_local({g0.map_x_px, g0.map_y_px})), zero, 1.0);
+  EXPECT_NEAR(da.altitude.front().altitude_m, g0.alt_m, 1.5);
+  // The vehicle flies 2000 m above the highest ground: higher above the rest.
+  for (const auto& g : da.groundtruth) {
+    EXPECT_GE(g.alt_m, 2000.0 - 1e-6);
+    EXPECT_LE(g.alt_m, 2300.0 + 1e-6);
+  }
+  // Frames come late by the camera's offset: stamps are not on the 2 s grid.
+  EXPECT_NE((da.frames[1].t_ns - da.frames[0].t_ns) % 1000000, 0);
+  const hopnav::MethodReport flow = hopnav::run_method("of_only", da, map, hopnav::HopConfig::from_preset("hopnav"), nullptr);
+  ASSERT_GT(flow.scored, 3);
+  EXPECT_GT(flow.path_length_m, 500.0);
+  EXPECT_NEAR(flow.drift_percent, 100.0 * flow.rmse_m / flow.path_length_m, 1e-9);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(SimRealism, HopWithTheDatasetsDemNeedsADatasetRenderedOverTerrain) {
+  const hopnav::Dataset& flat = hopnav::test::demo_dataset();
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  EXPECT_TRUE(hopnav::method_config("hop", flat, config).map.dem.empty());
+  try {
+    hopnav::method_config("hop_dem", flat, config);
+    FAIL() << "hop_dem ran on a flat dataset";
+  } catch (const hopnav::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("terrain"), std::string::npos) << e.what();
+  }
 }

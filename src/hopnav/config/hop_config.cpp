@@ -40,6 +40,11 @@ HopConfig HopConfig::from_preset(const std::string& name) {
     // HOG on the same per-frame windows; sentinel-2date 26.3 m at 0.5 %
     // failures against 28.1 m at 9.1 %).
     c.localizer.matcher = "cfog";
+    // A MEMS AHRS's heading is off by 1-3 degrees (docs/simulator.md): a
+    // first fix across dates fails verification or lands off without the
+    // turn searched (levir-2date, 12 s at 85 m: no fix in 60 frames).
+    c.localizer.heading_search_deg = 4.0;
+    c.localizer.heading_search_step_deg = 2.0;
     return c;
   }
   throw Error("config: 'preset' = \"" + name + "\" is not one of: paper, hopnav");

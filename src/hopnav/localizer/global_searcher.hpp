@@ -24,7 +24,14 @@ struct GlobalSearchRequest {
   cv::Point2d offset_px;        // window centre minus the point below the camera, map px
   cv::Point2d near_px;          // the vehicle's place it searches around (radius_px > 0)
   double radius_px = 0.0;       // 0: the whole map
+  // The frame is also tried turned by each of these (degrees, counter-
+  // clockwise on the image about its centre); the best verified wins.
+  std::vector<double> turns_deg = {0.0};
 };
+
+// The rectified frame turned by `turn_deg` (counter-clockwise on the image)
+// about its centre, the window's; the frame itself when 0.
+RectifiedFrame turned(const RectifiedFrame& frame, double turn_deg);
 
 // What it found, for the searched frame (the localiser moves it on by the
 // flow to the frame that applies it).
@@ -37,6 +44,7 @@ struct GlobalSearchResult {
   double md = 1.0;              // the deciding distance (verification's where there is one)
   double psr = 0.0;
   double search_ms = 0.0;       // wall time of the search
+  double turn_deg = 0.0;        // the request's turn that found it
 };
 
 // The global search with its acceptance tests, on registrars and matchers of
@@ -54,6 +62,7 @@ class GlobalSearcher {
   GlobalSearchResult search(const GlobalSearchRequest& request);
 
  private:
+  GlobalSearchResult search_turned(const GlobalSearchRequest& request, const RectifiedFrame& frame);
   struct Layout {
     HopConfig config;
     std::unique_ptr<Registrar> registrar;

@@ -144,6 +144,8 @@ cv::Matx22d Localizer::fix_covariance(const FrameView& view, const LocalMatch& m
 
 void Localizer::mark_fixed(const Fix& fix) {
   track_ = Track{TrackState::registered, fix.position_px, fix.covariance_m2, 0.0, 0};
+  // The frames after it are rectified with the heading the fix found.
+  if (fix.turn_deg != 0.0) heading_turn_deg_ = heading_turn_deg_ + fix.turn_deg;
   held_by_flow_ = true;
 }
 
@@ -204,6 +206,13 @@ GlobalSearchRequest Localizer::global_request(const FrameView& view, const Frame
   request.offset_px = view.offset_px;
   request.near_px = near;
   request.radius_px = radius_m * map_.px_per_m();
+  // The turns tried, nearest first: 0, +step, -step, +2 step, ...
+  request.turns_deg = {0.0};
+  const double step = options_.heading_search_step_deg;
+  for (double turn = step; options_.heading_search_deg > 0.0 && turn <= options_.heading_search_deg + 1e-9; turn += step) {
+    request.turns_deg.push_back(turn);
+    request.turns_deg.push_back(-turn);
+  }
   return request;
 }
 
@@ -217,7 +226,7 @@ bool Localizer::global_fix(FrameView& view, const FrameMotion& m, cv::Point2d ne
   e.psr = r.psr;
   if (r.reason != Reason::none) count(r.reason);
   if (!r.fixed) return false;
-  *fix = Fix{r.position_px, fix_covariance(view, r.match)};
+  *fix = Fix{r.position_px, fix_covariance(view, r.match), r.turn_deg};
   return true;
 }
 
@@ -291,8 +300,9 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   const cv::Point2d offset_m = window_offset_m(camera_, attitude->attitude, *altitude, options_.geometry);
   m.window_offset_px = {offset_m.x * map_.px_per_m(), -offset_m.y * map_.px_per_m()};
   m.altitude_m = *altitude;
-  m.rectified = rectify_frame(grey, camera_, attitude->attitude, *altitude, map_.px_per_m(), side,
-                              camera_.distortion, offset_m);
+  m.rectified = turned(rectify_frame(grey, camera_, attitude->attitude, *altitude, map_.px_per_m(), side,
+                                      camera_.distortion, offset_m),
+                        heading_turn_deg_);
   m.times.rectify_ms = ms_since(t);
   m.layout = choose_layout(m.rectified, hog_layouts_, options_.min_coverage);
   // A frame too small for every window (very low altitude, steep tilt)
@@ -413,7 +423,11 @@ std::optional<Localizer::Fix> Localizer::confirm_global(FrameView& view, const G
   candidate.position_px += r.position_px;
   candidate.covariance_m2 += fix_covariance(view, r.match);
   Fix fix;
-  if (!match_near(view, candidate, e, &fix)) return std::nullopt;
+  // Confirmed on this frame turned as the search's frame was.
+  const RectifiedFrame frame = turned(view.frame, r.turn_deg);
+  FrameView confirming{frame, view.layout, view.offset_px, view.altitude_m};
+  if (!match_near(confirming, candidate, e, &fix)) return std::nullopt;
+  fix.turn_deg = r.turn_deg;
   // The frame reports the search that found the place (the local match
   // only confirmed it), as a frame of the inline schedule does.
   e.level = SearchLevel::global;

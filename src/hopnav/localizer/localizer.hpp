@@ -1,4 +1,5 @@
 #pragma once
+#include <atomic>
 #include "hopnav/geo/terrain.hpp"
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -167,6 +168,7 @@ class Localizer {
   struct Fix {
     cv::Point2d position_px;
     cv::Matx22d covariance_m2;
+    double turn_deg = 0.0;  // the heading turn a global search found it with (heading_search_deg)
   };
   // What the local search of one frame found near the track.
   struct NearTrack {
@@ -254,6 +256,10 @@ class Localizer {
   // map.dem's heights above its altitude zero (null: flat ground), and where
   // the registration stage last put the vehicle (local metres): the motion
   // stage reads the terrain there, a frame or two behind when pipelined.
+  // The turn the last global fix found between the rectified frames and the
+  // map (the AHRS heading's error): applied to every frame's rectification
+  // by the motion stage, set by the registration stage.
+  std::atomic<double> heading_turn_deg_{0.0};
   mutable std::mutex probe_mutex_;
   std::optional<cv::Point2d> terrain_probe_en_;
   std::array<int, kReasonCount> counts_{};

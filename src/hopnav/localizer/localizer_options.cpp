@@ -32,6 +32,8 @@ void LocalizerOptions::read(JsonReader& in) {
   md_rise_limit = in.number("md_rise_limit", md_rise_limit, 0.0, 1.0, "a local fix whose MD exceeds the median of the recent fixes' MD by more than this is rejected; 0 = off");
   md_history = in.integer("md_history", md_history, 1, 10000, "fixes in that median");
   global_min_psr = in.number("global_min_psr", global_min_psr, 0.0, 1000.0, "correlation PSR a global fix needs besides MD ≤ τ_d");
+  heading_search_deg = in.number("heading_search_deg", heading_search_deg, 0.0, 45.0, "a global search also tries the frame turned by up to this many degrees either way (the AHRS heading's error) and corrects the heading of the frames after it; 0 = off (paper)");
+  heading_search_step_deg = in.number("heading_search_step_deg", heading_search_step_deg, 0.1, 45.0, "the step of those turns, degrees");
   gate_sigmas = in.number("gate_sigmas", gate_sigmas, 0.0, 1000.0, "a local fix farther from the prediction than this many combined 1-sigmas is rejected; 0 = off");
   confirm_reinit = in.boolean("confirm_reinit", confirm_reinit, "a re-initialisation stands only if the next frame's local search confirms it; otherwise the track before it continues");
   reinit_jump_md_margin = in.number("reinit_jump_md_margin", reinit_jump_md_margin, -1.0, 1.0, "a re-initialisation beyond the local search's reach must have an MD this much below the track's own place; negative = off");
@@ -83,6 +85,8 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"md_rise_limit", md_rise_limit},
           {"md_history", md_history},
           {"global_min_psr", global_min_psr},
+          {"heading_search_deg", heading_search_deg},
+          {"heading_search_step_deg", heading_search_step_deg},
           {"gate_sigmas", gate_sigmas},
           {"confirm_reinit", confirm_reinit},
           {"reinit_jump_md_margin", reinit_jump_md_margin},

@@ -49,6 +49,14 @@ struct LocalizerOptions {
   // A global fix needs MD <= tau_d and a correlation PSR at least this high:
   // on two-date LEVIR crops right places scored 4-9, wrong ones 2.8-3.5.
   double global_min_psr = 4.0;
+  // An AHRS's heading is off by degrees (magnetometer), which turns the
+  // rectified frame against the map: a global search also tries the frame
+  // turned by every multiple of heading_search_step_deg up to
+  // heading_search_deg either way, keeps the best verified, and the heading
+  // correction it found is applied to the frames after it (their
+  // rectification and flow) until the next global fix. 0: off (the paper).
+  double heading_search_deg = 0.0;
+  double heading_search_step_deg = 2.0;
   // A local fix farther from the flow's prediction than this many combined
   // 1-sigmas is rejected (0: off; never with motion "none", whose prediction
   // carries no motion).
