@@ -47,9 +47,12 @@ struct UncertaintyOptions {
   // above it 1.2-1.9 m and none beyond 4 m.
   double weak_score_margin = 0.25;
   double weak_fix_sigma_px = 5.0;
-  // Roll and pitch error of the attitude the frames come with, 1-sigma: an
-  // autopilot's attitude estimate in flight holds 0.1-0.3 degrees.
-  double attitude_sigma_deg = 0.2;
+  // Roll and pitch error of the attitude the frames come with, 1-sigma. An
+  // autopilot's estimate aided by GPS holds 0.1-0.3 degrees; without GPS, as
+  // here, a MEMS AHRS's is 0.5-1 degree in manoeuvring flight
+  // (docs/simulator.md). Measured on the realistic turku-single: 0.2 put 31 %
+  // of the fixes beyond 3 sigma (NEES 8.2), 0.5 puts 0.1 % (NEES 1.85).
+  double attitude_sigma_deg = 0.5;
   int innovation_window = 50;  // innovations the scatter is measured over
   int innovation_min = 5;      // ... and needs before it is used
 
