@@ -292,6 +292,9 @@ int first_jumped_frame(const std::string& schedule) {
   hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   config.localizer.matcher = "hop";
   config.localizer.search_worker.schedule = schedule;
+  // The heading is exact here; turned searches of the half-and-half frames
+  // would only add places for the jump to go (the heading search has its own test).
+  config.localizer.heading_search_deg = 0.0;
   hopnav::Localizer loc(demo().map, config);
   const Flight f = straight_flight(16, 1000, 0.0);
   const Flight other = straight_flight(16, 0, 700.0);
@@ -431,4 +434,41 @@ TEST(LocalizerTerrain, HeightAboveGroundIsTheAltitudeMinusTheTerrainUnderTheTrac
   // change over the 160 m the vehicle moves per frame (3 m).
   const hopnav::FrameMotion tracked = loc.motion(7 * 2 * kSecond + 50000000, f.frames[7]);
   EXPECT_NEAR(tracked.altitude_m, 2000.0, 4.0);
+}
+
+// An AHRS heading 6 degrees off turns the rectified frames against the map:
+// with the heading search the global search finds the turn, the fix lands on
+// the truth and the frames after it are rectified turned by it.
+TEST(LocalizerHeading, GlobalSearchFindsTheHeadingErrorAndCorrectsTheFramesAfterIt) {
+  const hopnav::Map& map = demo().map;
+  const Flight f = straight_flight(8, 100, 0.0);
+  auto run = [&](double search_deg) {
+    hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+    config.localizer.search_worker.schedule = "inline";
+    config.localizer.heading_search_deg = search_deg;
+    config.localizer.heading_search_step_deg = 3.0;
+    hopnav::Localizer loc(map, config);
+    const auto q = hopnav::attitude_quaternion(0, 0, M_PI / 2 + 6.0 * M_PI / 180.0);
+    std::vector<double> errors;
+    for (int k = 0; k < 8; ++k) {
+      for (int i = -5; i <= 5; ++i) {
+        const std::int64_t t = k * 2 * kSecond + i * kSecond / 10 + 3000000;
+        loc.feed_attitude(t, q, Eigen::Vector3d::Zero());
+        loc.feed_altitude(t + 1000000, 2000.0);
+      }
+      const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
+      if (e.state == hopnav::TrackState::registered) {
+        errors.push_back(cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / map.px_per_m());
+      }
+    }
+    return errors;
+  };
+  const std::vector<double> searched = run(6.0);
+  ASSERT_GE(searched.size(), 5u);
+  for (double e : searched) EXPECT_LT(e, 60.0);  // 6 map px at 10 m
+  const std::vector<double> unsearched = run(0.0);
+  std::printf("heading 6 deg off: %zu fixes with the search (largest %.1f m), %zu without\n", searched.size(),
+              *std::max_element(searched.begin(), searched.end()), unsearched.size());
+  // Measured: 8 of 8 frames registered with it, none without.
+  EXPECT_LE(unsearched.size(), 2u);
 }

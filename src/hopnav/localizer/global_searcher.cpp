@@ -5,6 +5,12 @@
 #include <optional>
 
 namespace hopnav {
+namespace {
+// Two turns' peaks at the same place: within 3 % of the frame's side (6 px
+// of a 192-px window's frame), at least 4 px.
+constexpr double kAgreeShare = 0.03;
+constexpr double kMinAgreePx = 4.0;
+}  // namespace
 
 GlobalSearcher::GlobalSearcher(const Map& map, const HopConfig& config, const std::vector<HogOptions>& layouts)
     : global_min_psr_(config.localizer.global_min_psr),
@@ -31,17 +37,38 @@ RectifiedFrame turned(const RectifiedFrame& frame, double turn_deg) {
 
 GlobalSearchResult GlobalSearcher::search(const GlobalSearchRequest& request) {
   const auto start = std::chrono::steady_clock::now();
-  std::optional<GlobalSearchResult> best, first;
+  const auto timed = [&](GlobalSearchResult r) {
+    r.search_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  };
+  // The frame as it comes first: turns are tried only when it fails, so a
+  // frame the search already places is not given more chances to be wrong.
+  const GlobalSearchResult as_is = search_turned(request, request.frame);
+  if (as_is.fixed || request.turns_deg.size() <= 1) return timed(as_is);
+  std::vector<GlobalSearchResult> tried;
   for (double turn : request.turns_deg) {
+    if (turn == 0.0) continue;
     GlobalSearchResult r = search_turned(request, turned(request.frame, turn));
     r.turn_deg = turn;
-    if (!first) first = r;
-    // The turn whose verified peak stands out most from its surface.
-    if (r.fixed && (!best || r.psr > best->psr)) best = r;
+    tried.push_back(r);
   }
-  GlobalSearchResult out = best ? *best : *first;
-  out.search_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return out;
+  // Each turn is one more draw at a wrong place that passes the tests: a
+  // turned fix stands only where another turn's peak (verified or not, the
+  // frame as it came included) lies at the same place, as the right place's
+  // does under a turn of a few degrees and a wrong place's seldom does.
+  const double agree_px = std::max(kMinAgreePx, kAgreeShare * request.frame.image.cols);
+  const auto agreed = [&](const GlobalSearchResult& r) {
+    if (as_is.peak && cv::norm(*as_is.peak - r.position_px) <= agree_px) return true;
+    for (const auto& other : tried) {
+      if (&other != &r && other.peak && cv::norm(*other.peak - r.position_px) <= agree_px) return true;
+    }
+    return false;
+  };
+  const GlobalSearchResult* best = nullptr;
+  for (const auto& r : tried) {
+    if (r.fixed && agreed(r) && (!best || r.psr > best->psr)) best = &r;  // the most distinct peak
+  }
+  return timed(best ? *best : as_is);
 }
 
 GlobalSearchResult GlobalSearcher::search_turned(const GlobalSearchRequest& request, const RectifiedFrame& frame) {
@@ -56,6 +83,7 @@ GlobalSearchResult GlobalSearcher::search_turned(const GlobalSearchRequest& requ
   out.md = r.md;
   out.psr = r.psr;
   out.match.level = SearchLevel::global;
+  if (r.found) out.peak = r.centre - request.offset_px;
   if (!(matcher.verifies_global_peaks() ? r.found : r.fixed)) return done();
   if (r.psr < global_min_psr_) {
     out.reason = Reason::global_fix_weak_psr;

@@ -1,4 +1,5 @@
 #pragma once
+#include <optional>
 #include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -45,6 +46,7 @@ struct GlobalSearchResult {
   double psr = 0.0;
   double search_ms = 0.0;       // wall time of the search
   double turn_deg = 0.0;        // the request's turn that found it
+  std::optional<cv::Point2d> peak;  // the vehicle's place at the search's peak, verified or not
 };
 
 // The global search with its acceptance tests, on registrars and matchers of
