@@ -82,6 +82,13 @@ hopnav::PoseAt moving_east(double speed) {
   };
 }
 
+// Root mean square about 0 (the errors' spread: each is zero-mean).
+double rms(const std::vector<double>& v) {
+  double sum2 = 0;
+  for (double x : v) sum2 += x * x;
+  return std::sqrt(sum2 / static_cast<double>(v.size()));
+}
+
 double ncc(const cv::Mat& a, const cv::Mat& b) {
   cv::Mat r;
   cv::matchTemplate(a, b, r, cv::TM_CCOEFF_NORMED);
@@ -209,9 +216,7 @@ TEST(SimRealism, BarometerDriftsAsARandomWalkOfTheSizeAsked) {
     ends.push_back(s.back().altitude_m - 50.0);
   }
   // 0.1 m/sqrt(s) over 400 s: 2 m, to the 300 runs' sampling error.
-  double sum2 = 0;
-  for (double e : ends) sum2 += e * e;
-  EXPECT_NEAR(std::sqrt(sum2 / ends.size()), 2.0, 0.25);
+  EXPECT_NEAR(rms(ends), 2.0, 0.25);
 }
 
 TEST(SimRealism, GyroBiasStartsAndWalksAsAsked) {
@@ -226,11 +231,6 @@ TEST(SimRealism, GyroBiasStartsAndWalksAsAsked) {
     start.push_back(s.front().body_rates.z() / kDeg);
     walked.push_back((s.back().body_rates.z() - s.front().body_rates.z()) / kDeg);
   }
-  auto rms = [](const std::vector<double>& v) {
-    double s = 0;
-    for (double x : v) s += x * x;
-    return std::sqrt(s / v.size());
-  };
   EXPECT_NEAR(rms(start), 0.2, 0.03);
   EXPECT_NEAR(rms(walked), 0.01 * std::sqrt(400.0), 0.03);  // 0.2 deg/s after 400 s
 }
@@ -250,13 +250,8 @@ TEST(SimRealism, AhrsHeadingErrorWandersWithTheSpreadAndTimeAsked) {
     yaw.push_back((y - 0.4) / kDeg);
     roll.push_back(r / kDeg);
   }
-  auto spread = [](const std::vector<double>& v) {
-    double s = 0;
-    for (double x : v) s += x * x;
-    return std::sqrt(s / v.size());
-  };
-  EXPECT_NEAR(spread(yaw), 2.0, 0.35);  // yaw worst ...
-  EXPECT_NEAR(spread(roll), 0.5, 0.1);  // ... tilt a quarter of it
+  EXPECT_NEAR(rms(yaw), 2.0, 0.35);  // yaw worst ...
+  EXPECT_NEAR(rms(roll), 0.5, 0.1);  // ... tilt a quarter of it
   // Correlated over tau: the autocorrelation at one tau is about 1/e.
   const size_t lag = 150;  // 30 s at 5 Hz
   double c0 = 0, c1 = 0;
