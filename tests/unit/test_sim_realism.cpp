@@ -273,7 +273,9 @@ TEST(SimRealism, FramesAreOffsetJitteredAndDroppedAsAsked) {
     EXPECT_NEAR(t[k].stamp_s - t[k].capture_s, 0.015, 1e-12);
     const double jitter = t[k].capture_s - (100.0 + std::round((t[k].capture_s - 100.0) * 5.0) / 5.0);
     sum2 += jitter * jitter;
-    if (k > 0) EXPECT_GT(t[k].capture_s, t[k - 1].capture_s);
+    if (k > 0) {
+      EXPECT_GT(t[k].capture_s, t[k - 1].capture_s);
+    }
   }
   EXPECT_NEAR(std::sqrt(sum2 / t.size()), 0.003, 0.0003);
   // The clean profile: the nominal times, stamped as captured.

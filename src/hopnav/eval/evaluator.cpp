@@ -47,6 +47,20 @@ HopConfig with_dataset_camera(HopConfig config, const Dataset& d) {
   return config;
 }
 
+namespace {
+// The DEM a dataset was rendered over and the height its barometer reads 0
+// at (meta.json "terrain"), or none for flat ground.
+struct DatasetDem {
+  std::string path;
+  double altitude_zero_m = 0.0;
+};
+std::optional<DatasetDem> dataset_dem(const Dataset& d) {
+  const nlohmann::json& t = d.meta.value("terrain", nlohmann::json());
+  if (!t.is_object()) return std::nullopt;
+  return DatasetDem{d.folder + "/" + t.at("dem").get<std::string>(), t.at("altitude_zero_m").get<double>()};
+}
+}  // namespace
+
 const std::vector<std::string>& method_names() {
   static const std::vector<std::string> names = {"hop", "hop_dem", "hop_no_of", "of_only", "hog", "cfog", "ncc", "gncc", "orb", "sift"};
   return names;
@@ -93,10 +107,10 @@ HopConfig method_config(const std::string& method, const Dataset& d, const HopCo
   c.localizer = method_options(method, config.localizer);
   if (method == "hop_dem") {
     // HOP given the terrain the flight was rendered over, as map.dem.
-    const nlohmann::json& t = d.meta.value("terrain", nlohmann::json());
-    if (!t.is_object()) throw Error("eval: method 'hop_dem' needs a dataset rendered over terrain (scenario 'terrain')");
-    c.map.dem = d.folder + "/" + t.at("dem").get<std::string>();
-    c.map.dem_altitude_zero_m = t.at("altitude_zero_m").get<double>();
+    const std::optional<DatasetDem> dem = dataset_dem(d);
+    if (!dem) throw Error("eval: method 'hop_dem' needs a dataset rendered over terrain (scenario 'terrain')");
+    c.map.dem = dem->path;
+    c.map.dem_altitude_zero_m = dem->altitude_zero_m;
   }
   return c;
 }
@@ -132,12 +146,11 @@ nlohmann::json CovarianceConsistency::to_json() const {
 
 std::vector<double> frame_relief_m(const Dataset& d, const Map& map) {
   std::vector<double> relief(d.groundtruth.size(), 0.0);
-  const nlohmann::json& t = d.meta.value("terrain", nlohmann::json());
-  if (!t.is_object()) return relief;
+  const std::optional<DatasetDem> dem = dataset_dem(d);
+  if (!dem) return relief;
   const double terrain_ppm = d.meta.at("scenario").at("terrain").at("px_per_m").get<double>();
-  const Terrain terrain = load_terrain(d.folder + "/" + t.at("dem").get<std::string>(), terrain_grid(map.grid(), terrain_ppm));
-  const CameraOptions camera = dataset_camera(d);
-  const double half_per_m = std::max(camera.width / camera.fx, camera.height / camera.fy) / 2.0;
+  const Terrain terrain = load_terrain(dem->path, terrain_grid(map.grid(), terrain_ppm));
+  const double half_per_m = footprint_half_per_m(dataset_camera(d));
   for (size_t k = 0; k < d.groundtruth.size(); ++k) {
     const GroundTruthRecord& g = d.groundtruth[k];
     const cv::Point2d en = map.pixel_to_local({g.map_x_px, g.map_y_px});

@@ -1,5 +1,7 @@
 #include "hopnav/frame/camera_model.hpp"
 
+#include <algorithm>
+
 #include "hopnav/config/json_reader.hpp"
 #include "hopnav/core/error.hpp"
 
@@ -46,6 +48,15 @@ Eigen::Matrix3d ground_from_frame(const CameraOptions& c, const CameraPose& pose
   intersect << pose.altitude, 0, pose.east_north.x, 0, pose.altitude, pose.east_north.y, 0, 0, 1;
   return intersect * ned_to_end * pose.attitude.toRotationMatrix() * body_from_camera() * k_inverse;
 }
+
+cv::Matx33d to_matx(const Eigen::Matrix3d& h) {
+  cv::Matx33d m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = h(r, c);
+  return m;
+}
+
+double footprint_half_per_m(const CameraOptions& c) { return std::max(c.width / c.fx, c.height / c.fy) / 2.0; }
 
 Eigen::Matrix3d grid_from_ground(const MapGrid& g) {
   Eigen::Matrix3d m;

@@ -45,6 +45,13 @@ Eigen::Matrix3d ground_from_frame(const CameraOptions& camera, const CameraPose&
 // Homography from ground (east, north, 1) metres to pixels of a map grid.
 Eigen::Matrix3d grid_from_ground(const MapGrid& grid);
 
+// A homography as OpenCV's warp functions take it.
+cv::Matx33d to_matx(const Eigen::Matrix3d& h);
+
+// Half the larger side of a level frame's ground footprint per metre of
+// height: a box of this half-size times the height holds what it sees.
+double footprint_half_per_m(const CameraOptions& camera);
+
 // The ground point seen at a frame pixel; empty when the ray misses the ground.
 std::optional<cv::Point2d> ground_point(const CameraOptions& camera, const CameraPose& pose, cv::Point2d pixel);
 

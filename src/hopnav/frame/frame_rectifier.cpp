@@ -93,11 +93,7 @@ RectifiedFrame rectify_frame(const cv::Mat& raw, const CameraOptions& camera, co
   cv::Mat source = raw;
   if (distortion.empty()) {
     for (int i = 0; i < level; ++i) cv::pyrDown(source, source);
-    const Eigen::Matrix3d h = to_pyramid_level(level) * frame_from_out;
-    cv::Matx33d hm;
-    for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 3; ++k) hm(r, k) = h(r, k);
-    cv::warpPerspective(source, out.image, hm, cv::Size(side, side), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+    cv::warpPerspective(source, out.image, to_matx(to_pyramid_level(level) * frame_from_out), cv::Size(side, side), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
                         cv::BORDER_CONSTANT, cv::Scalar(0));
     out.covered = covered_by(frame_from_out, raw.size(), side);
     return out;

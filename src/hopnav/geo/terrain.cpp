@@ -25,8 +25,8 @@ double Terrain::height_at(cv::Point2d en) const {
   // Cell centres sit at half-cell offsets from the outer corner.
   const double x = std::clamp((en.x - grid_.origin_east) * grid_.px_per_m - 0.5, 0.0, grid_.width - 1.0);
   const double y = std::clamp((grid_.origin_north - en.y) * grid_.px_per_m - 0.5, 0.0, grid_.height - 1.0);
-  const int x0 = std::min(static_cast<int>(x), grid_.width - 2 < 0 ? 0 : grid_.width - 2);
-  const int y0 = std::min(static_cast<int>(y), grid_.height - 2 < 0 ? 0 : grid_.height - 2);
+  const int x0 = std::min(static_cast<int>(x), std::max(0, grid_.width - 2));
+  const int y0 = std::min(static_cast<int>(y), std::max(0, grid_.height - 2));
   const int x1 = std::min(x0 + 1, grid_.width - 1), y1 = std::min(y0 + 1, grid_.height - 1);
   const double fx = x - x0, fy = y - y0;
   const float* r0 = height_.ptr<float>(y0);
@@ -54,6 +54,10 @@ double Terrain::mean_around(cv::Point2d en, double half_m) const {
                      integral_.at<double>(b.y, b.x + b.width) - integral_.at<double>(b.y + b.height, b.x);
   return sum / b.area();
 }
+
+double Terrain::mean() const { return integral_.at<double>(grid_.height, grid_.width) / height_.total(); }
+
+Terrain Terrain::raised(double by_m) const { return Terrain(grid_, cv::Mat(height_ + by_m)); }
 
 double Terrain::relief_around(cv::Point2d en, double half_m) const {
   double lo = 0.0, hi = 0.0;

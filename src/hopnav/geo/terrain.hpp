@@ -26,6 +26,10 @@ class Terrain {
   double mean_around(cv::Point2d east_north, double half_m) const;
   // Highest minus lowest height over the same box (the relief under a footprint).
   double relief_around(cv::Point2d east_north, double half_m) const;
+  // The mean height of the whole grid.
+  double mean() const;
+  // The same ground with every height `by_m` higher (a change of zero).
+  Terrain raised(double by_m) const;
   double lowest() const { return lowest_; }
   double highest() const { return highest_; }
 

@@ -49,11 +49,10 @@ void write_terrain_geotiff(const Terrain& terrain, const std::string& file) {
   out.reset();
 }
 
-
 std::shared_ptr<const Terrain> load_map_terrain(const MapOptions& options, const MapGrid& map_grid) {
   if (options.dem.empty()) return nullptr;
-  const Terrain dem = load_terrain(options.dem, terrain_grid(map_grid, kTerrainPxPerM));
-  return std::make_shared<const Terrain>(dem.grid(), cv::Mat(dem.heights() - options.dem_altitude_zero_m));
+  return std::make_shared<const Terrain>(
+      load_terrain(options.dem, terrain_grid(map_grid, kTerrainPxPerM)).raised(-options.dem_altitude_zero_m));
 }
 
 }  // namespace hopnav

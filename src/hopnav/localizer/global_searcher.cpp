@@ -76,7 +76,6 @@ GlobalSearchResult GlobalSearcher::search_turned(const GlobalSearchRequest& requ
   out.id = request.id;
   Layout& layout = *layouts_.at(static_cast<size_t>(request.layout));
   Matcher& matcher = *layout.matcher;
-  const auto done = [&]() { return out; };
   // A matcher that verifies the peak itself needs no HOG MD there.
   const Registration r = layout.registrar->locate_global(frame.image, request.near_px + request.offset_px,
                                                          request.radius_px, !matcher.verifies_global_peaks());
@@ -84,10 +83,10 @@ GlobalSearchResult GlobalSearcher::search_turned(const GlobalSearchRequest& requ
   out.psr = r.psr;
   out.match.level = SearchLevel::global;
   if (r.found) out.peak = r.centre - request.offset_px;
-  if (!(matcher.verifies_global_peaks() ? r.found : r.fixed)) return done();
+  if (!(matcher.verifies_global_peaks() ? r.found : r.fixed)) return out;
   if (r.psr < global_min_psr_) {
     out.reason = Reason::global_fix_weak_psr;
-    return done();
+    return out;
   }
   if (!matcher.verifies_global_peaks()) {
     out.match.fixed = true;  // no covariance of its own: the fixed sigma
@@ -101,13 +100,13 @@ GlobalSearchResult GlobalSearcher::search_turned(const GlobalSearchRequest& requ
     out.psr = out.match.psr;
     if (!out.match.fixed) {
       out.reason = Reason::global_peak_not_verified;
-      return done();
+      return out;
     }
   }
   out.match.level = SearchLevel::global;
   out.fixed = true;
   out.position_px = out.match.centre - request.offset_px;
-  return done();
+  return out;
 }
 
 }  // namespace hopnav

@@ -1,7 +1,7 @@
 #pragma once
-#include <optional>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <opencv2/core.hpp>
 #include <vector>
 

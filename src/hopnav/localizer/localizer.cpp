@@ -246,16 +246,13 @@ double Localizer::height_above_ground(double altitude_m) const {
   }
   // Before the first fix the vehicle may be anywhere on the map: the map's
   // mean ground is the best guess.
-  const MapGrid& g = terrain_->grid();
-  const cv::Point2d centre(g.origin_east + g.width / g.px_per_m / 2.0, g.origin_north - g.height / g.px_per_m / 2.0);
-  const cv::Point2d at = probe.value_or(centre);
-  const double whole_map = std::max(g.width, g.height) / g.px_per_m;
+  if (!probe) return std::max(altitude_m - terrain_->mean(), kMinHeightM);
   // The footprint's half-size follows the height, which follows the ground
   // under the footprint: two rounds settle it.
-  double height = altitude_m - (probe ? terrain_->height_at(at) : terrain_->mean_around(at, whole_map));
-  for (int round = 0; round < 2 && probe; ++round) {
-    const double half_m = std::max(height, kMinHeightM) * std::max(camera_.width / camera_.fx, camera_.height / camera_.fy) / 2.0;
-    height = altitude_m - terrain_->mean_around(at, half_m);
+  double height = altitude_m - terrain_->height_at(*probe);
+  for (int round = 0; round < 2; ++round) {
+    const double half_m = std::max(height, kMinHeightM) * footprint_half_per_m(camera_);
+    height = altitude_m - terrain_->mean_around(*probe, half_m);
   }
   return std::max(height, kMinHeightM);
 }
@@ -281,7 +278,7 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   if (!attitude) return reject_motion(m, Reason::no_attitude_at_frame_time);
   const auto measured_altitude = altitude_.at(t_ns, gap);
   if (!measured_altitude) return reject_motion(m, Reason::no_altitude_at_frame_time);
-  const std::optional<double> altitude = height_above_ground(*measured_altitude);
+  const double altitude = height_above_ground(*measured_altitude);
 
   const double since_last_s = static_cast<double>(t_ns - last_frame_ns_) * 1e-9;
   if (have_previous_ && since_last_s > options_.max_frame_gap_s) {
@@ -297,10 +294,10 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   // Rectified around where the window goes, large enough for the largest
   // layout; the largest window the frame covers is matched.
   const int side = hog_layouts_.front().window + 2 * options_.frame_margin_px;
-  const cv::Point2d offset_m = window_offset_m(camera_, attitude->attitude, *altitude, options_.geometry);
+  const cv::Point2d offset_m = window_offset_m(camera_, attitude->attitude, altitude, options_.geometry);
   m.window_offset_px = {offset_m.x * map_.px_per_m(), -offset_m.y * map_.px_per_m()};
-  m.altitude_m = *altitude;
-  m.rectified = turned(rectify_frame(grey, camera_, attitude->attitude, *altitude, map_.px_per_m(), side,
+  m.altitude_m = altitude;
+  m.rectified = turned(rectify_frame(grey, camera_, attitude->attitude, altitude, map_.px_per_m(), side,
                                       camera_.distortion, offset_m),
                         heading_turn_deg_);
   m.times.rectify_ms = ms_since(t);
@@ -338,7 +335,7 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   m.times.flow_ms = ms_since(t);
   last_frame_ns_ = t_ns;
   previous_attitude_ = *attitude;
-  previous_altitude_ = *altitude;
+  previous_altitude_ = altitude;
   have_previous_ = true;
   m.times.total_ms = ms_since(start);
   m.times.cpu_ms = thread_cpu_ms() - cpu_start;

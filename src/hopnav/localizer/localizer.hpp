@@ -1,7 +1,6 @@
 #pragma once
-#include <atomic>
-#include "hopnav/geo/terrain.hpp"
 #include <Eigen/Geometry>
+#include <atomic>
 #include <cstdint>
 #include <array>
 #include <deque>
@@ -18,6 +17,7 @@
 #include "hopnav/frame/camera_model.hpp"
 #include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/geo/map.hpp"
+#include "hopnav/geo/terrain.hpp"
 #include "hopnav/localizer/localizer_options.hpp"
 #include "hopnav/localizer/global_searcher.hpp"
 #include "hopnav/localizer/matcher.hpp"
@@ -253,13 +253,12 @@ class Localizer {
   AttitudeBuffer attitude_;
   ScalarBuffer altitude_;
   mutable std::mutex counts_mutex_;
-  // map.dem's heights above its altitude zero (null: flat ground), and where
-  // the registration stage last put the vehicle (local metres): the motion
-  // stage reads the terrain there, a frame or two behind when pipelined.
   // The turn the last global fix found between the rectified frames and the
   // map (the AHRS heading's error): applied to every frame's rectification
   // by the motion stage, set by the registration stage.
   std::atomic<double> heading_turn_deg_{0.0};
+  // Where the registration stage last put the vehicle (local metres): the
+  // motion stage reads terrain_ there, a frame or two behind when pipelined.
   mutable std::mutex probe_mutex_;
   std::optional<cv::Point2d> terrain_probe_en_;
   std::array<int, kReasonCount> counts_{};

@@ -18,13 +18,6 @@ constexpr int kTerrainSteps = 8;
 // A ray this close to the horizon sees nothing of the world.
 constexpr double kMinDown = 1e-6;
 
-cv::Matx33d to_matx(const Eigen::Matrix3d& h) {
-  cv::Matx33d m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m(r, c) = h(r, c);
-  return m;
-}
-
 // Camera axes into (east, north, down).
 Eigen::Matrix3d end_from_camera(const CameraPose& pose) {
   Eigen::Matrix3d ned_to_end;

@@ -47,7 +47,7 @@ std::unique_ptr<Terrain> make_terrain(const Scenario& s, const Map& map, double*
     t = synthetic_terrain(grid, s.terrain, rng);
   }
   *lowest_abs = t.lowest();
-  return std::make_unique<Terrain>(grid, cv::Mat(t.heights() - t.lowest()));
+  return std::make_unique<Terrain>(t.raised(-t.lowest()));
 }
 
 // The same path `lift_m` higher: a vehicle flying the log's altitudes above
@@ -190,7 +190,7 @@ SimulationSummary simulate(const Scenario& s, const std::string& out_dir, const 
     // The heights as a DEM a localiser can take (map.dem), in absolute
     // metres, and the height at which the barometer reads 0.
     const std::string dem = "terrain.tif";
-    write_terrain_geotiff(Terrain(terrain->grid(), cv::Mat(terrain->heights() + terrain_lowest_abs)), out_dir + "/" + dem);
+    write_terrain_geotiff(terrain->raised(terrain_lowest_abs), out_dir + "/" + dem);
     terrain_meta = {{"dem", dem},
                     {"synthetic", s.terrain.dem.empty()},
                     {"altitude_zero_m", baro_zero + terrain_lowest_abs},
