@@ -18,7 +18,8 @@ Runs each method over the dataset folder (made by hop-sim) in one process, on
 one thread, and prints a table of horizontal errors against ground truth
 (after the first fix), registration failures, wrong fixes and time per frame.
 --frames-csv writes one row per method and frame (state, level, window, MD,
-PSR, error) for reading the failures behind a figure.
+PSR, error, the local search's best place and why it was refused) for reading
+the failures behind a figure.
 )";
 
 int run(int argc, char** argv) {
@@ -112,7 +113,7 @@ int run(int argc, char** argv) {
   }
   if (args.has("frames-csv")) {
     std::ofstream csv(args.one("frames-csv"));
-    csv << "method,frame,t_s,accepted,reason,state,level,window_px,md,psr,sigma_m,cov_ee,cov_en,cov_nn,error_m,truth_x,truth_y,x,y\n";
+    csv << "method,frame,t_s,accepted,reason,state,level,window_px,md,psr,sigma_m,cov_ee,cov_en,cov_nn,error_m,truth_x,truth_y,x,y,match_x,match_y,match_refused\n";
     for (const auto& r : reports) {
       for (size_t k = 0; k < r.frames.size(); ++k) {
         const hopnav::FrameOutcome& f = r.frames[k];
@@ -121,7 +122,8 @@ int run(int argc, char** argv) {
             << ',' << hopnav::to_string(e.state) << ',' << hopnav::to_string(e.level) << ',' << e.window_px << ','
             << e.md << ',' << e.psr << ',' << e.sigma_m() << ',' << e.covariance_en_m2(0, 0) << ','
             << e.covariance_en_m2(0, 1) << ',' << e.covariance_en_m2(1, 1) << ',' << (e.has_position ? f.error_m : -1.0) << ','
-            << f.truth_px.x << ',' << f.truth_px.y << ',' << e.map_px.x << ',' << e.map_px.y << '\n';
+            << f.truth_px.x << ',' << f.truth_px.y << ',' << e.map_px.x << ',' << e.map_px.y << ',' << e.match_px.x << ','
+            << e.match_px.y << ',' << hopnav::name_of(e.match_refused) << '\n';
       }
     }
     std::printf("frames: %s\n", args.one("frames-csv").c_str());

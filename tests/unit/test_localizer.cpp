@@ -472,3 +472,65 @@ TEST(LocalizerHeading, GlobalSearchFindsTheHeadingErrorAndCorrectsTheFramesAfter
   // Measured: 8 of 8 frames registered with it, none without.
   EXPECT_LE(unsearched.size(), 2u);
 }
+
+// A barometer reads the height above the take-off ground: here 20 % more than
+// the vehicle's true height above the ground it flies over from frame 3 on
+// (the ground rose). Frames rectified at that height are too small against
+// the map; with the height search a failed local search finds the frame at
+// the height it was taken from, and the frames after it take that height.
+TEST(LocalizerHeight, FailedLocalSearchFindsTheHeightAboveTheGroundAndCorrectsTheFramesAfterIt) {
+  const hopnav::Map& map = demo().map;
+  constexpr int kFrames = 12;
+  constexpr int kRiseAt = 3;
+  constexpr double kTrueHeightM = 2000.0, kReadHeightM = 2400.0;
+  const Flight f = straight_flight(kFrames, 100, 0.0);
+  struct Run {
+    int registered_after_rise = 0;
+    int corrections = 0;
+    int refused = 0;  // local searches the matcher's own test refused
+    double last_height_m = 0.0;
+    double largest_error_m = 0.0;
+  };
+  auto run = [&](double search_percent) {
+    hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+    config.localizer.search_worker.schedule = "inline";
+    config.localizer.height_search_percent = search_percent;
+    hopnav::Localizer loc(map, config);
+    const auto q = hopnav::attitude_quaternion(0, 0, M_PI / 2);
+    Run r;
+    for (int k = 0; k < kFrames; ++k) {
+      for (int i = -5; i <= 5; ++i) {
+        const std::int64_t t = k * 2 * kSecond + i * kSecond / 10 + 3000000;
+        loc.feed_attitude(t, q, Eigen::Vector3d::Zero());
+        loc.feed_altitude(t + 1000000, k >= kRiseAt ? kReadHeightM : kTrueHeightM);
+      }
+      const hopnav::FrameMotion m = loc.motion(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
+      r.last_height_m = m.altitude_m;
+      const hopnav::Estimate e = loc.register_motion(m);
+      if (k >= kRiseAt && e.state == hopnav::TrackState::registered) {
+        ++r.registered_after_rise;
+        const double error_m = cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / map.px_per_m();
+        r.largest_error_m = std::max(r.largest_error_m, error_m);
+      }
+    }
+    const auto counts = loc.rejected();
+    const auto counted = [&](const char* reason) { return counts.count(reason) ? counts.at(reason) : 0; };
+    r.corrections = counted("registration_height_corrected");
+    r.refused = counted("registration_match_weak") + counted("registration_match_not_distinct");
+    return r;
+  };
+  const Run searched = run(20.0);
+  const Run unsearched = run(0.0);
+  std::printf("baro 20 %% high: with the search %d of %d frames registered (largest error %.1f m), %d corrections, "
+              "last height %.0f m; without %d registered, height %.0f m\n",
+              searched.registered_after_rise, kFrames - kRiseAt, searched.largest_error_m, searched.corrections,
+              searched.last_height_m, unsearched.registered_after_rise, unsearched.last_height_m);
+  EXPECT_GE(searched.corrections, 1);
+  EXPECT_GT(searched.registered_after_rise, unsearched.registered_after_rise + 3);
+  EXPECT_LT(searched.largest_error_m, 60.0);  // 6 map px at 10 m
+  // Closer to the true height than the barometer by at least half the way.
+  EXPECT_LT(std::abs(searched.last_height_m - kTrueHeightM), 0.5 * (kReadHeightM - kTrueHeightM));
+  EXPECT_DOUBLE_EQ(unsearched.last_height_m, kReadHeightM);
+  // Each failed local search is counted with the matcher's reason.
+  EXPECT_GE(unsearched.refused, kFrames - kRiseAt - 2);
+}

@@ -45,6 +45,11 @@ HopConfig HopConfig::from_preset(const std::string& name) {
     // turn searched (levir-2date, 12 s at 85 m: no fix in 60 frames).
     c.localizer.heading_search_deg = 4.0;
     c.localizer.heading_search_step_deg = 2.0;
+    // A barometer measures height above the take-off ground: over relief
+    // without a DEM the frame's scale is off by the relief's share of the
+    // height (levir-low, 15 m under 40 m: 8.3 % wrong fixes without it).
+    c.localizer.height_search_percent = 20.0;
+    c.localizer.height_search_step_percent = 10.0;
     return c;
   }
   throw Error("config: 'preset' = \"" + name + "\" is not one of: paper, hopnav");

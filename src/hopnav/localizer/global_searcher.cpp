@@ -35,6 +35,16 @@ RectifiedFrame turned(const RectifiedFrame& frame, double turn_deg) {
   return out;
 }
 
+RectifiedFrame scaled(const RectifiedFrame& frame, double scale) {
+  if (scale == 1.0) return frame;
+  const cv::Point2f centre((frame.image.cols - 1) / 2.0F, (frame.image.rows - 1) / 2.0F);
+  const cv::Mat magnify = cv::getRotationMatrix2D(centre, 0.0, scale);
+  RectifiedFrame out;
+  cv::warpAffine(frame.image, out.image, magnify, frame.image.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  cv::warpAffine(frame.covered, out.covered, magnify, frame.covered.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT);
+  return out;
+}
+
 GlobalSearchResult GlobalSearcher::search(const GlobalSearchRequest& request) {
   const auto start = std::chrono::steady_clock::now();
   const auto timed = [&](GlobalSearchResult r) {

@@ -33,6 +33,9 @@ struct GlobalSearchRequest {
 // The rectified frame turned by `turn_deg` (counter-clockwise on the image)
 // about its centre, the window's; the frame itself when 0.
 RectifiedFrame turned(const RectifiedFrame& frame, double turn_deg);
+// The rectified frame as rectified from `scale` times the height it was: its
+// ground magnified by `scale` about the frame's centre (the window's).
+RectifiedFrame scaled(const RectifiedFrame& frame, double scale);
 
 // What it found, for the searched frame (the localiser moves it on by the
 // flow to the frame that applies it).

@@ -1,5 +1,6 @@
 #include "hopnav/localizer/localizer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -29,6 +30,20 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 constexpr double kRadiusSigmas = 3.0;
 // The MD history is trusted for the rise test from this many fixes.
 constexpr size_t kMinMdHistory = 5;
+// Two heights' local peaks at the same place: within this share of the
+// window's side (8 px of a 192-px window), at least 4 px.
+constexpr double kHeightAgreeShare = 0.04;
+constexpr double kMinHeightAgreePx = 4.0;
+// The smallest height a search tries, as a share of the frame's.
+constexpr double kMinHeightScale = 0.3;
+
+// The vertex of the parabola through (-1, below), (0, at), (1, above), in
+// steps, within half a step of 0; 0 where the three make no minimum.
+double parabola_minimum(double below, double at, double above) {
+  const double curvature = below - 2.0 * at + above;
+  if (!(curvature > 0.0)) return 0.0;
+  return std::clamp(0.5 * (below - above) / curvature, -0.5, 0.5);
+}
 }  // namespace
 
 std::string to_string(TrackState s) {
@@ -172,7 +187,12 @@ bool Localizer::match_near(FrameView& view, const Track& track, Estimate& e, Fix
   e.psr = r.psr;
   e.evaluated = r.evaluated;
   e.inliers = r.inliers;
-  if (!r.fixed) return false;
+  e.match_refused = r.refused;
+  if (r.refused != Reason::registration_search_off_map) e.match_px = r.centre - view.offset_px;
+  if (!r.fixed) {
+    if (r.refused != Reason::none) count(r.refused);
+    return false;
+  }
   const cv::Point2d position = r.centre - view.offset_px;
   const cv::Matx22d covariance = fix_covariance(view, r);
   // The baselines are held only to what their own matcher confirms; HOP's
@@ -238,6 +258,10 @@ FrameMotion Localizer::reject_motion(FrameMotion m, Reason reason) const {
 }
 
 double Localizer::height_above_ground(double altitude_m) const {
+  return std::max(height_above_terrain(altitude_m) - ground_rise_m_, kMinHeightM);
+}
+
+double Localizer::height_above_terrain(double altitude_m) const {
   if (!terrain_) return altitude_m;
   std::optional<cv::Point2d> probe;
   {
@@ -246,7 +270,7 @@ double Localizer::height_above_ground(double altitude_m) const {
   }
   // Before the first fix the vehicle may be anywhere on the map: the map's
   // mean ground is the best guess.
-  if (!probe) return std::max(altitude_m - terrain_->mean(), kMinHeightM);
+  if (!probe) return altitude_m - terrain_->mean();
   // The footprint's half-size follows the height, which follows the ground
   // under the footprint: two rounds settle it.
   double height = altitude_m - terrain_->height_at(*probe);
@@ -254,7 +278,7 @@ double Localizer::height_above_ground(double altitude_m) const {
     const double half_m = std::max(height, kMinHeightM) * footprint_half_per_m(camera_);
     height = altitude_m - terrain_->mean_around(*probe, half_m);
   }
-  return std::max(height, kMinHeightM);
+  return height;
 }
 
 FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
@@ -536,6 +560,13 @@ void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimat
     return;
   }
   track_.position_px = near.track_px;
+  if (height_search_due(view, near)) {
+    if (const std::optional<Fix> fix = search_height(view, e)) {
+      mark_fixed(*fix);
+      cancel_global();
+      return;
+    }
+  }
   ++track_.failures;
   if (background()) {
     if (pending_ && pending_->result && apply_reinit(view, near, e)) return;
@@ -558,6 +589,7 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
   // A lost track the flow still carries is searched around all the same: the
   // flow keeps it near the truth far longer than the failed searches suggest.
   bool searched = !near.lost || held_by_flow_;
+  near.searched = searched;
   if (searched) near.fixed = match_near(view, track_, e, &near.fix);
   // The best MD the local search found near the track (its fix's, or the
   // rejected one's).
@@ -579,6 +611,7 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
     near.lost = before.state == TrackState::lost;
     near.md_comparable = false;
     searched = !near.lost || held_by_flow_;
+    near.searched = searched;
     if (searched) {
       near.fixed = match_near(view, track_, e, &near.fix);
       near.md = e.md;
@@ -591,6 +624,94 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
 
 bool Localizer::needs_reinit(const NearTrack& near) const {
   return near.lost || track_.failures >= options_.reinit_after_failures || track_.sigma_m() > options_.reinit_sigma_m;
+}
+
+bool Localizer::height_search_due(const FrameView& view, const NearTrack& near) const {
+  // With map.dem the ground is known to better than the search's steps (a
+  // DEM's metres against 10 % of the height): levir-low with its DEM, 3.2 m
+  // RMSE without the search and 14 m with it.
+  if (terrain_ || options_.height_search_percent <= 0.0 || near.fixed || !near.searched ||
+      view.layout.matcher->absorbs_scale()) {
+    return false;
+  }
+  // The ground changes slowly along a flight: the first failure after a fix
+  // and then every so many, not every failed frame (each height is a match).
+  return track_.failures % options_.height_search_every_failures == 0;
+}
+
+std::optional<Localizer::Fix> Localizer::search_height(FrameView& view, Estimate& e) {
+  struct Trial {
+    double scale;
+    LocalMatch match;
+    cv::Point2d vehicle_px;  // where the match puts the vehicle
+  };
+  Matcher& matcher = *view.layout.matcher;
+  std::vector<Trial> trials;
+  // The height the frame came with: the local search's own result.
+  LocalMatch as_is;
+  as_is.md = e.md;
+  trials.push_back({1.0, as_is, e.match_px});
+  const double step = options_.height_search_step_percent / 100.0;
+  const double reach = options_.height_search_percent / 100.0 + 1e-9;
+  for (double k = step; k <= reach; k += step) {
+    for (const double scale : {1.0 + k, 1.0 - k}) {
+      if (scale < kMinHeightScale) continue;
+      // The window's centre lies offset_px from the point below the camera
+      // at the frame's height: scale times as far at this one.
+      const cv::Point2d offset = view.offset_px * scale;
+      const LocalMatch r = matcher.match_near(scaled(view.frame, scale), track_.position_px + offset);
+      trials.push_back({scale, r, r.centre - offset});
+    }
+  }
+  // Each height is one more draw at a wrong place that passes the matcher's
+  // test: the match stands only where a neighbouring height's peak (passed or
+  // not) lies at the same place, as the right place's does and a wrong
+  // place's seldom does.
+  const double agree_px = std::max(kMinHeightAgreePx, kHeightAgreeShare * view.layout.config.hog.window);
+  const auto neighbour = [&](const Trial& t, double scale) -> const Trial* {
+    for (const Trial& other : trials) {
+      if (std::abs(other.scale - scale) < step / 2 && &other != &t) return &other;
+    }
+    return nullptr;
+  };
+  const auto agreed = [&](const Trial& t) {
+    for (const double side : {-step, step}) {
+      const Trial* n = neighbour(t, t.scale + side);
+      if (n && std::isfinite(n->vehicle_px.x) && cv::norm(n->vehicle_px - t.vehicle_px) <= agree_px) return true;
+    }
+    return false;
+  };
+  // And, as a frame after a fix, near the flow's prediction.
+  const auto predicted = [&](const Trial& t) {
+    const cv::Point2d off_m = (t.vehicle_px - track_.position_px) * (1.0 / map_.px_per_m());
+    return squared_mahalanobis(off_m, track_.total_covariance_m2() + fix_covariance(view, t.match)) <=
+           kRadiusSigmas * kRadiusSigmas;
+  };
+  // And matching better than the frame at its own height did: a height that
+  // passes the test only by its PSR while scoring lower is no evidence that
+  // the height is off.
+  const double as_is_md = trials.front().match.md;
+  const Trial* best = nullptr;
+  for (const Trial& t : trials) {
+    if (t.scale != 1.0 && t.match.fixed && t.match.md < as_is_md && agreed(t) && predicted(t) &&
+        (!best || t.match.md < best->match.md)) {
+      best = &t;
+    }
+  }
+  if (!best) return std::nullopt;
+  // Between its neighbours' scores, where they were both tried.
+  double scale = best->scale;
+  const Trial* below = neighbour(*best, best->scale - step);
+  const Trial* above = neighbour(*best, best->scale + step);
+  if (below && above) scale += step * parabola_minimum(below->match.md, best->match.md, above->match.md);
+  ground_rise_m_ = ground_rise_m_ + options_.height_search_gain * view.altitude_m * (1.0 - scale);
+  count(Reason::registration_height_corrected);
+  e.md = best->match.md;
+  e.psr = best->match.psr;
+  e.level = best->match.level;
+  e.match_px = best->vehicle_px;
+  e.match_refused = Reason::none;
+  return Fix{best->vehicle_px, fix_covariance(view, best->match)};
 }
 
 bool Localizer::reinitialise(FrameView& view, const FrameMotion& m, const NearTrack& near, Estimate& e) {

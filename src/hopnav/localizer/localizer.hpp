@@ -74,6 +74,10 @@ struct Estimate {
   cv::Matx22d covariance_en_m2 = cv::Matx22d::zeros();
   // Its 1-sigma along the least certain direction.
   double sigma_m() const { return horizontal_sigma_m(covariance_en_m2); }
+  // The local search's best place for the UAV, refused or not (NaN when it
+  // found none) and, when refused, why: what a failed registration looked at.
+  cv::Point2d match_px{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  Reason match_refused = Reason::none;
   int evaluated = 0;           // particles scored (HOG)
   int inliers = 0;             // RANSAC inliers (feature baselines)
   int tracks = 0;              // point pairs behind the prediction
@@ -175,6 +179,7 @@ class Localizer {
     bool fixed = false;
     Fix fix;
     cv::Point2d track_px;         // the track's prediction it searched around
+    bool searched = false;        // a local search ran around track_px
     bool lost = false;            // the track was lost: no local search ran
     double md = 1.0;              // the best MD it found (fix or not)
     bool md_comparable = false;   // ... on the global search's MD scale
@@ -203,6 +208,10 @@ class Localizer {
   void register_on_track(FrameView& view, const FrameMotion& m, Estimate& e);
   NearTrack search_near_track(FrameView& view, const FrameMotion& m, Estimate& e);
   bool needs_reinit(const NearTrack& near) const;
+  // The frame at other heights above the ground around the track, after its
+  // local search at the height it came with failed (height_search_percent).
+  bool height_search_due(const FrameView& view, const NearTrack& near) const;
+  std::optional<Fix> search_height(FrameView& view, Estimate& e);
   bool reinitialise(FrameView& view, const FrameMotion& m, const NearTrack& near, Estimate& e);
 
   // The background schedule's stages.
@@ -240,6 +249,8 @@ class Localizer {
   // The height above the ground under the frame's footprint: the altitude
   // input minus the terrain there (map.dem), around where the track last was.
   double height_above_ground(double altitude_m) const;
+  // The same before the height search's correction (and before the floor).
+  double height_above_terrain(double altitude_m) const;
 
   std::shared_ptr<const Terrain> terrain_;  // heights above the altitude's zero (map.dem), or null
   const Map& map_;
@@ -257,6 +268,10 @@ class Localizer {
   // map (the AHRS heading's error): applied to every frame's rectification
   // by the motion stage, set by the registration stage.
   std::atomic<double> heading_turn_deg_{0.0};
+  // How far the ground under the frames lies above what the altitude input
+  // (and map.dem) make of it, as the last height search found: taken off the
+  // height of every frame by the motion stage, set by the registration stage.
+  std::atomic<double> ground_rise_m_{0.0};
   // Where the registration stage last put the vehicle (local metres): the
   // motion stage reads terrain_ there, a frame or two behind when pipelined.
   mutable std::mutex probe_mutex_;

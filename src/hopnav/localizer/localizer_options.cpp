@@ -34,6 +34,10 @@ void LocalizerOptions::read(JsonReader& in) {
   global_min_psr = in.number("global_min_psr", global_min_psr, 0.0, 1000.0, "correlation PSR a global fix needs besides MD ≤ τ_d");
   heading_search_deg = in.number("heading_search_deg", heading_search_deg, 0.0, 45.0, "a global search also tries the frame turned by up to this many degrees either way (the AHRS heading's error) and corrects the heading of the frames after it; 0 = off (paper)");
   heading_search_step_deg = in.number("heading_search_step_deg", heading_search_step_deg, 0.1, 45.0, "the step of those turns, degrees");
+  height_search_percent = in.number("height_search_percent", height_search_percent, 0.0, 60.0, "a failed local search also tries the frame as seen from up to this many percent more or less height above the ground (relief under a barometric altitude) and corrects the height of the frames after it; not with map.dem; 0 = off (paper)");
+  height_search_step_percent = in.number("height_search_step_percent", height_search_step_percent, 1.0, 60.0, "the step of those heights, percent");
+  height_search_gain = in.number("height_search_gain", height_search_gain, 0.05, 1.0, "the share of the way to the height a search found that the frames after it take (one search's height scatters; several average)");
+  height_search_every_failures = in.integer("height_search_every_failures", height_search_every_failures, 1, 1000, "after the first failed local search following a fix, the heights are tried again every this many failures");
   gate_sigmas = in.number("gate_sigmas", gate_sigmas, 0.0, 1000.0, "a local fix farther from the prediction than this many combined 1-sigmas is rejected; 0 = off");
   confirm_reinit = in.boolean("confirm_reinit", confirm_reinit, "a re-initialisation stands only if the next frame's local search confirms it; otherwise the track before it continues");
   reinit_jump_md_margin = in.number("reinit_jump_md_margin", reinit_jump_md_margin, -1.0, 1.0, "a re-initialisation beyond the local search's reach must have an MD this much below the track's own place; negative = off");
@@ -87,6 +91,10 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"global_min_psr", global_min_psr},
           {"heading_search_deg", heading_search_deg},
           {"heading_search_step_deg", heading_search_step_deg},
+          {"height_search_percent", height_search_percent},
+          {"height_search_step_percent", height_search_step_percent},
+          {"height_search_every_failures", height_search_every_failures},
+          {"height_search_gain", height_search_gain},
           {"gate_sigmas", gate_sigmas},
           {"confirm_reinit", confirm_reinit},
           {"reinit_jump_md_margin", reinit_jump_md_margin},

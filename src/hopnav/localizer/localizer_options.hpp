@@ -57,6 +57,21 @@ struct LocalizerOptions {
   // rectification and flow) until the next global fix. 0: off (the paper).
   double heading_search_deg = 0.0;
   double heading_search_step_deg = 2.0;
+  // A barometric altitude is the height above the take-off ground, not above
+  // the ground under the frame: over unknown relief (no map.dem) the
+  // rectified frame's scale is off by the relief's share of the height. A local search that fails also tries the frame as seen from
+  // every multiple of height_search_step_percent up to height_search_percent
+  // more or less height; a match found so is kept only where a neighbouring
+  // height's peak agrees, and the frames after it (rectification and flow)
+  // take height_search_gain of the way to the height it found (refined
+  // between its neighbours): one search's height scatters (levir-low: half
+  // within 3 % of the truth, a third 10-14 % off), several average. Tried on the first failure after a fix
+  // and every height_search_every_failures after it; never with map.dem.
+  // 0: off (the paper).
+  double height_search_percent = 0.0;
+  double height_search_step_percent = 10.0;
+  int height_search_every_failures = 5;
+  double height_search_gain = 0.5;
   // A local fix farther from the flow's prediction than this many combined
   // 1-sigmas is rejected (0: off; never with motion "none", whose prediction
   // carries no motion).

@@ -8,6 +8,7 @@
 #include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/geo/map.hpp"
 #include "hopnav/localizer/localizer_options.hpp"
+#include "hopnav/localizer/reasons.hpp"
 #include "hopnav/search/registrar.hpp"
 
 namespace hopnav {
@@ -15,6 +16,7 @@ namespace hopnav {
 // One local match of a rectified frame around the track's prediction.
 struct LocalMatch {
   bool fixed = false;        // the matcher's own test passed: centre is a measurement
+  Reason refused = Reason::none;  // why not, when not fixed
   cv::Point2d centre;        // map pixel of the window's centre
   SearchLevel level = SearchLevel::coarse;
   // The matcher's distance, 0 best: HOG MD, 1 - NCC peak, or the share of
@@ -47,6 +49,9 @@ class Matcher {
   // A global search's peak is accepted by this matcher's own test around it
   // (a local match there) instead of the HOG MD at the peak.
   virtual bool verifies_global_peaks() const { return false; }
+  // Its match takes a scale error between frame and map with it (a RANSAC
+  // homography), so trying the frame at other heights adds nothing.
+  virtual bool absorbs_scale() const { return false; }
 };
 
 // The one `options.matcher` names. `map` and `registrar` outlive it (the

@@ -25,6 +25,10 @@ const char* name_of(Reason reason) {
     case Reason::global_peak_not_verified: return "global_peak_not_verified";
     case Reason::first_fix_not_confirmed: return "first_fix_not_confirmed";
     case Reason::global_search_late: return "global_search_late";
+    case Reason::registration_match_weak: return "registration_match_weak";
+    case Reason::registration_match_not_distinct: return "registration_match_not_distinct";
+    case Reason::registration_search_off_map: return "registration_search_off_map";
+    case Reason::registration_height_corrected: return "registration_height_corrected";
   }
   return "";
 }

@@ -33,9 +33,20 @@ enum class Reason {
   global_peak_not_verified,
   first_fix_not_confirmed,
   global_search_late,
+  // The local search's own test refused its best place (HOG MD above tau_d,
+  // a correlation peak below the matcher's minimum, too few RANSAC inliers).
+  registration_match_weak,
+  // A peak high enough but not distinct from the rest of the search square
+  // (CFOG's PSR test).
+  registration_match_not_distinct,
+  // The search square around the prediction is not on the map.
+  registration_search_off_map,
+  // A failed local search found the frame at another height above the
+  // ground (localizer.height_search_percent); the frames after it take it.
+  registration_height_corrected,
 };
 
-constexpr int kReasonCount = static_cast<int>(Reason::global_search_late) + 1;
+constexpr int kReasonCount = static_cast<int>(Reason::registration_height_corrected) + 1;
 
 // "frame_out_of_order" and so on; "" for Reason::none.
 const char* name_of(Reason reason);

@@ -21,6 +21,7 @@ class CfogMatcher final : public Matcher {
   LocalMatch match_near(const RectifiedFrame& frame, cv::Point2d predicted) override {
     LocalMatch m;
     m.level = SearchLevel::fine;
+    m.refused = Reason::registration_search_off_map;
     // The frame's cube over the window and the neighbours its edge
     // gradients see (as in the map), not the whole rectified frame, which is
     // cut for the largest layout.
@@ -52,6 +53,9 @@ class CfogMatcher final : public Matcher {
     m.covariance_px2 = r.covariance_px2;
     if (options_.min_score > 0.0) m.score_margin = r.score / options_.min_score - 1.0;
     m.fixed = r.score >= options_.min_score && r.psr >= options_.min_psr;
+    m.refused = m.fixed                        ? Reason::none
+                : r.score < options_.min_score ? Reason::registration_match_weak
+                                               : Reason::registration_match_not_distinct;
     return m;
   }
   bool on_global_md_scale() const override { return false; }

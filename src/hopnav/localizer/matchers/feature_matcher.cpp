@@ -28,10 +28,12 @@ class FeatureMatcher final : public Matcher {
     m.md = r.matches > 0 ? 1.0 - static_cast<double>(r.inliers) / r.matches : 1.0;
     m.inliers = r.inliers;
     m.fixed = r.accepted;
+    if (!m.fixed) m.refused = Reason::registration_match_weak;
     if (r.accepted) m.centre = r.centre;
     return m;
   }
   bool on_global_md_scale() const override { return false; }
+  bool absorbs_scale() const override { return true; }
 
  private:
   const Map& map_;

@@ -13,6 +13,7 @@ class HopMatcher final : public Matcher {
     const Registration r = registrar_.locate_near(rectified, predicted);
     LocalMatch m;
     m.fixed = r.fixed;
+    if (!m.fixed) m.refused = Reason::registration_match_weak;  // MD above tau_d
     m.centre = r.centre;
     m.level = r.level;
     m.md = r.md;

@@ -37,6 +37,7 @@ class NccMatcher final : public Matcher {
     m.level = SearchLevel::coarse;
     m.md = 1.0 - r.score;
     m.fixed = r.accepted;
+    if (!m.fixed) m.refused = Reason::registration_match_weak;
     m.centre = registrar_.centre_of(r.top_left);  // a measurement only when fixed
     return m;
   }
