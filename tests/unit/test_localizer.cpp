@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <set>
 
 #include "hopnav/config/json_reader.hpp"
@@ -478,59 +480,107 @@ TEST(LocalizerHeading, GlobalSearchFindsTheHeadingErrorAndCorrectsTheFramesAfter
 // (the ground rose). Frames rectified at that height are too small against
 // the map; with the height search a failed local search finds the frame at
 // the height it was taken from, and the frames after it take that height.
-TEST(LocalizerHeight, FailedLocalSearchFindsTheHeightAboveTheGroundAndCorrectsTheFramesAfterIt) {
-  const hopnav::Map& map = demo().map;
-  constexpr int kFrames = 12;
-  constexpr int kRiseAt = 3;
-  constexpr double kTrueHeightM = 2000.0, kReadHeightM = 2400.0;
-  const Flight f = straight_flight(kFrames, 100, 0.0);
-  struct Run {
-    int registered_after_rise = 0;
-    int corrections = 0;
-    int refused = 0;  // local searches the matcher's own test refused
-    double last_height_m = 0.0;
-    double largest_error_m = 0.0;
-  };
-  auto run = [&](double search_percent) {
-    hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
-    config.localizer.search_worker.schedule = "inline";
-    config.localizer.height_search_percent = search_percent;
-    hopnav::Localizer loc(map, config);
-    const auto q = hopnav::attitude_quaternion(0, 0, M_PI / 2);
-    Run r;
-    for (int k = 0; k < kFrames; ++k) {
-      for (int i = -5; i <= 5; ++i) {
-        const std::int64_t t = k * 2 * kSecond + i * kSecond / 10 + 3000000;
-        loc.feed_attitude(t, q, Eigen::Vector3d::Zero());
-        loc.feed_altitude(t + 1000000, k >= kRiseAt ? kReadHeightM : kTrueHeightM);
-      }
-      const hopnav::FrameMotion m = loc.motion(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
-      r.last_height_m = m.altitude_m;
-      const hopnav::Estimate e = loc.register_motion(m);
-      if (k >= kRiseAt && e.state == hopnav::TrackState::registered) {
-        ++r.registered_after_rise;
-        const double error_m = cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / map.px_per_m();
-        r.largest_error_m = std::max(r.largest_error_m, error_m);
-      }
+constexpr int kBaroFrames = 12;
+constexpr int kBaroRiseAt = 3;
+constexpr double kTrueHeightM = 2000.0, kReadHeightM = 2400.0;
+
+struct BaroFlight {
+  std::vector<hopnav::Estimate> estimates;
+  std::vector<double> heights_m;  // each frame's height above the ground as its motion stage rectified it
+  std::map<std::string, int> counts;
+  int counted(const char* reason) const { return counts.count(reason) ? counts.at(reason) : 0; }
+};
+
+// `ahead`: each frame's motion stage runs before the previous frame is
+// registered, as the pipelined stages run them.
+BaroFlight fly_baro_high(const Flight& f, double search_percent, bool ahead) {
+  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  config.localizer.search_worker.schedule = "inline";
+  config.localizer.height_search_percent = search_percent;
+  hopnav::Localizer loc(demo().map, config);
+  const auto q = hopnav::attitude_quaternion(0, 0, M_PI / 2);
+  auto feed = [&](int k) {
+    for (int i = -5; i <= 5; ++i) {
+      const std::int64_t t = k * 2 * kSecond + i * kSecond / 10 + 3000000;
+      loc.feed_attitude(t, q, Eigen::Vector3d::Zero());
+      loc.feed_altitude(t + 1000000, k >= kBaroRiseAt ? kReadHeightM : kTrueHeightM);
     }
-    const auto counts = loc.rejected();
-    const auto counted = [&](const char* reason) { return counts.count(reason) ? counts.at(reason) : 0; };
-    r.corrections = counted("registration_height_corrected");
-    r.refused = counted("registration_match_weak") + counted("registration_match_not_distinct");
-    return r;
   };
-  const Run searched = run(20.0);
-  const Run unsearched = run(0.0);
+  auto motion = [&](int k) { return loc.motion(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]); };
+  BaroFlight out;
+  auto registered = [&](const hopnav::FrameMotion& m) {
+    out.estimates.push_back(loc.register_motion(m));
+    out.heights_m.push_back(m.altitude_m);
+  };
+  if (ahead) {
+    feed(0);
+    hopnav::FrameMotion m = motion(0);
+    for (int k = 1; k <= kBaroFrames; ++k) {
+      std::optional<hopnav::FrameMotion> next;
+      if (k < kBaroFrames) {
+        feed(k);
+        next = motion(k);
+      }
+      registered(m);
+      if (next) m = *next;
+    }
+  } else {
+    for (int k = 0; k < kBaroFrames; ++k) {
+      feed(k);
+      registered(motion(k));
+    }
+  }
+  out.counts = loc.rejected();
+  return out;
+}
+
+TEST(LocalizerHeight, FailedLocalSearchFindsTheHeightAboveTheGroundAndCorrectsTheFramesAfterIt) {
+  const Flight f = straight_flight(kBaroFrames, 100, 0.0);
+  const auto after_rise = [&](const BaroFlight& run, int* registered, double* largest_error_m) {
+    *registered = 0;
+    *largest_error_m = 0.0;
+    for (int k = kBaroRiseAt; k < kBaroFrames; ++k) {
+      const hopnav::Estimate& e = run.estimates[static_cast<size_t>(k)];
+      if (e.state != hopnav::TrackState::registered) continue;
+      ++*registered;
+      *largest_error_m = std::max(*largest_error_m, cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m());
+    }
+  };
+  const BaroFlight searched = fly_baro_high(f, 20.0, false);
+  const BaroFlight unsearched = fly_baro_high(f, 0.0, false);
+  int searched_registered = 0, unsearched_registered = 0;
+  double searched_error_m = 0.0, unsearched_error_m = 0.0;  // the latter unused: nothing registers
+  after_rise(searched, &searched_registered, &searched_error_m);
+  after_rise(unsearched, &unsearched_registered, &unsearched_error_m);
   std::printf("baro 20 %% high: with the search %d of %d frames registered (largest error %.1f m), %d corrections, "
               "last height %.0f m; without %d registered, height %.0f m\n",
-              searched.registered_after_rise, kFrames - kRiseAt, searched.largest_error_m, searched.corrections,
-              searched.last_height_m, unsearched.registered_after_rise, unsearched.last_height_m);
-  EXPECT_GE(searched.corrections, 1);
-  EXPECT_GT(searched.registered_after_rise, unsearched.registered_after_rise + 3);
-  EXPECT_LT(searched.largest_error_m, 60.0);  // 6 map px at 10 m
+              searched_registered, kBaroFrames - kBaroRiseAt, searched_error_m,
+              searched.counted("registration_height_corrected"), searched.heights_m.back(), unsearched_registered,
+              unsearched.heights_m.back());
+  EXPECT_GE(searched.counted("registration_height_corrected"), 1);
+  EXPECT_GT(searched_registered, unsearched_registered + 3);
+  EXPECT_LT(searched_error_m, 60.0);  // 6 map px at 10 m
   // Closer to the true height than the barometer by at least half the way.
-  EXPECT_LT(std::abs(searched.last_height_m - kTrueHeightM), 0.5 * (kReadHeightM - kTrueHeightM));
-  EXPECT_DOUBLE_EQ(unsearched.last_height_m, kReadHeightM);
+  EXPECT_LT(std::abs(searched.heights_m.back() - kTrueHeightM), 0.5 * (kReadHeightM - kTrueHeightM));
+  EXPECT_DOUBLE_EQ(unsearched.heights_m.back(), kReadHeightM);
   // Each failed local search is counted with the matcher's reason.
-  EXPECT_GE(unsearched.refused, kFrames - kRiseAt - 2);
+  EXPECT_GE(unsearched.counted("registration_match_weak") + unsearched.counted("registration_match_not_distinct"),
+            kBaroFrames - kBaroRiseAt - 2);
+}
+
+// With the stages pipelined, a frame's motion stage runs before the previous
+// frame is registered, so it may rectify with a height the registration has
+// just corrected: the registration stage rectifies it again, and the
+// positions are those of the stages in turn.
+TEST(LocalizerHeight, CorrectionsLandOnTheNextFrameWhenTheMotionStageRunsAFrameAhead) {
+  const Flight f = straight_flight(kBaroFrames, 100, 0.0);
+  const BaroFlight in_turn = fly_baro_high(f, 20.0, false);
+  const BaroFlight ahead = fly_baro_high(f, 20.0, true);
+  ASSERT_GE(in_turn.counted("registration_height_corrected"), 1);
+  EXPECT_EQ(ahead.counts, in_turn.counts);
+  ASSERT_EQ(ahead.estimates.size(), in_turn.estimates.size());
+  for (size_t k = 0; k < in_turn.estimates.size(); ++k) {
+    EXPECT_EQ(ahead.estimates[k].state, in_turn.estimates[k].state) << k;
+    EXPECT_EQ(ahead.estimates[k].map_px, in_turn.estimates[k].map_px) << k;
+  }
 }

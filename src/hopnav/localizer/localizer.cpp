@@ -257,10 +257,6 @@ FrameMotion Localizer::reject_motion(FrameMotion m, Reason reason) const {
   return m;
 }
 
-double Localizer::height_above_ground(double altitude_m) const {
-  return std::max(height_above_terrain(altitude_m) - ground_rise_m_, kMinHeightM);
-}
-
 double Localizer::height_above_terrain(double altitude_m) const {
   if (!terrain_) return altitude_m;
   std::optional<cv::Point2d> probe;
@@ -279,6 +275,42 @@ double Localizer::height_above_terrain(double altitude_m) const {
     height = altitude_m - terrain_->mean_around(*probe, half_m);
   }
   return height;
+}
+
+void Localizer::rectify(FrameMotion& m) const {
+  m.turn_deg = heading_turn_deg_;
+  m.ground_rise_m = ground_rise_m_;
+  const double altitude = std::max(m.height_above_terrain_m - m.ground_rise_m, kMinHeightM);
+  // Rectified around where the window goes, large enough for the largest
+  // layout; the largest window the frame covers is matched.
+  const int side = hog_layouts_.front().window + 2 * options_.frame_margin_px;
+  const cv::Point2d offset_m = window_offset_m(camera_, m.attitude, altitude, options_.geometry);
+  m.window_offset_px = {offset_m.x * map_.px_per_m(), -offset_m.y * map_.px_per_m()};
+  m.altitude_m = altitude;
+  m.rectified = turned(rectify_frame(m.grey, camera_, m.attitude, altitude, map_.px_per_m(), side,
+                                     camera_.distortion, offset_m),
+                       m.turn_deg);
+  m.layout = choose_layout(m.rectified, hog_layouts_, options_.min_coverage);
+  // A frame too small for every window (very low altitude, steep tilt)
+  // still carries the optical flow; it is only not registered.
+  m.can_register = m.layout >= 0;
+}
+
+FrameMotion Localizer::brought_up_to_date(const FrameMotion& in) const {
+  FrameMotion m = in;
+  if (m.turn_deg != heading_turn_deg_ || m.ground_rise_m != ground_rise_m_) {
+    const auto t = Clock::now();
+    rectify(m);
+    m.times.rectify_ms += ms_since(t);
+  }
+  if (m.flow_found) {
+    // The step is proportional to the height it was found at.
+    const double scale = std::max(m.previous_height_above_terrain_m - ground_rise_m_, kMinHeightM) /
+                         std::max(m.previous_height_above_terrain_m, kMinHeightM);
+    m.step_px *= scale;
+    m.step_sigma_m *= scale;
+  }
+  return m;
 }
 
 FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
@@ -302,7 +334,10 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   if (!attitude) return reject_motion(m, Reason::no_attitude_at_frame_time);
   const auto measured_altitude = altitude_.at(t_ns, gap);
   if (!measured_altitude) return reject_motion(m, Reason::no_altitude_at_frame_time);
-  const double altitude = height_above_ground(*measured_altitude);
+  m.grey = grey;
+  m.attitude = attitude->attitude;
+  m.height_above_terrain_m = height_above_terrain(*measured_altitude);
+  m.previous_height_above_terrain_m = previous_height_above_terrain_m_;
 
   const double since_last_s = static_cast<double>(t_ns - last_frame_ns_) * 1e-9;
   if (have_previous_ && since_last_s > options_.max_frame_gap_s) {
@@ -315,21 +350,8 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   }
 
   auto t = Clock::now();
-  // Rectified around where the window goes, large enough for the largest
-  // layout; the largest window the frame covers is matched.
-  const int side = hog_layouts_.front().window + 2 * options_.frame_margin_px;
-  const cv::Point2d offset_m = window_offset_m(camera_, attitude->attitude, altitude, options_.geometry);
-  m.window_offset_px = {offset_m.x * map_.px_per_m(), -offset_m.y * map_.px_per_m()};
-  m.altitude_m = altitude;
-  m.rectified = turned(rectify_frame(grey, camera_, attitude->attitude, altitude, map_.px_per_m(), side,
-                                      camera_.distortion, offset_m),
-                        heading_turn_deg_);
+  rectify(m);
   m.times.rectify_ms = ms_since(t);
-  m.layout = choose_layout(m.rectified, hog_layouts_, options_.min_coverage);
-  // A frame too small for every window (very low altitude, steep tilt)
-  // still carries the optical flow; it is only not registered.
-  m.can_register = m.layout >= 0;
-  if (!m.can_register) m.notes.push_back(Reason::registration_frame_does_not_cover_the_window);
 
   // The optical-flow translation since the previous frame.
   t = Clock::now();
@@ -342,7 +364,7 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
     in.attitude_previous = previous_attitude_.attitude;
     in.attitude_current = attitude->attitude;
     in.body_rates = (previous_attitude_.body_rates + attitude->body_rates) / 2.0;
-    in.altitude_m = previous_altitude_;
+    in.altitude_m = std::max(previous_height_above_terrain_m_, kMinHeightM);
     in.dt_s = static_cast<double>(t_ns - last_frame_ns_) * 1e-9;
     auto d = options_.motion == "homography" ? translation_by_homography(in) : translation_by_motion_field(in);
     if (d && std::hypot(d->x(), d->y()) > options_.max_speed_mps * in.dt_s) {
@@ -352,6 +374,7 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
     if (d) {
       m.step_px = {d->y() * map_.px_per_m(), -d->x() * map_.px_per_m()};  // (east, -north) in px
       m.step_sigma_m = options_.flow_sigma_fraction * std::hypot(d->x(), d->y());
+      m.flow_found = true;
     } else {
       m.step_sigma_m = kNoFlowSigmaM;
     }
@@ -359,7 +382,7 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
   m.times.flow_ms = ms_since(t);
   last_frame_ns_ = t_ns;
   previous_attitude_ = *attitude;
-  previous_altitude_ = altitude;
+  previous_height_above_terrain_m_ = m.height_above_terrain_m;
   have_previous_ = true;
   m.times.total_ms = ms_since(start);
   m.times.cpu_ms = thread_cpu_ms() - cpu_start;
@@ -368,14 +391,17 @@ FrameMotion Localizer::motion(std::int64_t t_ns, const cv::Mat& grey) {
 
 // The paper's loop for one frame: predict by the flow, search the map around
 // the prediction, and re-initialise by global search when the track is lost.
-Estimate Localizer::register_motion(const FrameMotion& m) {
+Estimate Localizer::register_motion(const FrameMotion& from_motion_stage) {
   const auto start = Clock::now();
   const double cpu_start = thread_cpu_ms();
   Estimate e;
-  e.t_ns = m.t_ns;
+  e.t_ns = from_motion_stage.t_ns;
+  e.times = from_motion_stage.times;
+  if (from_motion_stage.reject != Reason::none) return reject(e, from_motion_stage.reject);
+  const FrameMotion m = brought_up_to_date(from_motion_stage);
   e.times = m.times;
-  if (m.reject != Reason::none) return reject(e, m.reject);
   for (Reason note : m.notes) count(note);
+  if (!m.can_register) count(Reason::registration_frame_does_not_cover_the_window);
   if (m.gap) cancel_global();  // the flow since its frame is broken
   if (m.gap && track_.state != TrackState::initialising) lose_track_over_gap(m.gap_s);
   e.tracks = m.tracks;

@@ -109,8 +109,24 @@ struct FrameMotion {
   double gap_s = 0.0;
   cv::Point2d step_px;        // map pixels (0 without a previous frame)
   double step_sigma_m = 0.0;  // its 1-sigma (kNoFlowSigmaM when the flow failed)
+  bool flow_found = false;    // step_px is the flow's (not 0 for want of one)
   int tracks = 0;
   StageTimes times;
+  // What the rectification took from the registration stage: the heading
+  // turn and the ground's rise (height search) it had found by then. With
+  // the stages pipelined a frame apart they may have moved on before this
+  // frame is registered; register_motion then rectifies it again from the
+  // frame (whose pixels the caller keeps unchanged until then: the pipeline
+  // owns each frame until it is registered), its attitude and its height
+  // before the rise, so that both modes give the same results. The flow's
+  // step is found at the previous frame's height before the rise and scaled
+  // by register_motion to the rise there.
+  double turn_deg = 0.0;
+  double ground_rise_m = 0.0;
+  cv::Mat grey;
+  Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();
+  double height_above_terrain_m = 0.0;           // this frame's, before the rise
+  double previous_height_above_terrain_m = 0.0;  // the step's, before the rise
 };
 
 // HOP as one object: raw frame + attitude + altitude in, geo-position out.
@@ -247,10 +263,16 @@ class Localizer {
   void describe(Estimate& e, const Track& track) const;
 
   // The height above the ground under the frame's footprint: the altitude
-  // input minus the terrain there (map.dem), around where the track last was.
-  double height_above_ground(double altitude_m) const;
-  // The same before the height search's correction (and before the floor).
+  // input minus the terrain there (map.dem), around where the track last was;
+  // before the height search's rise and the 1 m floor.
   double height_above_terrain(double altitude_m) const;
+  // The frame rectified with the turn and rise found so far (motion stage,
+  // and again by the registration stage when they moved on since).
+  void rectify(FrameMotion& m) const;
+  // The frame as if its motion stage had run after the previous frame's
+  // registration: rectified again if the turn or rise moved on, the flow's
+  // step scaled to the rise.
+  FrameMotion brought_up_to_date(const FrameMotion& m) const;
 
   std::shared_ptr<const Terrain> terrain_;  // heights above the altitude's zero (map.dem), or null
   const Map& map_;
@@ -282,7 +304,7 @@ class Localizer {
   std::int64_t last_frame_ns_ = -1;
   bool have_previous_ = false;
   AttitudeReading previous_attitude_;
-  double previous_altitude_ = 0.0;
+  double previous_height_above_terrain_m_ = 0.0;
 
   // The registration stage's.
   Track track_;
