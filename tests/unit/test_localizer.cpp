@@ -55,13 +55,14 @@ Flight straight_flight(int frames, int jump_at, double jump_m) {
   return f;
 }
 
-// Feeds a level attitude heading east and the altitude around frame k (2 s apart).
-void feed_sensors(hopnav::Localizer& loc, int k) {
-  const auto q = hopnav::attitude_quaternion(0, 0, M_PI / 2);
+// Feeds an attitude (level, heading east unless given) and the altitude
+// around frame k (2 s apart).
+void feed_sensors(hopnav::Localizer& loc, int k, double altitude_m = 2000.0,
+                  const Eigen::Quaterniond& q = hopnav::attitude_quaternion(0, 0, M_PI / 2)) {
   for (int i = -5; i <= 5; ++i) {
     const std::int64_t t = k * 2 * kSecond + i * kSecond / 10 + 3000000;
     loc.feed_attitude(t, q, Eigen::Vector3d::Zero());
-    loc.feed_altitude(t + 1000000, 2000.0);
+    loc.feed_altitude(t + 1000000, altitude_m);
   }
 }
 
@@ -411,14 +412,9 @@ TEST(LocalizerTerrain, HeightAboveGroundIsTheAltitudeMinusTheTerrainUnderTheTrac
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   hopnav::Localizer loc(map, config, terrain);
   const Flight f = straight_flight(8, 100, 0.0);
-  const auto q = hopnav::attitude_quaternion(0, 0, M_PI / 2);
   auto feed = [&](int k) {
     const double east = map.pixel_to_local(f.truth_px[static_cast<size_t>(k)]).x;
-    for (int i = -5; i <= 5; ++i) {
-      const std::int64_t t = k * 2 * kSecond + i * kSecond / 10 + 3000000;
-      loc.feed_attitude(t, q, Eigen::Vector3d::Zero());
-      loc.feed_altitude(t + 1000000, 2000.0 + terrain_at(east));
-    }
+    feed_sensors(loc, k, 2000.0 + terrain_at(east));
   };
   feed(0);
   // Before a fix the vehicle may be anywhere: the map's mean ground.
@@ -453,11 +449,7 @@ TEST(LocalizerHeading, GlobalSearchFindsTheHeadingErrorAndCorrectsTheFramesAfter
     const auto q = hopnav::attitude_quaternion(0, 0, M_PI / 2 + 6.0 * M_PI / 180.0);
     std::vector<double> errors;
     for (int k = 0; k < 8; ++k) {
-      for (int i = -5; i <= 5; ++i) {
-        const std::int64_t t = k * 2 * kSecond + i * kSecond / 10 + 3000000;
-        loc.feed_attitude(t, q, Eigen::Vector3d::Zero());
-        loc.feed_altitude(t + 1000000, 2000.0);
-      }
+      feed_sensors(loc, k, 2000.0, q);
       const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
       if (e.state == hopnav::TrackState::registered) {
         errors.push_back(cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / map.px_per_m());
@@ -498,17 +490,10 @@ BaroFlight fly_baro_high(const Flight& f, double search_percent, bool ahead) {
   config.localizer.search_worker.schedule = "inline";
   config.localizer.height_search_percent = search_percent;
   hopnav::Localizer loc(demo().map, config);
-  const auto q = hopnav::attitude_quaternion(0, 0, M_PI / 2);
-  auto feed = [&](int k) {
-    for (int i = -5; i <= 5; ++i) {
-      const std::int64_t t = k * 2 * kSecond + i * kSecond / 10 + 3000000;
-      loc.feed_attitude(t, q, Eigen::Vector3d::Zero());
-      loc.feed_altitude(t + 1000000, k >= kBaroRiseAt ? kReadHeightM : kTrueHeightM);
-    }
-  };
+  auto feed = [&](int k) { feed_sensors(loc, k, k >= kBaroRiseAt ? kReadHeightM : kTrueHeightM); };
   auto motion = [&](int k) { return loc.motion(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]); };
   BaroFlight out;
-  auto registered = [&](const hopnav::FrameMotion& m) {
+  auto register_frame = [&](const hopnav::FrameMotion& m) {
     out.estimates.push_back(loc.register_motion(m));
     out.heights_m.push_back(m.altitude_m);
   };
@@ -521,13 +506,13 @@ BaroFlight fly_baro_high(const Flight& f, double search_percent, bool ahead) {
         feed(k);
         next = motion(k);
       }
-      registered(m);
+      register_frame(m);
       if (next) m = *next;
     }
   } else {
     for (int k = 0; k < kBaroFrames; ++k) {
       feed(k);
-      registered(motion(k));
+      register_frame(motion(k));
     }
   }
   out.counts = loc.rejected();
@@ -536,30 +521,33 @@ BaroFlight fly_baro_high(const Flight& f, double search_percent, bool ahead) {
 
 TEST(LocalizerHeight, FailedLocalSearchFindsTheHeightAboveTheGroundAndCorrectsTheFramesAfterIt) {
   const Flight f = straight_flight(kBaroFrames, 100, 0.0);
-  const auto after_rise = [&](const BaroFlight& run, int* registered, double* largest_error_m) {
-    *registered = 0;
-    *largest_error_m = 0.0;
+  // The frames registered after the rise, and the largest error among them.
+  struct AfterRise {
+    int registered = 0;
+    double largest_error_m = 0.0;
+  };
+  const auto after_rise = [&](const BaroFlight& run) {
+    AfterRise out;
     for (int k = kBaroRiseAt; k < kBaroFrames; ++k) {
       const hopnav::Estimate& e = run.estimates[static_cast<size_t>(k)];
       if (e.state != hopnav::TrackState::registered) continue;
-      ++*registered;
-      *largest_error_m = std::max(*largest_error_m, cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m());
+      ++out.registered;
+      out.largest_error_m =
+          std::max(out.largest_error_m, cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m());
     }
+    return out;
   };
   const BaroFlight searched = fly_baro_high(f, 20.0, false);
   const BaroFlight unsearched = fly_baro_high(f, 0.0, false);
-  int searched_registered = 0, unsearched_registered = 0;
-  double searched_error_m = 0.0, unsearched_error_m = 0.0;  // the latter unused: nothing registers
-  after_rise(searched, &searched_registered, &searched_error_m);
-  after_rise(unsearched, &unsearched_registered, &unsearched_error_m);
+  const AfterRise with = after_rise(searched), without = after_rise(unsearched);
   std::printf("baro 20 %% high: with the search %d of %d frames registered (largest error %.1f m), %d corrections, "
               "last height %.0f m; without %d registered, height %.0f m\n",
-              searched_registered, kBaroFrames - kBaroRiseAt, searched_error_m,
-              searched.counted("registration_height_corrected"), searched.heights_m.back(), unsearched_registered,
+              with.registered, kBaroFrames - kBaroRiseAt, with.largest_error_m,
+              searched.counted("registration_height_corrected"), searched.heights_m.back(), without.registered,
               unsearched.heights_m.back());
   EXPECT_GE(searched.counted("registration_height_corrected"), 1);
-  EXPECT_GT(searched_registered, unsearched_registered + 3);
-  EXPECT_LT(searched_error_m, 60.0);  // 6 map px at 10 m
+  EXPECT_GT(with.registered, without.registered + 3);
+  EXPECT_LT(with.largest_error_m, 60.0);  // 6 map px at 10 m
   // Closer to the true height than the barometer by at least half the way.
   EXPECT_LT(std::abs(searched.heights_m.back() - kTrueHeightM), 0.5 * (kReadHeightM - kTrueHeightM));
   EXPECT_DOUBLE_EQ(unsearched.heights_m.back(), kReadHeightM);

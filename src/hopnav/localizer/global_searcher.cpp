@@ -25,24 +25,24 @@ GlobalSearcher::GlobalSearcher(const Map& map, const HopConfig& config, const st
   }
 }
 
-RectifiedFrame turned(const RectifiedFrame& frame, double turn_deg) {
-  if (turn_deg == 0.0) return frame;
+namespace {
+// The frame and its coverage turned and magnified about the frame's centre.
+RectifiedFrame about_centre(const RectifiedFrame& frame, double turn_deg, double scale) {
   const cv::Point2f centre((frame.image.cols - 1) / 2.0F, (frame.image.rows - 1) / 2.0F);
-  const cv::Mat rotation = cv::getRotationMatrix2D(centre, turn_deg, 1.0);
+  const cv::Mat warp = cv::getRotationMatrix2D(centre, turn_deg, scale);
   RectifiedFrame out;
-  cv::warpAffine(frame.image, out.image, rotation, frame.image.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  cv::warpAffine(frame.covered, out.covered, rotation, frame.covered.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT);
+  cv::warpAffine(frame.image, out.image, warp, frame.image.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  cv::warpAffine(frame.covered, out.covered, warp, frame.covered.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT);
   return out;
+}
+}  // namespace
+
+RectifiedFrame turned(const RectifiedFrame& frame, double turn_deg) {
+  return turn_deg == 0.0 ? frame : about_centre(frame, turn_deg, 1.0);
 }
 
 RectifiedFrame scaled(const RectifiedFrame& frame, double scale) {
-  if (scale == 1.0) return frame;
-  const cv::Point2f centre((frame.image.cols - 1) / 2.0F, (frame.image.rows - 1) / 2.0F);
-  const cv::Mat magnify = cv::getRotationMatrix2D(centre, 0.0, scale);
-  RectifiedFrame out;
-  cv::warpAffine(frame.image, out.image, magnify, frame.image.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  cv::warpAffine(frame.covered, out.covered, magnify, frame.covered.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT);
-  return out;
+  return scale == 1.0 ? frame : about_centre(frame, 0.0, scale);
 }
 
 GlobalSearchResult GlobalSearcher::search(const GlobalSearchRequest& request) {

@@ -10,6 +10,7 @@
 #include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/localizer/reinit_policy.hpp"
 #include "hopnav/motion/translation.hpp"
+#include "hopnav/search/parabola.hpp"
 #include "hopnav/core/statistics.hpp"
 
 namespace hopnav {
@@ -37,12 +38,13 @@ constexpr double kMinHeightAgreePx = 4.0;
 // The smallest height a search tries, as a share of the frame's.
 constexpr double kMinHeightScale = 0.3;
 
-// The vertex of the parabola through (-1, below), (0, at), (1, above), in
-// steps, within half a step of 0; 0 where the three make no minimum.
-double parabola_minimum(double below, double at, double above) {
-  const double curvature = below - 2.0 * at + above;
-  if (!(curvature > 0.0)) return 0.0;
-  return std::clamp(0.5 * (below - above) / curvature, -0.5, 0.5);
+// Where a local match puts the vehicle: the window's centre minus its
+// offset from the point below the camera; NaN where the search found no peak.
+cv::Point2d vehicle_at(const LocalMatch& r, cv::Point2d offset_px) {
+  if (r.refused == Reason::registration_search_off_map) {
+    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  }
+  return r.centre - offset_px;
 }
 }  // namespace
 
@@ -164,6 +166,12 @@ void Localizer::mark_fixed(const Fix& fix) {
   held_by_flow_ = true;
 }
 
+bool Localizer::within_sigmas(const Track& track, cv::Point2d position_px, const cv::Matx22d& covariance_m2,
+                              double sigmas) const {
+  const cv::Point2d off_m = (position_px - track.position_px) * (1.0 / map_.px_per_m());
+  return squared_mahalanobis(off_m, track.total_covariance_m2() + covariance_m2) <= sigmas * sigmas;
+}
+
 bool Localizer::md_rose(const Layout& layout, double md, const LocalizerOptions& options) {
   const std::deque<double>& recent = layout.recent_md;
   if (options.md_rise_limit <= 0.0 || recent.size() < kMinMdHistory) return false;
@@ -188,12 +196,12 @@ bool Localizer::match_near(FrameView& view, const Track& track, Estimate& e, Fix
   e.evaluated = r.evaluated;
   e.inliers = r.inliers;
   e.match_refused = r.refused;
-  if (r.refused != Reason::registration_search_off_map) e.match_px = r.centre - view.offset_px;
+  e.match_px = vehicle_at(r, view.offset_px);
   if (!r.fixed) {
     if (r.refused != Reason::none) count(r.refused);
     return false;
   }
-  const cv::Point2d position = r.centre - view.offset_px;
+  const cv::Point2d position = e.match_px;
   const cv::Matx22d covariance = fix_covariance(view, r);
   // The baselines are held only to what their own matcher confirms; HOP's
   // fixes also to the MD history and the flow's prediction.
@@ -202,12 +210,10 @@ bool Localizer::match_near(FrameView& view, const Track& track, Estimate& e, Fix
       count(Reason::registration_md_rise);
       return false;
     }
-    if (options_.gate_sigmas > 0.0 && options_.motion != "none") {
-      const cv::Point2d off_m = (position - predicted) * (1.0 / map_.px_per_m());
-      if (squared_mahalanobis(off_m, track.total_covariance_m2() + covariance) > options_.gate_sigmas * options_.gate_sigmas) {
-        count(Reason::registration_inconsistent_with_prediction);
-        return false;
-      }
+    if (options_.gate_sigmas > 0.0 && options_.motion != "none" &&
+        !within_sigmas(track, position, covariance, options_.gate_sigmas)) {
+      count(Reason::registration_inconsistent_with_prediction);
+      return false;
     }
     remember_md(view.layout, r.md);
   }
@@ -686,7 +692,7 @@ std::optional<Localizer::Fix> Localizer::search_height(FrameView& view, Estimate
       // at the frame's height: scale times as far at this one.
       const cv::Point2d offset = view.offset_px * scale;
       const LocalMatch r = matcher.match_near(scaled(view.frame, scale), track_.position_px + offset);
-      trials.push_back({scale, r, r.centre - offset});
+      trials.push_back({scale, r, vehicle_at(r, offset)});
     }
   }
   // Each height is one more draw at a wrong place that passes the matcher's
@@ -709,9 +715,7 @@ std::optional<Localizer::Fix> Localizer::search_height(FrameView& view, Estimate
   };
   // And, as a frame after a fix, near the flow's prediction.
   const auto predicted = [&](const Trial& t) {
-    const cv::Point2d off_m = (t.vehicle_px - track_.position_px) * (1.0 / map_.px_per_m());
-    return squared_mahalanobis(off_m, track_.total_covariance_m2() + fix_covariance(view, t.match)) <=
-           kRadiusSigmas * kRadiusSigmas;
+    return within_sigmas(track_, t.vehicle_px, fix_covariance(view, t.match), kRadiusSigmas);
   };
   // And matching better than the frame at its own height did: a height that
   // passes the test only by its PSR while scoring lower is no evidence that
@@ -725,11 +729,14 @@ std::optional<Localizer::Fix> Localizer::search_height(FrameView& view, Estimate
     }
   }
   if (!best) return std::nullopt;
-  // Between its neighbours' scores, where they were both tried.
+  // Between its neighbours' scores, where both were tried and bend up
+  // around it (a minimum between them).
   double scale = best->scale;
   const Trial* below = neighbour(*best, best->scale - step);
   const Trial* above = neighbour(*best, best->scale + step);
-  if (below && above) scale += step * parabola_minimum(below->match.md, best->match.md, above->match.md);
+  if (below && above && below->match.md + above->match.md > 2.0 * best->match.md) {
+    scale += step * parabola_vertex_offset(below->match.md, best->match.md, above->match.md);
+  }
   ground_rise_m_ = ground_rise_m_ + options_.height_search_gain * view.altitude_m * (1.0 - scale);
   count(Reason::registration_height_corrected);
   e.md = best->match.md;

@@ -258,6 +258,8 @@ class Localizer {
   void carry(Track& track, const FrameMotion& m) const;
   void grow(Track& track, double step_sigma_m, double step_m) const;
   void mark_fixed(const Fix& fix);
+  // A fix at position_px (its covariance) within `sigmas` of the track's prediction.
+  bool within_sigmas(const Track& track, cv::Point2d position_px, const cv::Matx22d& covariance_m2, double sigmas) const;
   static bool md_rose(const Layout& layout, double md, const LocalizerOptions& options);
   void remember_md(Layout& layout, double md) const;
   void describe(Estimate& e, const Track& track) const;
