@@ -87,6 +87,7 @@ add_library(hopnav_sim
   hopnav/sim/motion_blur.cpp
   hopnav/sim/noise_profile.cpp
   hopnav/sim/synthetic_terrain.cpp
+  hopnav/sim/canopy.cpp
   hopnav/sim/mosaic.cpp
   hopnav/sim/photometric.cpp
   hopnav/sim/placement.cpp

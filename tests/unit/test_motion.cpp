@@ -83,6 +83,44 @@ TEST(Translation, TooFewPointsGiveNothing) {
   EXPECT_FALSE(hopnav::translation_by_homography(in).has_value());
 }
 
+// A barrel lens (the paper's camera: k1 -0.35) pulls the frame's edges in,
+// so tracks there move less than a pinhole's: the step is found through the
+// lens model, and would come out short without it.
+TEST(Translation, HomographyUndistortsTracksThroughTheLensModel) {
+  hopnav::CameraOptions cam;
+  cam.distortion = {-0.34976, 0.13707, 0.00064, -0.00018, 0.0};
+  const double h = 2000.0;
+  const cv::Point2d start = world().pixel_to_local({390.0, 390.0});
+  const cv::Point2d step_en(120.0, -60.0);
+  hopnav::FrameRenderer renderer(world());
+  hopnav::RenderEffects lens;
+  lens.distortion = cam.distortion;
+  const auto frame_at = [&](cv::Point2d en) {
+    const hopnav::CameraPose pose{en, h, hopnav::attitude_quaternion(0, 0, 0)};
+    return renderer.render(cam, [&](double) { return pose; }, lens);
+  };
+  hopnav::FeatureTracker tracker;
+  tracker.track(frame_at(start));
+  const std::vector<hopnav::PointPair> pairs = tracker.track(frame_at(start + step_en));
+  ASSERT_GT(pairs.size(), 30u);
+  hopnav::TranslationInput in;
+  in.pairs = &pairs;
+  in.camera = cam;
+  in.attitude_previous = in.attitude_current = hopnav::attitude_quaternion(0, 0, 0);
+  in.altitude_m = h;
+  in.dt_s = 1.0;
+  const auto error_of = [&](const hopnav::TranslationInput& input) {
+    const auto d = hopnav::translation_by_homography(input);
+    return d ? cv::norm(cv::Point2d(d->y(), d->x()) - step_en) : 1e9;
+  };
+  const double through_lens = error_of(in);
+  in.camera.distortion.clear();
+  const double as_pinhole = error_of(in);
+  std::printf("step 134 m: error %.2f m through the lens model, %.2f m as a pinhole\n", through_lens, as_pinhole);
+  EXPECT_LT(through_lens, 0.03 * cv::norm(step_en));
+  EXPECT_GT(as_pinhole, 2.0 * through_lens);
+}
+
 namespace {
 // Median image motion (raw frame px) of the pairs between two frames of a
 // level camera 2000 m up, stepped (east, north) metres, tracked at `scale`.

@@ -14,6 +14,7 @@
 #include "hopnav/core/statistics.hpp"
 #include "hopnav/eval/evaluator.hpp"
 #include "hopnav/geo/terrain_io.hpp"
+#include "hopnav/sim/canopy.hpp"
 #include "hopnav/sim/dataset.hpp"
 #include "hopnav/sim/frame_renderer.hpp"
 #include "hopnav/sim/frame_timing.hpp"
@@ -166,6 +167,69 @@ TEST(SimRealism, TerrainRaisesTheGroundUnderTheCamera) {
   cv::absdiff(over_terrain, flat, diff);
   EXPECT_LT(cv::mean(diff)[0], 1.0);
   EXPECT_GT(ncc(over_terrain, renderer.render(cam, hopnav::CameraPose{en, 2000.0, q})), -2.0);  // renders
+}
+
+namespace {
+// 200 m of pale dry grass at 1 px/m in colour, with a dark green 10 m wood
+// whose middle lies 10 m east of the origin.
+hopnav::Map wood_world() {
+  hopnav::MapGrid g;
+  g.centre = {47.5, 19.0};
+  g.px_per_m = 1.0;
+  g.width = g.height = 200;
+  g.origin_east = -100.0, g.origin_north = 100.0;
+  cv::Mat colour(g.height, g.width, CV_8UC3, cv::Scalar(120, 170, 190));  // BGR
+  colour(cv::Rect(105, 95, 10, 10)).setTo(cv::Scalar(40, 80, 50));
+  cv::Mat grey;
+  cv::cvtColor(colour, grey, cv::COLOR_BGR2GRAY);
+  hopnav::Map world(g, grey, cv::Mat(g.height, g.width, CV_8U, cv::Scalar(255)), {"wood"});
+  world.set_colour(colour);
+  return world;
+}
+
+// The columns' mean of the frame's pixels darker than the grass: where the wood is seen.
+double dark_column(const cv::Mat& frame) {
+  cv::Mat grey;
+  cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+  const cv::Moments m = cv::moments(grey < 100, true);
+  return m.m00 > 0 ? m.m10 / m.m00 : NAN;
+}
+}  // namespace
+
+// Trees stand up: the wood (10 m high) seen from 50 m, 10 m to the side. Its
+// crowns are rounded, so where its colour ends they are half as high: the
+// dark pixels' middle lies f * 10 / (50 - 5) from the principal point, not
+// f * 10 / 50 as on flat ground.
+TEST(SimRealism, CanopyStandsTheDarkGreenWoodUpAndTheFramesSeeItsCrowns) {
+  const hopnav::Map world = wood_world();
+  hopnav::CanopyOptions wood;
+  wood.height_m = 10.0;
+  wood.share = 0.05;  // the wood is 0.25 % of the area: the darkest 5 % holds it, not the grass
+  wood.smooth_m = 1.0;
+  const cv::Mat canopy = hopnav::canopy_heights(world, world.grid(), wood);
+  EXPECT_NEAR(canopy.at<float>(100, 110), 10.0, 0.1);  // the wood's middle
+  EXPECT_NEAR(canopy.at<float>(100, 60), 0.0, 1e-6);   // the grass
+  EXPECT_NEAR(hopnav::canopy_cover(canopy, wood.height_m), 0.0025, 0.0005);
+  const hopnav::Terrain surface = hopnav::surface_with_canopy(nullptr, world.grid(), canopy);
+
+  hopnav::CameraOptions cam = small_camera();
+  const hopnav::CameraPose above{{0.0, 0.0}, 50.0, hopnav::attitude_quaternion(0, 0, 0)};
+  hopnav::FrameRenderer renderer(world);
+  hopnav::RenderEffects with_trees;
+  with_trees.terrain = &surface;
+  const cv::Mat flat = renderer.render(cam, above);
+  const cv::Mat standing = renderer.render(cam, [&](double) { return above; }, with_trees);
+  // Heading north, east is the image's right: camera x = body right.
+  EXPECT_NEAR(dark_column(flat) - cam.cx, cam.fx * 10.0 / 50.0, 1.0);
+  EXPECT_NEAR(dark_column(standing) - cam.cx, cam.fx * 10.0 / 45.0, 1.0);
+}
+
+// The canopy takes the imagery's colour: a grey world has none to take.
+TEST(SimRealism, CanopyNeedsColourImagery) {
+  hopnav::CanopyOptions wood;
+  wood.height_m = 10.0;
+  wood.share = 0.3;
+  EXPECT_THROW(hopnav::canopy_heights(edge_world(), edge_world().grid(), wood), hopnav::Error);
 }
 
 TEST(SimRealism, SyntheticReliefSpansTheReliefAskedAndFollowsTheSeed) {
@@ -324,6 +388,14 @@ TEST(SimRealism, RealisticProfileSetsEveryErrorAndKeysOverrideIt) {
   EXPECT_EQ(s.noise.line_delay_us, r.line_delay_us);
   EXPECT_TRUE(s.terrain.enabled());
   EXPECT_EQ(hopnav::Scenario::from_json(s.to_json(), "/tmp").noise.heading_error_deg, 5.0);
+  EXPECT_FALSE(s.terrain.canopy.enabled());
+  j["terrain"]["canopy"] = {{"height_m", 7.0}, {"share", 0.35}};
+  const hopnav::Scenario wooded = hopnav::Scenario::from_json(j, "/tmp");
+  EXPECT_TRUE(wooded.terrain.canopy.enabled());
+  EXPECT_EQ(hopnav::Scenario::from_json(wooded.to_json(), "/tmp").terrain.canopy.share, 0.35);
+  j["terrain"]["canopy"]["share"] = 1.5;
+  EXPECT_THROW(hopnav::Scenario::from_json(j, "/tmp"), hopnav::Error);
+  j["terrain"].erase("canopy");
   j["terrain"]["hills"] = 3;
   EXPECT_THROW(hopnav::Scenario::from_json(j, "/tmp"), hopnav::Error);
 }

@@ -9,8 +9,10 @@
 namespace hopnav {
 
 // Inter-frame translation of the camera over flat ground from tracked points,
-// both ways of the paper. Attitudes rotate body FRD vectors into local NED;
-// the result is the camera's displacement (north, east, down) in metres.
+// both ways of the paper. Tracked pixels are undistorted by the camera's lens
+// model (CameraOptions::distortion) first. Attitudes rotate body FRD vectors
+// into local NED; the result is the camera's displacement (north, east, down)
+// in metres.
 struct TranslationInput {
   const std::vector<PointPair>* pairs = nullptr;
   CameraOptions camera;

@@ -15,6 +15,13 @@ constexpr int kMaxLevels = 8;
 // slope times the ray's tangent is below 1 (any slope under 45 degrees seen
 // within 45 degrees of the nadir), to centimetres in a handful of steps.
 constexpr int kTerrainSteps = 8;
+// Where it has not converged by then (tree crowns' flanks are steeper), the
+// steps go on half as long, which converges for slopes times tangent up to
+// 3; the crossing found is still one crossing, not the first along the ray
+// (the canopy hides no ground behind it: docs/simulator.md).
+constexpr int kDampedSteps = 24;
+constexpr double kDamping = 0.5;
+constexpr double kConvergedM = 0.01;
 // A ray this close to the horizon sees nothing of the world.
 constexpr double kMinDown = 1e-6;
 
@@ -30,11 +37,23 @@ std::optional<cv::Point2d> cast(const CameraPose& pose, const Eigen::Vector3d& d
   if (d.z() < kMinDown) return std::nullopt;
   double ground = terrain ? terrain->height_at(pose.east_north) : 0.0;
   cv::Point2d hit;
+  const auto along = [&](double height) {
+    const double s = (pose.altitude - height) / d.z();
+    return std::make_pair(s > 0.0, pose.east_north + cv::Point2d(s * d.x(), s * d.y()));
+  };
   for (int step = 0; step < (terrain ? kTerrainSteps : 1); ++step) {
-    const double s = (pose.altitude - ground) / d.z();
-    if (s <= 0.0) return std::nullopt;  // the ground is above the camera
-    hit = pose.east_north + cv::Point2d(s * d.x(), s * d.y());
+    const auto [seen, at] = along(ground);
+    if (!seen) return std::nullopt;  // the ground is above the camera
+    hit = at;
     if (terrain) ground = terrain->height_at(hit);
+  }
+  if (terrain == nullptr) return hit;
+  for (int step = 0; step < kDampedSteps; ++step) {
+    const auto [seen, at] = along(ground);
+    if (!seen) return std::nullopt;
+    if (cv::norm(at - hit) < kConvergedM) break;
+    hit += kDamping * (at - hit);
+    ground = terrain->height_at(hit);
   }
   return hit;
 }

@@ -99,6 +99,13 @@ Scenario Scenario::from_json(const nlohmann::json& j, const std::string& base) {
   te.wavelength_m = tr_in.number("wavelength_m", te.wavelength_m, 10.0, 1e6);
   te.hurst = tr_in.number("hurst", te.hurst, 0.1, 1.0);
   te.px_per_m = tr_in.number("px_per_m", te.px_per_m, 0.001, 100.0);
+  JsonReader ca_in = tr_in.child("canopy");
+  CanopyOptions& ca = te.canopy;
+  ca.height_m = ca_in.number("height_m", ca.height_m, 0.0, 200.0);
+  ca.share = ca_in.number("share", ca.share, 0.0, 0.99);
+  ca.smooth_m = ca_in.number("smooth_m", ca.smooth_m, 0.0, 50.0);
+  ca.px_per_m = ca_in.number("px_per_m", ca.px_per_m, 0.01, 100.0);
+  ca_in.finish();
   tr_in.finish();
   in.finish();
   return s;
@@ -146,7 +153,10 @@ nlohmann::json Scenario::to_json() const {
             {"frame_drop_rate", noise.frame_drop_rate}}},
           {"terrain",
            {{"dem", terrain.dem}, {"relief_m", terrain.relief_m}, {"wavelength_m", terrain.wavelength_m},
-            {"hurst", terrain.hurst}, {"px_per_m", terrain.px_per_m}}}};
+            {"hurst", terrain.hurst}, {"px_per_m", terrain.px_per_m},
+            {"canopy",
+             {{"height_m", terrain.canopy.height_m}, {"share", terrain.canopy.share},
+              {"smooth_m", terrain.canopy.smooth_m}, {"px_per_m", terrain.canopy.px_per_m}}}}}};
 }
 
 }  // namespace hopnav

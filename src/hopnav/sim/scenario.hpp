@@ -65,6 +65,19 @@ struct NoiseOptions {
 // starts from its "profile" and its own keys override.
 NoiseOptions noise_profile(const std::string& name);
 
+// Tree canopy on the ground (docs/simulator.md, "Objects above the ground"):
+// the darkest greenish share of the world imagery taken as crowns of one
+// height, so that frames see trees standing up (relief displacement, flow
+// parallax) while the ground truth and the DEM stay on the ground.
+struct CanopyOptions {
+  double height_m = 0.0;    // the crowns' height above the ground; 0: none
+  double share = 0.0;       // the darkest share of the imagery's greenish pixels that is canopy, (0, 1)
+  double smooth_m = 1.5;    // Gaussian rounding of the crowns (also bounds their slopes)
+  double px_per_m = 1.0;    // the canopy's grid (no finer than the world's)
+
+  bool enabled() const { return height_m > 0.0 && share > 0.0; }
+};
+
 // Relief under the flight (docs/simulator.md, "Terrain").
 struct TerrainOptions {
   std::string dem;              // a DEM/DSM raster (any GDAL format), metres
@@ -72,8 +85,10 @@ struct TerrainOptions {
   double wavelength_m = 800.0;  // ... its largest hills' size ...
   double hurst = 0.8;           // ... and roughness (fractal Hurst exponent; real terrain 0.7-0.9)
   double px_per_m = 0.5;        // the heights' grid (no finer than the map's)
+  CanopyOptions canopy;         // objects above that ground (possible on flat ground too)
 
-  bool enabled() const { return !dem.empty() || relief_m > 0.0; }
+  bool ground_enabled() const { return !dem.empty() || relief_m > 0.0; }
+  bool enabled() const { return ground_enabled() || canopy.enabled(); }
 };
 
 // A scenario file (../shared/docs/evaluation.md); relative paths resolve

@@ -13,6 +13,7 @@
 #include "hopnav/sim/frame_timing.hpp"
 #include "hopnav/sim/motion_blur.hpp"
 #include "hopnav/sim/sensors.hpp"
+#include "hopnav/sim/canopy.hpp"
 #include "hopnav/sim/synthetic_terrain.hpp"
 #include "hopnav/sim/photometric.hpp"
 #include "hopnav/sim/placement.hpp"
@@ -37,7 +38,7 @@ std::mt19937_64 stream(unsigned seed, unsigned which) {
 // point), or none.
 std::unique_ptr<Terrain> make_terrain(const Scenario& s, const Map& map, double* lowest_abs) {
   *lowest_abs = 0.0;
-  if (!s.terrain.enabled()) return nullptr;
+  if (!s.terrain.ground_enabled()) return nullptr;
   const MapGrid grid = terrain_grid(map.grid(), s.terrain.px_per_m);
   Terrain t;
   if (!s.terrain.dem.empty()) {
@@ -105,6 +106,16 @@ SimulationSummary simulate(const Scenario& s, const std::string& out_dir, const 
   // (The fit then holds the footprints of flat ground at those heights,
   // which are at least as large as over the terrain.)
   const double lift = terrain ? terrain->highest() : 0.0;
+  // What the camera sees: the ground, or the ground with the tree canopy on
+  // it (the truth and the DEM stay on the ground).
+  cv::Mat canopy;
+  std::unique_ptr<Terrain> surface;
+  if (s.terrain.canopy.enabled()) {
+    const MapGrid canopy_grid = terrain_grid(map.grid(), s.terrain.canopy.px_per_m);
+    canopy = canopy_heights(world, canopy_grid, s.terrain.canopy);
+    surface = std::make_unique<Terrain>(surface_with_canopy(terrain.get(), canopy_grid, canopy));
+  }
+  const Terrain* seen = surface ? surface.get() : terrain.get();
 
   std::unique_ptr<Trajectory> path;
   Placement placement;
@@ -146,7 +157,7 @@ SimulationSummary simulate(const Scenario& s, const std::string& out_dir, const 
   RenderEffects effects;
   effects.distortion = s.camera.distortion;
   effects.line_delay_s = s.noise.line_delay_us * 1e-6;
-  effects.terrain = terrain.get();
+  effects.terrain = seen;
   SimulationSummary summary;
   cv::Point2d previous;
   for (size_t k = 0; k < times.size(); ++k) {
@@ -155,7 +166,7 @@ SimulationSummary simulate(const Scenario& s, const std::string& out_dir, const 
     const PoseAt pose_at = [&](double dt) { return placement.camera_pose(*path, t + dt); };
     cv::Mat view = effects.ideal() ? renderer.render(s.camera, pose) : renderer.render(s.camera, pose_at, effects);
     if (s.noise.exposure_ms > 0.0) {
-      view = motion_blur(view, FrameRenderer::image_motion(s.camera, pose_at, s.noise.exposure_ms * 1e-3, terrain.get()));
+      view = motion_blur(view, FrameRenderer::image_motion(s.camera, pose_at, s.noise.exposure_ms * 1e-3, seen));
     }
     const cv::Mat frame = photometric.apply(view, t, rng);
     const std::int64_t t_ns = to_ns(times[k].stamp_s);
@@ -196,6 +207,12 @@ SimulationSummary simulate(const Scenario& s, const std::string& out_dir, const 
                     {"altitude_zero_m", baro_zero + terrain_lowest_abs},
                     {"relief_m", terrain->highest() - terrain->lowest()}};
   }
+  nlohmann::json canopy_meta = nullptr;
+  if (!canopy.empty()) {
+    canopy_meta = {{"height_m", s.terrain.canopy.height_m},
+                   {"cover", canopy_cover(canopy, s.terrain.canopy.height_m)},
+                   {"approximation", "darkest greenish share of the world imagery; not in terrain.tif"}};
+  }
   const MapGrid& g = map.grid();
   d.meta = {{"format", "hopnav-dataset/1"},
             {"name", s.name},
@@ -225,6 +242,7 @@ SimulationSummary simulate(const Scenario& s, const std::string& out_dir, const 
             {"placement", placement.to_json()},
             {"summary", summary.to_json()},
             {"terrain", terrain_meta},
+            {"canopy", canopy_meta},
             {"scenario", s.to_json()}};
   write_dataset_tables(d);
   return summary;
