@@ -386,7 +386,7 @@ TEST(SimRealism, RealisticProfileSetsEveryErrorAndKeysOverrideIt) {
   const hopnav::Scenario s = hopnav::Scenario::from_json(j, "/tmp");
   EXPECT_EQ(s.noise.heading_error_deg, 5.0);
   EXPECT_EQ(s.noise.line_delay_us, r.line_delay_us);
-  EXPECT_TRUE(s.terrain.enabled());
+  EXPECT_TRUE(s.terrain.ground_enabled());
   EXPECT_EQ(hopnav::Scenario::from_json(s.to_json(), "/tmp").noise.heading_error_deg, 5.0);
   EXPECT_FALSE(s.terrain.canopy.enabled());
   j["terrain"]["canopy"] = {{"height_m", 7.0}, {"share", 0.35}};

@@ -1,6 +1,7 @@
 #include "hopnav/frame/camera_model.hpp"
 
 #include <algorithm>
+#include <opencv2/calib3d.hpp>
 
 #include "hopnav/config/json_reader.hpp"
 #include "hopnav/core/error.hpp"
@@ -79,6 +80,27 @@ std::optional<std::vector<cv::Point2d>> footprint(const CameraOptions& c, const 
     corners.push_back(*g);
   }
   return corners;
+}
+
+namespace {
+// The Brown model's iterative inversion: steps and the change that ends it.
+constexpr int kUndistortIterations = 40;
+constexpr double kUndistortEps = 1e-9;
+}  // namespace
+
+std::vector<cv::Point2f> undistorted_normalised(const std::vector<cv::Point2f>& pixels, const CameraOptions& camera,
+                                                const std::vector<double>& distortion) {
+  std::vector<cv::Point2f> rays;
+  rays.reserve(pixels.size());
+  if (distortion.empty()) {
+    for (const auto& p : pixels) rays.emplace_back((p.x - camera.cx) / camera.fx, (p.y - camera.cy) / camera.fy);
+    return rays;
+  }
+  const cv::Matx33d k(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
+  cv::undistortPoints(pixels, rays, k, distortion, cv::noArray(), cv::noArray(),
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, kUndistortIterations,
+                                       kUndistortEps));
+  return rays;
 }
 
 }  // namespace hopnav

@@ -58,4 +58,10 @@ std::optional<cv::Point2d> ground_point(const CameraOptions& camera, const Camer
 // The ground points under the four frame corners (empty if one misses).
 std::optional<std::vector<cv::Point2d>> footprint(const CameraOptions& camera, const CameraPose& pose);
 
+// Pixels of a frame taken through `distortion` (Brown k1 k2 p1 p2 [k3]; empty:
+// none) as the ideal pinhole's normalised coordinates ((u - cx) / fx, ...):
+// the Brown model inverted iteratively, to well below a pixel for real lenses.
+std::vector<cv::Point2f> undistorted_normalised(const std::vector<cv::Point2f>& pixels, const CameraOptions& camera,
+                                                const std::vector<double>& distortion);
+
 }  // namespace hopnav

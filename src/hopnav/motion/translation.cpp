@@ -12,7 +12,6 @@ constexpr size_t kMinPairs = 8;
 constexpr double kRansacThresholdPx = 2.0;
 constexpr int kTrimRounds = 2;
 constexpr double kTrimMads = 3.0;
-constexpr int kUndistortIterations = 20;
 
 // Each pair's two rays, (x, y, 1) in normalised coordinates of the ideal
 // pinhole: through the lens's distortion where the camera has one (a
@@ -26,47 +25,13 @@ std::vector<RayPair> rays_of(const std::vector<PointPair>& pairs, const CameraOp
   std::vector<cv::Point2f> pixels;
   pixels.reserve(2 * pairs.size());
   for (const auto& p : pairs) pixels.push_back(p.previous), pixels.push_back(p.current);
-  std::vector<cv::Point2f> ideal;
-  if (c.distortion.empty()) {
-    for (const auto& p : pixels) ideal.emplace_back((p.x - c.cx) / c.fx, (p.y - c.cy) / c.fy);
-  } else {
-    const cv::Matx33d k(c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
-    cv::undistortPoints(pixels, ideal, k, c.distortion, cv::noArray(), cv::noArray(),
-                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, kUndistortIterations, 1e-9));
-  }
+  const std::vector<cv::Point2f> ideal = undistorted_normalised(pixels, c, c.distortion);
   std::vector<RayPair> rays;
   rays.reserve(pairs.size());
   for (size_t i = 0; i < pairs.size(); ++i) {
     rays.push_back({{ideal[2 * i].x, ideal[2 * i].y, 1.0}, {ideal[2 * i + 1].x, ideal[2 * i + 1].y, 1.0}});
   }
   return rays;
-}
-
-// Least squares of rows a . v = b, trimmed twice at kTrimMads MADs.
-struct LinearRow {
-  Eigen::Vector3d a;
-  double b;
-};
-
-Eigen::Vector3d trimmed_least_squares(const std::vector<LinearRow>& rows) {
-  Eigen::Vector3d v = Eigen::Vector3d::Zero();
-  std::vector<bool> use(rows.size(), true);
-  for (int round = 0; round <= kTrimRounds; ++round) {
-    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d atb = Eigen::Vector3d::Zero();
-    for (size_t i = 0; i < rows.size(); ++i) {
-      if (!use[i]) continue;
-      ata += rows[i].a * rows[i].a.transpose();
-      atb += rows[i].a * rows[i].b;
-    }
-    v = ata.ldlt().solve(atb);
-    if (round == kTrimRounds) break;
-    std::vector<double> residuals;
-    for (const auto& r : rows) residuals.push_back(std::abs(r.a.dot(v) - r.b));
-    const double mad = median(residuals) + 1e-12;
-    for (size_t i = 0; i < rows.size(); ++i) use[i] = std::abs(rows[i].a.dot(v) - rows[i].b) <= kTrimMads * mad;
-  }
-  return v;
 }
 
 Eigen::Matrix3d camera_to_ned(const Eigen::Quaterniond& attitude) {
@@ -105,7 +70,11 @@ std::optional<Eigen::Vector3d> translation_by_motion_field(const TranslationInpu
   const Eigen::Matrix3d rc0 = camera_to_ned(in.attitude_previous);
   const Eigen::Vector3d n0 = rc0.transpose() * Eigen::Vector3d(0, 0, 1);
   const Eigen::Vector3d w = body_from_camera().transpose() * in.body_rates;  // body -> camera axes
-  std::vector<LinearRow> rows;
+  struct Row {
+    Eigen::Vector3d a;
+    double b;
+  };
+  std::vector<Row> rows;
   for (const auto& r : rays_of(*in.pairs, in.camera)) {
     const Eigen::Vector3d &x0 = r.previous, &x1 = r.current;
     const double depth_scale = n0.dot(x0);  // Z = h / (n . (x, y, 1))
@@ -119,7 +88,23 @@ std::optional<Eigen::Vector3d> translation_by_motion_field(const TranslationInpu
     rows.push_back({Eigen::Vector3d(0, -inv_z, y * inv_z), v - rv});
   }
   if (rows.size() < 2 * kMinPairs) return std::nullopt;
-  const Eigen::Vector3d velocity = trimmed_least_squares(rows);
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  std::vector<bool> use(rows.size(), true);
+  for (int round = 0; round <= kTrimRounds; ++round) {
+    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+    for (size_t i = 0; i < rows.size(); ++i) {
+      if (!use[i]) continue;
+      ata += rows[i].a * rows[i].a.transpose();
+      atb += rows[i].a * rows[i].b;
+    }
+    velocity = ata.ldlt().solve(atb);
+    if (round == kTrimRounds) break;
+    std::vector<double> residuals;
+    for (size_t i = 0; i < rows.size(); ++i) residuals.push_back(std::abs(rows[i].a.dot(velocity) - rows[i].b));
+    const double mad = median(residuals) + 1e-12;
+    for (size_t i = 0; i < rows.size(); ++i) use[i] = residuals[i] <= kTrimMads * mad;
+  }
   if (!velocity.allFinite()) return std::nullopt;
   return Eigen::Vector3d(rc0 * velocity * in.dt_s);
 }

@@ -1,7 +1,6 @@
 #include "hopnav/sim/frame_renderer.hpp"
 
 #include <cmath>
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "hopnav/core/error.hpp"
@@ -95,16 +94,7 @@ const cv::Mat& FrameRenderer::undistorted_rays(const CameraOptions& camera, cons
   pixels.reserve(static_cast<size_t>(size.area()));
   for (int v = 0; v < size.height; ++v)
     for (int u = 0; u < size.width; ++u) pixels.emplace_back(static_cast<float>(u), static_cast<float>(v));
-  const cv::Matx33d k(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
-  std::vector<cv::Point2f> rays;
-  if (distortion.empty()) {
-    for (const auto& p : pixels) rays.emplace_back((p.x - camera.cx) / camera.fx, (p.y - camera.cy) / camera.fy);
-  } else {
-    // Iterative inversion of the Brown model, to well below a pixel for the
-    // distortions of real lenses.
-    cv::undistortPoints(pixels, rays, k, distortion, cv::noArray(), cv::noArray(),
-                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 40, 1e-9));
-  }
+  const std::vector<cv::Point2f> rays = undistorted_normalised(pixels, camera, distortion);
   rays_ = cv::Mat(rays, true).reshape(2, size.height);
   rays_size_ = size;
   rays_distortion_ = distortion;

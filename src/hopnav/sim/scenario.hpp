@@ -71,7 +71,7 @@ NoiseOptions noise_profile(const std::string& name);
 // parallax) while the ground truth and the DEM stay on the ground.
 struct CanopyOptions {
   double height_m = 0.0;    // the crowns' height above the ground; 0: none
-  double share = 0.0;       // the darkest share of the imagery's greenish pixels that is canopy, (0, 1)
+  double share = 0.0;       // the darkest share of the imagery (grey level); its greenish pixels are canopy, (0, 1)
   double smooth_m = 1.5;    // Gaussian rounding of the crowns (also bounds their slopes)
   double px_per_m = 1.0;    // the canopy's grid (no finer than the world's)
 
@@ -88,7 +88,6 @@ struct TerrainOptions {
   CanopyOptions canopy;         // objects above that ground (possible on flat ground too)
 
   bool ground_enabled() const { return !dem.empty() || relief_m > 0.0; }
-  bool enabled() const { return ground_enabled() || canopy.enabled(); }
 };
 
 // A scenario file (../shared/docs/evaluation.md); relative paths resolve
