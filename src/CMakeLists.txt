@@ -71,6 +71,7 @@ add_library(hopnav_maps
   hopnav/geo/map_ingest.cpp
   hopnav/geo/output_file.cpp
   hopnav/geo/strip_warper.cpp
+  hopnav/geo/strip_remapper.cpp
   hopnav/geo/source_raster.cpp
   hopnav/geo/terrain_io.cpp
   hopnav/geo/map_cache.cpp
@@ -114,7 +115,7 @@ add_library(hopnav_telemetry
 target_link_libraries(hopnav_telemetry PUBLIC hopnav_core)
 
 # Command-line arguments for every program.
-add_library(hopnav_cli hopnav/cli/args.cpp)
+add_library(hopnav_cli hopnav/cli/args.cpp hopnav/cli/huge_pages.cpp)
 target_include_directories(hopnav_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 function(hopnav_program name source)

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -16,6 +17,8 @@
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_builder.hpp"
 #include "hopnav/geo/map_cache.hpp"
+#include "hopnav/geo/strip_remapper.hpp"
+#include "hopnav/geo/strip_warper.hpp"
 #include "hopnav/search/map_pyramid.hpp"
 #include "support/test_data.hpp"
 
@@ -112,6 +115,62 @@ TEST_F(MapIngest, MissingTilesAreNoData) {
   EXPECT_NEAR(coverage, 0.75, 0.02);
   EXPECT_EQ(map.valid().at<uchar>(map.height() - 5, 5), 0);  // the south-west tile is gone
   EXPECT_EQ(map.valid().at<uchar>(5, 5), 255);
+}
+
+TEST_F(MapIngest, WebTilesAreRemappedAsGdalsWarperResamplesThem) {
+  // Web-Mercator tiles (one missing) onto the map's transverse Mercator:
+  // the remap path's result against GDAL's warper, bilinear both.
+  write_tiles(dir_ / "xyz", false);
+  fs::remove(dir_ / "xyz" / std::to_string(kZoom) / std::to_string(kX0) / (std::to_string(kY0 + 1) + ".png"));
+  const hopnav::MapOptions o = options_for(at("xyz"), 1.0);
+  const hopnav::MapGrid grid = hopnav::plan_map_grid(o);
+  const std::vector<hopnav::SourceRaster> sources = hopnav::locate_sources(o);
+  ASSERT_EQ(sources.size(), 1U);
+  const hopnav::SourceRaster& r = sources.front();
+  GDALDatasetUniquePtr src = hopnav::gdal::open_raster(r.info.dataset);
+  ASSERT_TRUE(src);
+  const OGRSpatialReference local = hopnav::local_crs(grid);
+  const double finer_by = (1.0 / grid.px_per_m) / hopnav::input_metres_per_pixel(r, local);
+  ASSERT_TRUE(hopnav::can_remap(r, src.get(), o, "bilinear", finer_by));
+  // GDAL's warper keeps what remap cannot do alike: another kernel, no-data values, much finer sources.
+  EXPECT_FALSE(hopnav::can_remap(r, src.get(), o, "average", finer_by));
+  hopnav::MapOptions with_nodata = o;
+  with_nodata.nodata = 0.0;
+  EXPECT_FALSE(hopnav::can_remap(r, src.get(), with_nodata, "bilinear", finer_by));
+  EXPECT_FALSE(hopnav::can_remap(r, src.get(), o, "bilinear", 3.0));
+  // Nor other projections: the demo's UTM scene stays with GDAL's warper.
+  const hopnav::MapOptions utm = options_for(hopnav::test::demo_map_raster(), 0.1);
+  const hopnav::SourceRaster scene = hopnav::locate_sources(utm).front();
+  GDALDatasetUniquePtr scene_src = hopnav::gdal::open_raster(scene.info.dataset);
+  ASSERT_TRUE(scene_src);
+  EXPECT_FALSE(hopnav::is_web_mercator(scene.crs));
+  EXPECT_FALSE(hopnav::can_remap(scene, scene_src.get(), utm, "bilinear", 1.0));
+
+  const hopnav::Warped remapped = hopnav::remap_onto(r, src.get(), grid, local, o);
+  const hopnav::Warped warped = hopnav::warp_onto(r, src.get(), grid, local, o, "bilinear");
+  // Both see the same ground, but for a ring of a pixel where a pixel's
+  // neighbours fall off the tiles (GDAL reweights them, remap repeats the edge).
+  cv::Mat disagree;
+  cv::bitwise_xor(remapped.valid, warped.valid, disagree);
+  const double perimeter = 2.0 * (grid.width + grid.height) * 1.5;  // the outline and the missing tile's edges
+  EXPECT_LT(cv::countNonZero(disagree), 2.0 * perimeter);
+  const double coverage = cv::countNonZero(remapped.valid) / static_cast<double>(grid.width * grid.height);
+  EXPECT_NEAR(coverage, 0.75, 0.02);
+  cv::Mat both = remapped.valid & warped.valid, inner;
+  cv::erode(both, inner, cv::Mat::ones(5, 5, CV_8U));
+  cv::Mat difference;
+  cv::absdiff(remapped.grey, warped.grey, difference);
+  double worst = 0.0;
+  cv::minMaxLoc(difference, nullptr, &worst, nullptr, nullptr, inner);
+  // remap resolves a place to 1/32 px: at most that share of the steepest
+  // step (the spot's 220 levels), on the tiles' noise (20) far less.
+  EXPECT_LT(worst, 220.0 / 32.0) << "grey levels";
+  EXPECT_LT(cv::mean(difference, inner)[0], 0.1) << "grey levels";
+  std::printf("remap vs warp: %d of %d px valid in one only, grey |difference| mean %.3f, worst %.2f\n",
+              cv::countNonZero(disagree), grid.width * grid.height, cv::mean(difference, inner)[0], worst);
+  // The map file says which resampled it.
+  ASSERT_TRUE(hopnav::ingest_map(o, at("m.hopmap")));
+  EXPECT_EQ(hopnav::read_map_file_header(at("m.hopmap")).at("made").at("resampled_by"), nlohmann::json({"remap"}));
 }
 
 TEST_F(MapIngest, TilesOfMixedSizeAreRefusedNamingThem) {

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "hopnav/cli/huge_pages.hpp"
 #include "hopnav/core/error.hpp"
 
 namespace hopnav::cli {
@@ -103,6 +104,7 @@ std::vector<double> Args::numbers(const std::string& name, size_t count) const {
 
 int run_main(const char* name, int argc, char** argv, const std::function<int(int, char**)>& body,
              int error_exit) {
+  run_with_huge_pages(argv);
   try {
     return body(argc, argv);
   } catch (const std::exception& e) {

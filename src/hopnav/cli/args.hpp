@@ -34,8 +34,9 @@ class Args {
 // `text` as a finite number, else an error naming `what`.
 double parse_number(const std::string& text, const std::string& what);
 
-// Runs a program's body; any exception becomes "NAME: message" on stderr
-// and `error_exit`, so no program dies with an uncaught exception.
+// Runs a program's body (on huge pages: cli/huge_pages.hpp); any exception
+// becomes "NAME: message" on stderr and `error_exit`, so no program dies
+// with an uncaught exception.
 int run_main(const char* name, int argc, char** argv, const std::function<int(int, char**)>& body,
              int error_exit = 1);
 

@@ -12,9 +12,25 @@
 namespace hopnav {
 namespace gdal {
 
+namespace {
+// Source files a virtual raster keeps open at once (GDAL's default 100). A
+// tile folder's strip reads every tile of one or two tile rows (124 for a
+// 250 Mpx map at zoom 18); a tile closed by the pool drops its decoded
+// pixels from the block cache and is inflated again by the next strip:
+// 16.2 s with 100 against 13.0 s with 256 for a 250 Mpx folder (215 MiB
+// peak RSS). 512 leaves room for maps 2x as wide, within the usual 1024 open files.
+constexpr const char* kDatasetPoolSize = "512";
+}  // namespace
+
 void register_drivers_once() {
   static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
+  std::call_once(once, [] {
+    // Before any virtual raster opens its pool, and unless the user chose a size.
+    if (CPLGetConfigOption("GDAL_MAX_DATASET_POOL_SIZE", nullptr) == nullptr) {
+      CPLSetConfigOption("GDAL_MAX_DATASET_POOL_SIZE", kDatasetPoolSize);
+    }
+    GDALAllRegister();
+  });
 }
 
 GDALDatasetUniquePtr open_raster(const std::string& path) {

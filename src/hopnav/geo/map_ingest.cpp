@@ -16,6 +16,7 @@
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/map_cache.hpp"
 #include "hopnav/geo/output_file.hpp"
+#include "hopnav/geo/strip_remapper.hpp"
 #include "hopnav/geo/strip_warper.hpp"
 #include "hopnav/search/map_pyramid.hpp"
 
@@ -162,6 +163,7 @@ void ingest_map_file(const IngestRequest& request) {
   std::vector<std::string> sources, methods;
   std::vector<Bounds> extents;  // in local metres, with a margin: to skip the strips an input misses
   std::vector<GDALDatasetUniquePtr> opened;
+  std::vector<bool> remapped;  // resampled by remap_onto rather than GDAL's warper
   const double margin_m = 2.0 / grid.px_per_m;
   for (const auto& r : inputs) {
     {
@@ -172,7 +174,10 @@ void ingest_map_file(const IngestRequest& request) {
     all_8bit = all_8bit && r.info.is_8bit;
     colour = colour && r.info.colour_bands >= 3;
     sources.push_back(r.info.path);
-    methods.push_back(resampling_for(options, input_metres_per_pixel(r, local), grid.px_per_m));
+    const double input_m_per_px = input_metres_per_pixel(r, local);
+    methods.push_back(resampling_for(options, input_m_per_px, grid.px_per_m));
+    const double finer_by = (1.0 / grid.px_per_m) / input_m_per_px;
+    remapped.push_back(can_remap(r, opened.back().get(), options, methods.back(), finer_by));
     extents.push_back(bounds_in(r, local).grown(margin_m));
   }
   colour = colour && all_8bit;  // deeper colour inputs would need their own stretch: keep grey
@@ -180,6 +185,9 @@ void ingest_map_file(const IngestRequest& request) {
   nlohmann::json made = request.made;
   made["at"] = iso_time_now();
   made["resampling"] = methods;
+  std::vector<std::string> resampled_by;  // per input: OpenCV's remap or GDAL's warper
+  for (const bool r : remapped) resampled_by.emplace_back(r ? "remap" : "gdal-warp");
+  made["resampled_by"] = resampled_by;
   made["coverage"] = 0.0;
   made["seconds"] = 0.0;
   const int levels = map_file_levels(grid);
@@ -215,7 +223,8 @@ void ingest_map_file(const IngestRequest& request) {
     if (colour) bgr = cv::Mat(strip.grid.height, grid.width, CV_32FC3, cv::Scalar::all(0));
     for (size_t i = 0; i < inputs.size(); ++i) {
       if (!reaches(extents[i], strip.grid)) continue;
-      Warped w = warp_onto(inputs[i], opened[i].get(), strip.grid, local, options, methods[i]);
+      Warped w = remapped[i] ? remap_onto(inputs[i], opened[i].get(), strip.grid, local, options)
+                             : warp_onto(inputs[i], opened[i].get(), strip.grid, local, options, methods[i]);
       const cv::Mat take = w.valid & ~valid;  // the first listed input wins in overlaps
       w.grey.copyTo(grey, take);
       if (colour) w.bgr.copyTo(bgr, take);

@@ -10,11 +10,6 @@
 #include "hopnav/core/error.hpp"
 
 namespace hopnav {
-namespace {
-// A warped 8-bit source alpha at least this high had only data behind it.
-constexpr float kFullSourceAlpha = 254.5F;
-}  // namespace
-
 Warped warp_onto(const SourceRaster& r, GDALDataset* src, const MapGrid& grid, const OGRSpatialReference& local,
                  const MapOptions& options, const std::string& method) {
   gdal::QuietErrors quiet;
@@ -79,7 +74,7 @@ Warped warp_onto(const SourceRaster& r, GDALDataset* src, const MapGrid& grid, c
     w.grey = read_band(1);
   }
   // Full alpha: 255 in the source's units (less half a level of rounding), 1 for the warper's own.
-  w.valid = read_band(bands) > (source_alpha ? kFullSourceAlpha : 0.5f);
+  w.valid = read_band(bands) > (source_alpha ? kOpaqueResampledAlpha : 0.5f);
   if (const std::string failure = what_failed(); CPLGetLastErrorType() >= CE_Failure || !workers.first_failure().empty()) {
     // GDALWarp reports a source block it could not read but may carry on.
     throw Error("geo: '" + r.info.path + "' cannot be read (truncated or damaged?): " + failure);

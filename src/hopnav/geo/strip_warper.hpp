@@ -10,6 +10,10 @@
 
 namespace hopnav {
 
+// A resampled 8-bit source alpha at least this high had only opaque source
+// pixels behind it (255 less half a level of rounding).
+inline constexpr float kOpaqueResampledAlpha = 254.5F;
+
 struct Warped {
   cv::Mat grey;   // CV_32F, input units (BT.601 luma of colour bands)
   cv::Mat valid;  // CV_8U 0/255
