@@ -31,6 +31,9 @@ ingest  builds the map file MAP from the SOURCE rasters, streamed window by
   --nodata V            source value meaning "no data" when a file declares none
   --resampling M        auto (default), nearest, bilinear, cubic, average
   --max-megapixels N    refuse a larger map (default 2000)
+  --dem DEM             ground heights (any GDAL raster, metres) kept in MAP on
+                        a post every 2 m: the localiser's map.dem when its
+                        configuration names none
 info    prints a map file's extent, resolution, coverage, sources, size and
         how it was made.
 
@@ -76,6 +79,10 @@ int ingest(const hopnav::cli::Args& args, const std::vector<std::string>& source
   if (resampling.size() != 1) throw hopnav::Error("--resampling takes one method");
   o.resampling = resampling.front();
   o.max_megapixels = args.number("max-megapixels", 2000.0, 0.001, 100000.0);
+  if (args.has("dem")) {
+    o.dem = args.one("dem");
+    if (!std::filesystem::exists(o.dem)) throw hopnav::Error("--dem '" + o.dem + "' does not exist");
+  }
   const std::string out = args.one("out");
   const auto started = std::chrono::steady_clock::now();
   ProgressBar bar;
@@ -113,6 +120,12 @@ int info(const std::string& path) {
   if (made.contains("coverage")) std::printf("coverage     %.2f %% of the pixels hold data\n", 100.0 * made["coverage"].get<double>());
   std::printf("sources      %zu\n", map.sources().size());
   for (const auto& s : map.sources()) std::printf("  %s\n", s.c_str());
+  if (header.contains("terrain")) {
+    const std::optional<hopnav::Terrain> dem = hopnav::load_map_file_terrain(path);
+    std::printf("terrain      %d x %d posts every %.3g m from %s, heights %.1f to %.1f m (the DEM's own)\n",
+                dem->grid().width, dem->grid().height, 1.0 / dem->grid().px_per_m,
+                header["terrain"].value("source", std::string("?")).c_str(), dem->lowest(), dem->highest());
+  }
   if (!made.empty()) std::printf("made         %s\n", made.dump().c_str());
   return 0;
 }
@@ -133,7 +146,7 @@ int main(int argc, char** argv) {
     std::vector<char*> rest{v[0]};
     for (int i = first_option; i < n; ++i) rest.push_back(v[i]);
     const hopnav::cli::Args args(static_cast<int>(rest.size()), rest.data(),
-                                 {"px-per-m", "out", "area", "nodata", "resampling", "max-megapixels", "help"});
+                                 {"px-per-m", "out", "area", "nodata", "resampling", "max-megapixels", "dem", "help"});
     if (command == "ingest") return ingest(args, operands);
     if (command == "info") {
       if (operands.size() != 1) throw hopnav::Error("info takes one MAP (see --help)");

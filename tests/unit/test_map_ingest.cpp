@@ -19,6 +19,7 @@
 #include "hopnav/geo/map_cache.hpp"
 #include "hopnav/geo/strip_remapper.hpp"
 #include "hopnav/geo/strip_warper.hpp"
+#include "hopnav/geo/terrain_io.hpp"
 #include "hopnav/search/map_pyramid.hpp"
 #include "support/test_data.hpp"
 
@@ -416,6 +417,74 @@ TEST(MapPyramid, HalvingStripByStripEqualsHalvingTheWholeMap) {
   EXPECT_THROW(hopnav::halve_map_rows(map.grey().rowRange(100, 140), map.valid().rowRange(100, 140), 100, map.height(),
                                       50, 20, g, v),
                hopnav::Error);
+}
+
+TEST_F(MapIngest, AMapFileMadeWithADemHoldsItAndTheLocaliserTakesIt) {
+  // A DEM over the demo map: a plane rising 20 m a km east, 10 m a km north, from 212 m.
+  const hopnav::MapOptions plain = options_for(hopnav::test::demo_map_raster(), 0.1);
+  const hopnav::MapGrid grid = hopnav::plan_map_grid(plain);
+  const hopnav::MapGrid dem_grid = hopnav::map_terrain_grid(grid);
+  cv::Mat heights(dem_grid.height, dem_grid.width, CV_32F);
+  for (int r = 0; r < heights.rows; ++r) {
+    for (int c = 0; c < heights.cols; ++c) {
+      heights.at<float>(r, c) = static_cast<float>(212.0 + 0.02 * (c + 0.5) / dem_grid.px_per_m +
+                                                   0.01 * (heights.rows - r - 0.5) / dem_grid.px_per_m);
+    }
+  }
+  hopnav::write_terrain_geotiff(hopnav::Terrain(dem_grid, heights), at("dem.tif"));
+
+  hopnav::MapOptions with_dem = plain;
+  with_dem.dem = at("dem.tif");
+  ASSERT_TRUE(hopnav::ingest_map(with_dem, at("m.hopmap")));
+  EXPECT_FALSE(hopnav::ingest_map(with_dem, at("m.hopmap")));  // same map, same DEM: reused
+  // The file holds the DEM as resampled onto its terrain grid, in the DEM's metres.
+  const std::optional<hopnav::Terrain> held = hopnav::load_map_file_terrain(at("m.hopmap"));
+  ASSERT_TRUE(held);
+  EXPECT_EQ(held->grid(), dem_grid);
+  const hopnav::Terrain direct = hopnav::load_terrain(at("dem.tif"), dem_grid);
+  EXPECT_LT(cv::norm(held->heights(), direct.heights(), cv::NORM_INF), 1e-3);
+  EXPECT_NEAR(held->mean(), direct.mean(), 1e-3);
+  EXPECT_GT(held->highest() - held->lowest(), 100.0);  // the plane's rise over the 78 km map
+
+  // The localiser takes it as map.dem when the configuration names none,
+  // from map.file or from the map file given as the only raster.
+  hopnav::MapOptions by_file;
+  by_file.file = at("m.hopmap");
+  by_file.dem_altitude_zero_m = 212.0;
+  hopnav::MapOptions as_raster;
+  as_raster.rasters = {at("m.hopmap")};
+  as_raster.dem_altitude_zero_m = 212.0;
+  for (const hopnav::MapOptions& o : {by_file, as_raster}) {
+    const std::shared_ptr<const hopnav::Terrain> t = hopnav::load_map_terrain(o, grid);
+    ASSERT_TRUE(t);
+    const cv::Point2d east_north(grid.origin_east + 1000.0, grid.origin_north - 1000.0);
+    EXPECT_NEAR(t->height_at(east_north), direct.height_at(east_north) - 212.0, 1e-3);
+  }
+  // A map file made without one holds none, and the localiser gets none from it.
+  ASSERT_TRUE(hopnav::ingest_map(plain, at("plain.hopmap")));
+  EXPECT_FALSE(hopnav::load_map_file_terrain(at("plain.hopmap")));
+  hopnav::MapOptions plain_file;
+  plain_file.file = at("plain.hopmap");
+  EXPECT_EQ(hopnav::load_map_terrain(plain_file, grid), nullptr);
+  // Another DEM makes another file.
+  fs::copy_file(at("dem.tif"), at("dem2.tif"));
+  with_dem.dem = at("dem2.tif");
+  EXPECT_TRUE(hopnav::ingest_map(with_dem, at("m.hopmap")));
+
+  // The tool: --dem, and info describes it.
+  const std::string tool = HOPNAV_MAP_BIN;
+  const ToolRun made = run(tool + " ingest " + hopnav::test::demo_map_raster() + " --px-per-m 0.1 --dem " +
+                           at("dem.tif") + " --out " + at("t.hopmap"));
+  ASSERT_EQ(made.status, 0) << made.output;
+  const ToolRun info = run(tool + " info " + at("t.hopmap"));
+  EXPECT_NE(info.output.find("terrain      " + std::to_string(dem_grid.width) + " x " +
+                             std::to_string(dem_grid.height) + " posts every 10 m from " + at("dem.tif")),
+            std::string::npos)
+      << info.output;
+  const ToolRun missing = run(tool + " ingest " + hopnav::test::demo_map_raster() + " --px-per-m 0.1 --dem " +
+                              at("none.tif") + " --out " + at("u.hopmap"));
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.output.find("none.tif' does not exist"), std::string::npos) << missing.output;
 }
 
 }  // namespace

@@ -145,6 +145,7 @@ MapFileLayout MapFileLayout::of(const MapGrid& grid, size_t header_bytes, bool c
     l.total = level.valid_at + n;
     l.levels.push_back(level);
   }
+  l.terrain_at = round_up(l.total);
   return l;
 }
 
@@ -178,23 +179,54 @@ Map load_map_file(const std::string& path) {
   return map_of(*f, path);
 }
 
+std::optional<Terrain> load_map_file_terrain(const std::string& path) {
+  auto f = open_map_file(path);
+  if (!f) throw Error("geo: map file '" + path + "' does not exist");
+  const Map map = map_of(*f, path);  // checks the rest of the file
+  if (!f->header.contains("terrain")) return std::nullopt;
+  const std::string where = "geo: map file '" + path + "'";
+  MapGrid grid;
+  try {
+    grid = grid_from_json(f->header.at("terrain").at("grid"));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(where + " has a damaged terrain header: " + e.what());
+  }
+  if (grid.width <= 0 || grid.height <= 0) throw Error(where + " has an empty terrain grid");
+  const MapFileLayout at = MapFileLayout::of(map.grid(), f->header_length, f->header.value("colour", false),
+                                             f->header.value("levels", 0));
+  const size_t bytes = static_cast<size_t>(grid.width) * static_cast<size_t>(grid.height) * sizeof(float);
+  if (at.terrain_at + bytes > f->mapping->length) throw Error(where + " is cut short (its terrain)");
+  const auto* base = static_cast<const uchar*>(f->mapping->address);
+  // A copy: the heights are a small share of the map, and Terrain owns its own.
+  cv::Mat heights = cv::Mat(grid.height, grid.width, CV_32F, const_cast<uchar*>(base + at.terrain_at)).clone();
+  return Terrain(grid, heights);
+}
+
+namespace {
+// A source as the key knows it: where it is, its size and modification time.
+nlohmann::json input_of(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  const auto time = std::filesystem::last_write_time(path, ec);
+  return {{"path", std::filesystem::absolute(path).lexically_normal().string()},
+          {"size", ec ? -1 : static_cast<long long>(size)},
+          {"mtime_ns", ec ? 0 : static_cast<long long>(time.time_since_epoch().count())}};
+}
+}  // namespace
+
 nlohmann::json map_cache_key(const MapOptions& o) {
   nlohmann::json inputs = nlohmann::json::array();
-  for (const auto& path : o.rasters) {
-    std::error_code ec;
-    const auto size = std::filesystem::file_size(path, ec);
-    const auto time = std::filesystem::last_write_time(path, ec);
-    inputs.push_back({{"path", std::filesystem::absolute(path).lexically_normal().string()},
-                      {"size", ec ? -1 : static_cast<long long>(size)},
-                      {"mtime_ns", ec ? 0 : static_cast<long long>(time.time_since_epoch().count())}});
-  }
-  return {{"format", 2},
+  for (const auto& path : o.rasters) inputs.push_back(input_of(path));
+  nlohmann::json key = {{"format", 2},
           {"area", o.area ? map_area_text(*o.area) : ""},
           {"colour", o.colour},
           {"inputs", inputs},
           {"px_per_m", o.px_per_m},
           {"nodata", o.nodata ? nlohmann::json(*o.nodata) : nlohmann::json(nullptr)},
           {"resampling", o.resampling}};
+  // A map file made with a DEM holds it (hopnav-map ingest --dem): another DEM, another file.
+  if (!o.dem.empty()) key["dem"] = input_of(o.dem);
+  return key;
 }
 
 std::optional<Map> load_map_cache(const std::string& path, const nlohmann::json& key) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hopnav/geo/map.hpp"
+#include "hopnav/geo/terrain.hpp"
 #include "hopnav/geo/map_options.hpp"
 
 namespace hopnav {
@@ -32,6 +33,7 @@ struct MapFileLayout {
   size_t header_start = 0;  // the JSON header's first byte
   size_t grey_at = 0, valid_at = 0, colour_at = 0, total = 0;
   std::vector<Level> levels;  // levels[k - 1]: halved k times
+  size_t terrain_at = 0;      // after the rest: a DEM's heights (float32, on the header's terrain grid) when it has one
   static MapFileLayout of(const MapGrid& grid, size_t header_bytes, bool colour, int levels = 0);
 };
 
@@ -52,6 +54,11 @@ nlohmann::json read_map_file_header(const std::string& path);
 // The map in `path`, whatever it was made from. Raises hopnav::Error naming
 // the file when it is absent, not a map file, damaged or cut short.
 Map load_map_file(const std::string& path);
+
+// The DEM a map file holds (hopnav-map ingest --dem), in the DEM's own
+// metres on its terrain grid; nothing when it holds none. Raises
+// hopnav::Error naming the file when it is not a map file, damaged or cut short.
+std::optional<Terrain> load_map_file_terrain(const std::string& path);
 
 // The map in `path` if the file exists and was made for `key`; nothing when
 // it is absent or stale. A file that exists but is not a map cache (or is cut

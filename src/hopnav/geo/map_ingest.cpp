@@ -18,6 +18,7 @@
 #include "hopnav/geo/output_file.hpp"
 #include "hopnav/geo/strip_remapper.hpp"
 #include "hopnav/geo/strip_warper.hpp"
+#include "hopnav/geo/terrain_io.hpp"
 #include "hopnav/search/map_pyramid.hpp"
 
 namespace hopnav {
@@ -191,9 +192,15 @@ void ingest_map_file(const IngestRequest& request) {
   made["coverage"] = 0.0;
   made["seconds"] = 0.0;
   const int levels = map_file_levels(grid);
+  // A DEM given with the map is kept in the file after the rest, on the grid
+  // the localiser reads heights from (a post every 2 m at most: 1/40 of a
+  // 3.15 px/m map's pixels, resampled whole).
+  const MapGrid dem_grid = map_terrain_grid(grid);
   const auto header_of = [&] {
-    return nlohmann::json{{"key", request.key}, {"grid", map_grid_to_json(grid)}, {"sources", sources},
-                          {"colour", colour}, {"levels", levels}, {"made", made}}.dump();
+    nlohmann::json h{{"key", request.key}, {"grid", map_grid_to_json(grid)}, {"sources", sources},
+                     {"colour", colour}, {"levels", levels}, {"made", made}};
+    if (!options.dem.empty()) h["terrain"] = {{"grid", map_grid_to_json(dem_grid)}, {"source", options.dem}};
+    return h.dump();
   };
   const size_t header_bytes = header_of().size() + kHeaderRoom;
   const MapFileLayout at = MapFileLayout::of(grid, header_bytes, colour, levels);
@@ -297,6 +304,15 @@ void ingest_map_file(const IngestRequest& request) {
     });
   }
   write_levels(out, at, cv::Size(grid.width, grid.height), report);
+  if (!options.dem.empty()) {
+    const Terrain dem = load_terrain(options.dem, dem_grid);  // names the file when it cannot
+    const cv::Mat& heights = dem.heights();
+    CV_Assert(heights.isContinuous() && heights.type() == CV_32F);
+    const size_t bytes = heights.total() * sizeof(float);
+    out.resize(at.terrain_at + bytes);
+    out.write(at.terrain_at, heights.data, bytes);
+    report("terrain", 1.0);
+  }
   made["coverage"] = static_cast<double>(valid_pixels) / (static_cast<double>(grid.width) * grid.height);
   made["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::string header = header_of();

@@ -4,6 +4,7 @@
 
 #include "hopnav/core/error.hpp"
 #include "hopnav/geo/gdal_handles.hpp"
+#include "hopnav/geo/map_cache.hpp"
 #include "hopnav/geo/source_raster.hpp"
 #include "hopnav/geo/strip_warper.hpp"
 
@@ -49,10 +50,21 @@ void write_terrain_geotiff(const Terrain& terrain, const std::string& file) {
   out.reset();
 }
 
+MapGrid map_terrain_grid(const MapGrid& map_grid) { return terrain_grid(map_grid, kTerrainPxPerM); }
+
 std::shared_ptr<const Terrain> load_map_terrain(const MapOptions& options, const MapGrid& map_grid) {
-  if (options.dem.empty()) return nullptr;
-  return std::make_shared<const Terrain>(
-      load_terrain(options.dem, terrain_grid(map_grid, kTerrainPxPerM)).raised(-options.dem_altitude_zero_m));
+  if (!options.dem.empty()) {
+    return std::make_shared<const Terrain>(
+        load_terrain(options.dem, map_terrain_grid(map_grid)).raised(-options.dem_altitude_zero_m));
+  }
+  std::string map_file = options.file;
+  if (map_file.empty() && options.rasters.size() == 1 && is_map_file(options.rasters.front())) {
+    map_file = options.rasters.front();
+  }
+  if (map_file.empty()) return nullptr;
+  std::optional<Terrain> held = load_map_file_terrain(map_file);
+  if (!held) return nullptr;
+  return std::make_shared<const Terrain>(held->raised(-options.dem_altitude_zero_m));
 }
 
 }  // namespace hopnav

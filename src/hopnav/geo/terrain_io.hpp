@@ -18,8 +18,13 @@ Terrain load_terrain(const std::string& file, const MapGrid& grid);
 // GDAL reader (and load_terrain) can take it.
 void write_terrain_geotiff(const Terrain& terrain, const std::string& file);
 
-// map.dem on the map's terrain grid (a post every 2 m at most), as heights
-// above map.dem_altitude_zero_m; null when map.dem is empty.
+// The grid a map's DEM is kept on: the map's area with a post every 2 m at most.
+MapGrid map_terrain_grid(const MapGrid& map_grid);
+
+// The map's ground heights, above map.dem_altitude_zero_m, on
+// map_terrain_grid: map.dem resampled, or else the DEM its map file holds
+// (hopnav-map ingest --dem; map.file, or a map file as the only raster);
+// null when there is neither.
 std::shared_ptr<const Terrain> load_map_terrain(const MapOptions& options, const MapGrid& map_grid);
 
 }  // namespace hopnav
