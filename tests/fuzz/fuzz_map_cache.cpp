@@ -1,6 +1,7 @@
 // A map cache file (map.cache_file): the header, the grid it claims and the
-// rasters' extent against the file's length. A file that loads is read in
-// full, so a grid larger than the file would fault here.
+// rasters' extent against the file's length, and the terrain a map file
+// made with --dem holds. A file that loads is read in full, so a grid
+// larger than the file would fault here.
 #include <opencv2/core.hpp>
 
 #include "fuzz_support.hpp"
@@ -23,6 +24,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       volatile double total = cv::sum(map->grey())[0] + cv::sum(map->valid())[0];
       (void)total;
       (void)map->pixel_to_latlon({0.0, 0.0});
+    }
+  } catch (const hopnav::Error&) {
+  }
+  try {
+    if (auto terrain = hopnav::load_map_file_terrain(path)) {
+      volatile double total = cv::sum(terrain->heights())[0] + terrain->mean();
+      (void)total;
     }
   } catch (const hopnav::Error&) {
   }
