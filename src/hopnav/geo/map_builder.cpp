@@ -143,15 +143,6 @@ Map ingested_map(const MapOptions& options, const MapGrid* grid, const MapProgre
 
 }  // namespace
 
-namespace {
-// The map file the options name: map.file, or a map file as the only raster.
-std::string map_file_named(const MapOptions& options) {
-  if (!options.file.empty()) return options.file;
-  if (options.rasters.size() == 1 && is_map_file(options.rasters.front())) return options.rasters.front();
-  return {};
-}
-}  // namespace
-
 Map build_map(const MapOptions& options, const MapProgress& progress) {
   if (const std::string file = map_file_named(options); !file.empty()) return load_map_file(file);
   return ingested_map(options, nullptr, progress);

@@ -166,6 +166,12 @@ bool is_map_file(const std::string& path) {
   return in.read(magic, sizeof magic) && std::memcmp(magic, kMagic, sizeof kMagic) == 0;
 }
 
+std::string map_file_named(const MapOptions& options) {
+  if (!options.file.empty()) return options.file;
+  if (options.rasters.size() == 1 && is_map_file(options.rasters.front())) return options.rasters.front();
+  return {};
+}
+
 nlohmann::json read_map_file_header(const std::string& path) {
   auto f = open_map_file(path);
   if (!f) throw Error("geo: map file '" + path + "' does not exist");

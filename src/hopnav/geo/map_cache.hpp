@@ -47,6 +47,10 @@ std::string map_file_preamble(const std::string& header);
 // True when `path` is a readable file starting as a map file does.
 bool is_map_file(const std::string& path);
 
+// The map file the options name: map.file, or a map file as the only
+// raster; empty when they name none.
+std::string map_file_named(const MapOptions& options);
+
 // The JSON header of a map file (for `hopnav-map info`); raises hopnav::Error
 // naming the file when it is not a map file or is damaged or cut short.
 nlohmann::json read_map_file_header(const std::string& path);

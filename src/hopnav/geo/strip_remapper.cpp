@@ -27,8 +27,6 @@ constexpr double kMaxSourceFinerBy = 1.5;
 constexpr double kMaxWindowShare = 4.0;
 // Spherical ("web") Mercator, the CRS of MBTiles, GeoPackage tiles and tile folders.
 constexpr int kWebMercatorEpsg = 3857;
-// ITU-R BT.601 luma, as cv::cvtColor and warp_onto use for RGB -> grey.
-constexpr float kLumaRed = 0.299F, kLumaGreen = 0.587F, kLumaBlue = 0.114F;
 
 // Lattice positions along one axis of n pixels: 0, step, 2 step, ..., n - 1.
 std::vector<int> lattice_of(int n) {
@@ -205,8 +203,7 @@ Warped remap_onto(const SourceRaster& r, GDALDataset* src, const MapGrid& grid, 
     if (colour) {
       const cv::Mat &red = read[0], &green = read[1], &blue = read[2];
       // Luma before resampling: both are linear, so it equals luma after.
-      const cv::Mat luma = kLumaRed * red + kLumaGreen * green + kLumaBlue * blue;
-      resampled(luma, fixed_xy, fixed_fraction).copyTo(w.grey(block));
+      resampled(luma_of(red, green, blue), fixed_xy, fixed_fraction).copyTo(w.grey(block));
       if (options.colour) {
         cv::Mat bgr;
         cv::merge(std::vector<cv::Mat>{resampled(blue, fixed_xy, fixed_fraction),

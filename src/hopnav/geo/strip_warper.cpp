@@ -66,9 +66,8 @@ Warped warp_onto(const SourceRaster& r, GDALDataset* src, const MapGrid& grid, c
   };
   Warped w;
   if (r.info.colour_bands >= 3) {
-    // ITU-R BT.601 luma, as cv::cvtColor uses for RGB -> grey.
     const cv::Mat red = read_band(1), green = read_band(2), blue = read_band(3);
-    w.grey = 0.299f * red + 0.587f * green + 0.114f * blue;
+    w.grey = luma_of(red, green, blue);
     if (options.colour) cv::merge(std::vector<cv::Mat>{blue, green, red}, w.bgr);
   } else {
     w.grey = read_band(1);

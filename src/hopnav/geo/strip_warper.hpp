@@ -14,6 +14,11 @@ namespace hopnav {
 // pixels behind it (255 less half a level of rounding).
 inline constexpr float kOpaqueResampledAlpha = 254.5F;
 
+// ITU-R BT.601 luma of float colour planes, as cv::cvtColor uses for RGB -> grey.
+inline cv::Mat luma_of(const cv::Mat& red, const cv::Mat& green, const cv::Mat& blue) {
+  return 0.299f * red + 0.587f * green + 0.114f * blue;
+}
+
 struct Warped {
   cv::Mat grey;   // CV_32F, input units (BT.601 luma of colour bands)
   cv::Mat valid;  // CV_8U 0/255

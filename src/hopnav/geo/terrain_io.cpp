@@ -57,10 +57,7 @@ std::shared_ptr<const Terrain> load_map_terrain(const MapOptions& options, const
     return std::make_shared<const Terrain>(
         load_terrain(options.dem, map_terrain_grid(map_grid)).raised(-options.dem_altitude_zero_m));
   }
-  std::string map_file = options.file;
-  if (map_file.empty() && options.rasters.size() == 1 && is_map_file(options.rasters.front())) {
-    map_file = options.rasters.front();
-  }
+  const std::string map_file = map_file_named(options);
   if (map_file.empty()) return nullptr;
   std::optional<Terrain> held = load_map_file_terrain(map_file);
   if (!held) return nullptr;
