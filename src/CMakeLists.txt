@@ -10,6 +10,7 @@ add_library(hopnav_core
   hopnav/config/hop_config.cpp
   hopnav/config/json_reader.cpp
   hopnav/features/cfog.cpp
+  hopnav/features/cfog_map_cache.cpp
   hopnav/features/descriptor_distance.cpp
   hopnav/features/hog_cache_options.cpp
   hopnav/features/hog_lookup.cpp

@@ -27,11 +27,12 @@ void CfogOptions::read(JsonReader& in) {
   min_psr = in.number("min_psr", min_psr, 0.0, 1000.0, "peak-to-sidelobe ratio a match needs");
   psr_exclusion_px = in.integer("psr_exclusion_px", psr_exclusion_px, 0, 100, "the PSR's sidelobes start this far from the peak, px");
   coarse_to_fine = in.boolean("coarse_to_fine", coarse_to_fine, "search at half resolution, then climb to the peak at full resolution (a quarter of the cost)");
+  map_cache_mb = in.number("map_cache_mb", map_cache_mb, 0.0, 65536.0, "memory for the map's descriptor cube kept in tiles between local searches, MB (0: cube each searched square anew)");
 }
 
 nlohmann::json CfogOptions::to_json() const {
   return {{"orientations", orientations}, {"sigma_px", sigma_px}, {"min_score", min_score},
-          {"min_psr", min_psr}, {"psr_exclusion_px", psr_exclusion_px}, {"coarse_to_fine", coarse_to_fine}};
+          {"min_psr", min_psr}, {"psr_exclusion_px", psr_exclusion_px}, {"coarse_to_fine", coarse_to_fine}, {"map_cache_mb", map_cache_mb}};
 }
 
 int cfog_reach_px(const CfogOptions& o) { return 1 + static_cast<int>(std::ceil(kGaussianSigmas * o.sigma_px)); }

@@ -32,6 +32,11 @@ struct CfogOptions {
   // full resolution (a quarter of the cost); false: the full square at full
   // resolution.
   bool coarse_to_fine = true;
+  // The localiser keeps the map's cube in tiles of this much memory at most
+  // (features/cfog_map_cache.hpp) instead of cubing each searched square
+  // anew; 0: cube each square. A search square touches up to four 256-px
+  // tiles (2.4 MB each with 9 orientations), so less than ~10 MB thrashes.
+  double map_cache_mb = 128.0;
 
   void read(JsonReader& in);
   nlohmann::json to_json() const;

@@ -7,6 +7,7 @@
 
 #include "hopnav/core/cpu_time.hpp"
 #include "hopnav/core/error.hpp"
+#include "hopnav/features/cfog_map_cache.hpp"
 #include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/localizer/reinit_policy.hpp"
 #include "hopnav/motion/translation.hpp"
@@ -37,6 +38,7 @@ constexpr double kHeightAgreeShare = 0.04;
 constexpr double kMinHeightAgreePx = 4.0;
 // The smallest height a search tries, as a share of the frame's.
 constexpr double kMinHeightScale = 0.3;
+constexpr double kBytesPerMb = 1024.0 * 1024.0;
 
 // Where a local match puts the vehicle: the window's centre minus its
 // offset from the point below the camera; NaN where the search found no peak.
@@ -70,6 +72,13 @@ Localizer::Localizer(const Map& map, const HopConfig& config, std::shared_ptr<co
       attitude_(kSensorCapacity),
       altitude_(kSensorCapacity),
       scatter_(config.localizer.uncertainty) {
+  // The map's cube serves the searches near the track, which overlap from
+  // frame to frame; the global searches' verifications are scattered over
+  // the map and cube only their squares.
+  if (options_.matcher == "cfog" && options_.cfog.map_cache_mb > 0.0) {
+    map_cubes_ = std::make_shared<CfogMapCache>(map.grey(), map.valid(), options_.cfog,
+                                                static_cast<std::size_t>(options_.cfog.map_cache_mb * kBytesPerMb));
+  }
   // Every layout's HOG tiles are built when a frame first needs them. The
   // global searches have registrars of their own (GlobalSearcher).
   for (const HogOptions& hog : hog_layouts_) {
@@ -77,7 +86,7 @@ Localizer::Localizer(const Map& map, const HopConfig& config, std::shared_ptr<co
     layout->config = config;
     layout->config.hog = hog;
     layout->registrar = std::make_unique<Registrar>(map, layout->config);
-    layout->matcher = make_matcher(map, layout->config, config.localizer, *layout->registrar);
+    layout->matcher = make_matcher(map, layout->config, config.localizer, *layout->registrar, map_cubes_);
     layouts_.push_back(std::move(layout));
   }
 }

@@ -1,5 +1,7 @@
 #include "hopnav/localizer/matcher.hpp"
 
+#include <utility>
+
 #include "hopnav/core/error.hpp"
 
 namespace hopnav {
@@ -9,11 +11,11 @@ cv::Rect middle_window(const cv::Mat& rectified, int w) {
 }
 
 std::unique_ptr<Matcher> make_matcher(const Map& map, const HopConfig& config, const LocalizerOptions& options,
-                                      Registrar& registrar) {
+                                      Registrar& registrar, std::shared_ptr<CfogMapCache> map_cubes) {
   const std::string& name = options.matcher;
   if (name == "hop") return make_hop_matcher(registrar);
   if (name == "ncc" || name == "gradient_ncc") return make_ncc_matcher(map, config, options, registrar);
-  if (name == "cfog") return make_cfog_matcher(map, config, options, registrar);
+  if (name == "cfog") return make_cfog_matcher(map, config, options, registrar, std::move(map_cubes));
   if (name == "orb" || name == "sift") return make_feature_matcher(map, config, options);
   throw Error("localizer: matcher \"" + name + "\" is not one of: hop, cfog, ncc, gradient_ncc, orb, sift");
 }

@@ -12,6 +12,7 @@
 #include "hopnav/search/registrar.hpp"
 
 namespace hopnav {
+class CfogMapCache;
 
 // One local match of a rectified frame around the track's prediction.
 struct LocalMatch {
@@ -56,15 +57,17 @@ class Matcher {
 
 // The one `options.matcher` names. `map` and `registrar` outlive it (the
 // localiser owns both); `config` gives the window and search square.
+// `map_cubes`: the map's CFOG cube kept between searches, shared by the
+// layouts that search near the track (null: each search cubes its square).
 std::unique_ptr<Matcher> make_matcher(const Map& map, const HopConfig& config, const LocalizerOptions& options,
-                                      Registrar& registrar);
+                                      Registrar& registrar, std::shared_ptr<CfogMapCache> map_cubes = nullptr);
 
 // The matchers; make_matcher picks one.
 std::unique_ptr<Matcher> make_hop_matcher(Registrar& registrar);
 std::unique_ptr<Matcher> make_ncc_matcher(const Map& map, const HopConfig& config, const LocalizerOptions& options,
                                           const Registrar& registrar);
 std::unique_ptr<Matcher> make_cfog_matcher(const Map& map, const HopConfig& config, const LocalizerOptions& options,
-                                           const Registrar& registrar);
+                                           const Registrar& registrar, std::shared_ptr<CfogMapCache> map_cubes);
 std::unique_ptr<Matcher> make_feature_matcher(const Map& map, const HopConfig& config,
                                               const LocalizerOptions& options);
 

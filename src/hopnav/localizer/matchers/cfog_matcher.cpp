@@ -3,7 +3,10 @@
 // best similarity's sub-pixel place, accepted by its own score and PSR. It
 // also verifies the global search's peaks, where the HOG MD across dates
 // refuses right places (levir-2date: MD 0.8-1.0 at most right peaks).
+#include <utility>
+
 #include "hopnav/features/cfog.hpp"
+#include "hopnav/features/cfog_map_cache.hpp"
 #include "hopnav/localizer/matcher.hpp"
 
 namespace hopnav {
@@ -11,12 +14,14 @@ namespace {
 
 class CfogMatcher final : public Matcher {
  public:
-  CfogMatcher(const Map& map, const HopConfig& config, const LocalizerOptions& options, const Registrar& registrar)
+  CfogMatcher(const Map& map, const HopConfig& config, const LocalizerOptions& options, const Registrar& registrar,
+              std::shared_ptr<CfogMapCache> map_cubes)
       : map_(map),
         window_side_(config.hog.window),
         reach_px_(config.search.coarse_side / 2),
         options_(options.cfog),
-        registrar_(registrar) {}
+        registrar_(registrar),
+        map_cubes_(std::move(map_cubes)) {}
 
   LocalMatch match_near(const RectifiedFrame& frame, cv::Point2d predicted) override {
     LocalMatch m;
@@ -40,10 +45,14 @@ class CfogMatcher final : public Matcher {
                           window_side_ + 2 * (reach_px_ + border), window_side_ + 2 * (reach_px_ + border));
     const cv::Rect area = wanted & cv::Rect(0, 0, map_.width(), map_.height());
     if (area.width < window_side_ + 2 * border || area.height < window_side_ + 2 * border) return m;
-    const std::vector<cv::Mat> map_cube = cfog_cube(map_.grey()(area), options_, map_.valid()(area));
     const cv::Rect inner(border, border, area.width - 2 * border, area.height - 2 * border);
     std::vector<cv::Mat> search;
-    for (const cv::Mat& p : map_cube) search.push_back(p(inner));
+    if (map_cubes_) {
+      search = map_cubes_->cube(inner + area.tl());
+    } else {
+      const std::vector<cv::Mat> map_cube = cfog_cube(map_.grey()(area), options_, map_.valid()(area));
+      for (const cv::Mat& p : map_cube) search.push_back(p(inner));
+    }
     const CfogMatch r = cfog_match(search, window, options_);
     if (!r.found) return m;
     const cv::Point2d found(area.x + border + r.top_left.x, area.y + border + r.top_left.y);
@@ -66,13 +75,14 @@ class CfogMatcher final : public Matcher {
   const int window_side_, reach_px_;
   const CfogOptions options_;
   const Registrar& registrar_;
+  const std::shared_ptr<CfogMapCache> map_cubes_;  // null: each square cubed anew
 };
 
 }  // namespace
 
 std::unique_ptr<Matcher> make_cfog_matcher(const Map& map, const HopConfig& config, const LocalizerOptions& options,
-                                           const Registrar& registrar) {
-  return std::make_unique<CfogMatcher>(map, config, options, registrar);
+                                           const Registrar& registrar, std::shared_ptr<CfogMapCache> map_cubes) {
+  return std::make_unique<CfogMatcher>(map, config, options, registrar, std::move(map_cubes));
 }
 
 }  // namespace hopnav
