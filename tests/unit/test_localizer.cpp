@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <set>
+#include <opencv2/imgproc.hpp>
 
 #include "hopnav/config/json_reader.hpp"
 #include "hopnav/eval/evaluator.hpp"
@@ -571,4 +573,96 @@ TEST(LocalizerHeight, CorrectionsLandOnTheNextFrameWhenTheMotionStageRunsAFrameA
     EXPECT_EQ(ahead.estimates[k].state, in_turn.estimates[k].state) << k;
     EXPECT_EQ(ahead.estimates[k].map_px, in_turn.estimates[k].map_px) << k;
   }
+}
+
+namespace {
+struct BlindStretch {
+  std::vector<hopnav::Estimate> estimates;
+  std::vector<cv::Point2d> truth_px;
+  std::map<std::string, int> counts;
+  double error_m(size_t k) const {
+    return cv::norm(estimates[k].map_px - truth_px[k]) / demo().map.px_per_m();
+  }
+};
+
+// The straight demo flight whose frames `blurred_from`..`blurred_to` are
+// blurred past registering (and past the flow): the track fails, its
+// re-initialisation fails, it is lost; the frames after it are sharp again
+// but for `blur_after`, if given.
+BlindStretch fly_through_a_blind_stretch(bool confirm, int blurred_from, int blurred_to, int blur_after = -1) {
+  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  config.localizer.confirm_lost_fixes = confirm;
+  hopnav::Localizer loc(demo().map, config);
+  const int frames = blurred_to + 6;
+  const Flight f = straight_flight(frames, 1000, 0.0);
+  BlindStretch out;
+  out.truth_px = f.truth_px;
+  for (int k = 0; k < frames; ++k) {
+    feed_sensors(loc, k);
+    cv::Mat frame = f.frames[static_cast<size_t>(k)].clone();
+    if ((k >= blurred_from && k <= blurred_to) || k == blur_after) cv::GaussianBlur(frame, frame, cv::Size(), 25.0);
+    out.estimates.push_back(loc.feed_image(k * 2 * kSecond + 50000000, frame));
+  }
+  out.counts = loc.rejected();
+  return out;
+}
+}  // namespace
+
+// A lost track's prediction has drifted beyond what its search square
+// holds: a fix there is held back (the lost track is published) until the
+// next frame's local search confirms it, and it is not a reset.
+TEST(LocalizerIntegrity, ALostTracksLocalFixIsPublishedOnlyOnceTheNextFrameConfirmsIt) {
+  const BlindStretch held = fly_through_a_blind_stretch(true, 6, 10);
+  const BlindStretch at_once = fly_through_a_blind_stretch(false, 6, 10);
+  ASSERT_EQ(held.estimates[10].state, hopnav::TrackState::lost);  // the stretch lost the track
+  // Frame 11 is sharp: its local search fixes the lost track.
+  EXPECT_EQ(at_once.estimates[11].state, hopnav::TrackState::registered);
+  EXPECT_EQ(held.estimates[11].state, hopnav::TrackState::lost);
+  EXPECT_GT(cv::norm(held.estimates[11].map_px - at_once.estimates[11].map_px), 0.5);  // the fix is not published
+  // Frame 12 confirms it: registered where the track taking fixes at once is.
+  EXPECT_EQ(held.estimates[12].state, hopnav::TrackState::registered);
+  EXPECT_LT(cv::norm(held.estimates[12].map_px - at_once.estimates[12].map_px), 1.0);
+  EXPECT_LT(held.error_m(12), 30.0);  // 3 map px
+  EXPECT_EQ(held.estimates[12].resets, held.estimates[10].resets);
+  EXPECT_EQ(held.counts.count("registration_lost_fix_not_confirmed"), 0u);
+}
+
+TEST(LocalizerIntegrity, ALostTracksFixTheNextFrameDoesNotConfirmIsDropped) {
+  // Frame 12 is blurred too: frame 11's fix goes unconfirmed.
+  const BlindStretch f = fly_through_a_blind_stretch(true, 6, 10, 12);
+  EXPECT_EQ(f.estimates[11].state, hopnav::TrackState::lost);
+  EXPECT_EQ(f.estimates[12].state, hopnav::TrackState::lost);
+  EXPECT_EQ(f.counts.at("registration_lost_fix_not_confirmed"), 1);
+  // The lost track's sigma was kept, not the unconfirmed fix's.
+  EXPECT_GT(f.estimates[12].sigma_m(), f.estimates[10].sigma_m());
+  // Sharp again: fixed, confirmed, registered.
+  EXPECT_EQ(f.estimates[14].state, hopnav::TrackState::registered);
+  EXPECT_LT(f.error_m(14), 30.0);
+}
+
+// A frame the localiser rejects (here: no attitude sample near its time) is
+// no fix, whatever state its track was in; hop-eval counted the last frame of
+// every flight (its stamp after the attitude log's end) as a registered one.
+TEST(Evaluator, ARejectedFrameIsNotCountedAsAFix) {
+  hopnav::Dataset d = hopnav::test::demo_dataset();
+  const hopnav::Map map = hopnav::dataset_map(d);
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  const auto before = hopnav::run_method("hop", d, map, config, nullptr);
+  // A registered frame well into the flight loses its attitude samples.
+  size_t k = 40;
+  while (k < before.frames.size() && before.frames[k].estimate.state != hopnav::TrackState::registered) ++k;
+  ASSERT_LT(k, before.frames.size());
+  const std::int64_t t = d.frames[k].t_ns, around = static_cast<std::int64_t>(2e9 * config.localizer.max_sensor_gap_s);
+  d.imu.erase(std::remove_if(d.imu.begin(), d.imu.end(),
+                             [&](const hopnav::ImuSample& s) { return std::llabs(s.t_ns - t) < around; }),
+              d.imu.end());
+  const auto after = hopnav::run_method("hop", d, map, config, nullptr);
+  const hopnav::Estimate& e = after.frames[k].estimate;
+  ASSERT_FALSE(e.accepted);
+  EXPECT_EQ(e.reason, hopnav::Reason::no_attitude_at_frame_time);
+  EXPECT_EQ(e.state, hopnav::TrackState::registered);  // the track it reports was fixed the frame before
+  int fixes = 0;
+  for (const auto& f : after.frames) fixes += f.estimate.accepted && f.estimate.state == hopnav::TrackState::registered;
+  EXPECT_EQ(after.registered, fixes - 1);  // the first fix is not scored
+  EXPECT_EQ(after.registered, before.registered - 1);
 }

@@ -202,7 +202,11 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
           ++report.steep_frames;
           steep_sum2 += out.error_m * out.error_m;
         }
-        const bool registered = out.estimate.state == TrackState::registered;
+        // A rejected frame (bad input, no sensor sample at its time) is no fix,
+        // whatever state the track it reports was in: the node publishes none
+        // for it. Before, the last frame of every flight (its attitude after
+        // the log's end) counted as a registered fix at the track's stale place.
+        const bool registered = out.estimate.accepted && out.estimate.state == TrackState::registered;
         failures += !registered;
         // The error on (east, north) axes, as the covariance.
         const cv::Point2d d = out.estimate.map_px - out.truth_px;

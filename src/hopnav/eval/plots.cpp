@@ -135,7 +135,7 @@ std::vector<std::string> write_plots(const Map& map, const std::vector<MethodRep
     if (r.name != "hop") continue;
     for (const auto& f : r.frames) {
       if (!f.estimate.has_position) continue;
-      const bool registered = f.estimate.state == TrackState::registered;
+      const bool registered = f.estimate.accepted && f.estimate.state == TrackState::registered;
       cv::circle(canvas, f.estimate.map_px * scale, registered ? 2 : 3, registered ? kRegistered : kPredicted,
                  registered ? cv::FILLED : 1, cv::LINE_AA);
     }

@@ -596,6 +596,19 @@ void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimat
   if (near.fixed) {
     // near.track_px is the flow's prediction (no re-initialisation pending).
     if (after_fix) scatter_.add((near.fix.position_px - near.track_px) * (1.0 / map_.px_per_m()));
+    if (near.lost && options_.confirm_lost_fixes) {
+      // A lost track's prediction has drifted beyond what one search square
+      // holds, so its search was as much a draw at a wrong place as a find:
+      // levir-low's one wrong fix after 70 failed frames (47 m off, taken
+      // with a 1.7 m sigma) held the track there for the rest of the flight.
+      // Like a re-initialisation's jump, the fix is published once the next
+      // frame's local search confirms it, and the search for a
+      // re-initialisation goes on meanwhile.
+      Track kept = track_;
+      mark_fixed(near.fix);
+      fallback_ = Fallback{kept, true, true};
+      return;
+    }
     mark_fixed(near.fix);
     cancel_global();  // the track found itself
     return;
@@ -638,13 +651,14 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
   near.md_comparable = searched && comparable_with_reinit;
   // A jump published only now that it is confirmed; a re-initialisation
   // published at once and not confirmed is gone back from.
-  if (fallback_ && near.fixed == fallback_->jump) ++resets_;
+  if (fallback_ && near.fixed == fallback_->jump && !fallback_->lost_fix) ++resets_;
+  if (fallback_ && near.fixed && fallback_->lost_fix) cancel_global();  // the track found itself
   if (fallback_ && !near.fixed) {
-    // The re-initialisation was not confirmed: back to the track before it,
-    // which gets its own local search (the one above was around the
-    // re-initialisation), so that the track can be fixed again and the next
-    // re-initialisation is held to the track's MD.
-    count(Reason::reinit_not_confirmed);
+    // The re-initialisation (or lost fix) was not confirmed: back to the
+    // track before it, which gets its own local search (the one above was
+    // around the candidate), so that the track can be fixed again and the
+    // next re-initialisation is held to the track's MD.
+    count(fallback_->lost_fix ? Reason::registration_lost_fix_not_confirmed : Reason::reinit_not_confirmed);
     Track before = fallback_->track;
     carry(before, m);
     track_ = before;

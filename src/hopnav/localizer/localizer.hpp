@@ -200,11 +200,12 @@ class Localizer {
     double md = 1.0;              // the best MD it found (fix or not)
     bool md_comparable = false;   // ... on the global search's MD scale
   };
-  // A re-initialisation waiting for the next frame to confirm it, and the
-  // track it replaced.
+  // A re-initialisation, or a lost track's local fix, waiting for the next
+  // frame to confirm it, and the track it replaced.
   struct Fallback {
     Track track;
     bool jump = false;  // it lies beyond the local search's reach of the track
+    bool lost_fix = false;  // a lost track's local fix (no reset when confirmed)
   };
   // A background global search since its frame: the flow flown since (a
   // track from the origin), and its result once collected.

@@ -94,6 +94,9 @@ struct LocalizerOptions {
   double reinit_radius_m = 1000.0;
   SearchWorkerOptions search_worker;  // when global searches run and count
   int reinit_after_failures = 3;    // consecutive outliers before a global search
+  // A lost track's local fix is published only once the next frame's local
+  // search confirms it (false: at once, as the paper's loop takes any fix).
+  bool confirm_lost_fixes = false;
   double reinit_sigma_m = 40.0;     // ... or a prediction this uncertain
   double fix_sigma_px = 1.0;        // 1-sigma of a registered fix, map px, where its match gives none
   UncertaintyOptions uncertainty;   // the covariance of fixes

@@ -29,6 +29,7 @@ const char* name_of(Reason reason) {
     case Reason::registration_match_not_distinct: return "registration_match_not_distinct";
     case Reason::registration_search_off_map: return "registration_search_off_map";
     case Reason::registration_height_corrected: return "registration_height_corrected";
+    case Reason::registration_lost_fix_not_confirmed: return "registration_lost_fix_not_confirmed";
   }
   return "";
 }

@@ -44,9 +44,12 @@ enum class Reason {
   // A failed local search found the frame at another height above the
   // ground (localizer.height_search_percent); the frames after it take it.
   registration_height_corrected,
+  // A lost track's local fix that the next frame's local search did not
+  // confirm (localizer.confirm_lost_fixes): the track went back to lost.
+  registration_lost_fix_not_confirmed,
 };
 
-constexpr int kReasonCount = static_cast<int>(Reason::registration_height_corrected) + 1;
+constexpr int kReasonCount = static_cast<int>(Reason::registration_lost_fix_not_confirmed) + 1;
 
 // "frame_out_of_order" and so on; "" for Reason::none.
 const char* name_of(Reason reason);
