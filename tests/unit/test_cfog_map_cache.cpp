@@ -14,23 +14,33 @@
 
 namespace {
 
-// The largest difference between the cache's cube over `area` and the
-// cube of the cut-out around it (area plus the cube's reach, inside the map),
-// as the matcher made it before the cache.
-double worst_difference(hopnav::CfogMapCache& cache, const cv::Mat& grey, const cv::Mat& valid,
+// The largest difference between a cube and the cube of the cut-out around
+// `area` (area plus the cube's reach, inside the map), as the matcher made
+// it before the cache.
+double worst_difference(const std::vector<cv::Mat>& cube, const cv::Mat& grey, const cv::Mat& valid,
                         const hopnav::CfogOptions& o, cv::Rect area) {
   const int reach = hopnav::cfog_reach_px(o);
   const cv::Rect around =
       (area + cv::Size(2 * reach, 2 * reach) - cv::Point(reach, reach)) & cv::Rect(0, 0, grey.cols, grey.rows);
   const std::vector<cv::Mat> own = hopnav::cfog_cube(grey(around), o, valid(around));
-  const std::vector<cv::Mat> cached = cache.cube(area);
-  EXPECT_EQ(cached.size(), own.size());
+  EXPECT_EQ(cube.size(), own.size());
   double worst = 0.0;
   for (size_t k = 0; k < own.size(); ++k) {
-    EXPECT_EQ(cached[k].size(), area.size());
-    worst = std::max(worst, cv::norm(cached[k], own[k](area - around.tl()), cv::NORM_INF));
+    EXPECT_EQ(cube[k].size(), area.size());
+    worst = std::max(worst, cv::norm(cube[k], own[k](area - around.tl()), cv::NORM_INF));
   }
   return worst;
+}
+
+// The cache's cube over `area` once every tile it touches is resident (each
+// frame's first call while one is missing cubes the area itself and makes one tile).
+std::vector<cv::Mat> from_tiles(hopnav::CfogMapCache& cache, cv::Rect area) {
+  for (int frames = 0; !cache.holds(area) && frames < 16; ++frames) {
+    cache.start_frame();
+    cache.cube(area);
+  }
+  EXPECT_TRUE(cache.holds(area)) << area;
+  return cache.cube(area);
 }
 
 struct MapWithAHole {
@@ -56,28 +66,61 @@ TEST(CfogMapCache, CubeEqualsTheCubeOfTheSquaresOwnCutOut) {
   for (const cv::Rect area : {cv::Rect(10 + reach, 20, 100, 90), cv::Rect(200, 200, 232, 232),
                               cv::Rect(reach, reach, 150, 150),
                               cv::Rect(m.grey.cols - 140 - reach, m.grey.rows - 120 - reach, 140, 120)}) {
-    EXPECT_EQ(worst_difference(cache, m.grey, m.valid, o, area), 0.0) << area;
+    const bool held = cache.holds(area);
+    // Asked for first: the area's own cut-out (unless its tiles were made for an earlier one).
+    EXPECT_EQ(worst_difference(cache.cube(area), m.grey, m.valid, o, area), 0.0) << area;
+    // Then from the tiles alone.
+    EXPECT_EQ(worst_difference(from_tiles(cache, area), m.grey, m.valid, o, area), 0.0) << area << held;
   }
   // The hole and its neighbours are zero in every plane, as without the cache.
-  const std::vector<cv::Mat> around_hole = cache.cube(cv::Rect(220, 230, 80, 60));
+  const std::vector<cv::Mat> around_hole = from_tiles(cache, cv::Rect(220, 230, 80, 60));
   for (const cv::Mat& p : around_hole) EXPECT_EQ(cv::countNonZero(p(cv::Rect(8, 8, 62, 42))), 0);
   EXPECT_GT(cache.tiles_made(), 4u);
+  EXPECT_GT(cache.areas_cubed(), 0u);
   EXPECT_EQ(cache.tiles_evicted(), 0u);
+}
+
+// A search far from the track (a global answer's confirmation) costs one
+// tile more than cubing its square, not every tile the square touches; a
+// track that stays there is served from the tiles a few frames later.
+TEST(CfogMapCache, AnAreaAskedForOnceMakesOneTile) {
+  const hopnav::Map& map = hopnav::test::demo_map();
+  hopnav::CfogMapCache cache(map.grey(), map.valid(), hopnav::CfogOptions{}, 64u << 20, 128);
+  const cv::Rect square(200, 200, 232, 232);  // across 3 x 3 tiles of 128 px, moved 8 px too
+  // One frame's searches there: one tile, however many of them (turns tried).
+  for (int turn = 0; turn < 5; ++turn) cache.cube(square);
+  EXPECT_EQ(cache.tiles_made(), 1u);
+  EXPECT_EQ(cache.areas_cubed(), 5u);
+  int frames = 1;
+  while (!cache.holds(square + cv::Point(frames, 0))) {
+    cache.start_frame();
+    cache.cube(square + cv::Point(frames, 0));  // a track moving a pixel a frame
+    ++frames;
+  }
+  EXPECT_EQ(cache.tiles_made(), 9u);
+  EXPECT_EQ(frames, 9);
+  const std::uint64_t cubed = cache.areas_cubed();
+  cache.start_frame();
+  cache.cube(square + cv::Point(frames, 0));
+  EXPECT_EQ(cache.areas_cubed(), cubed);  // served from the tiles
 }
 
 TEST(CfogMapCache, StaysWithinItsBudgetAndGivesTheSameCubeAfterEvicting) {
   const MapWithAHole m = map_with_a_hole();
   const hopnav::CfogOptions o;
   const size_t tile_bytes = static_cast<size_t>(o.orientations) * 128 * 128 * sizeof(float);
-  hopnav::CfogMapCache cache(m.grey, m.valid, o, 6 * tile_bytes, 128);
+  hopnav::CfogMapCache cache(m.grey, m.valid, o, 12 * tile_bytes, 128);  // a square touches up to 9
   // A track across the map and back: more tiles than the budget holds.
   for (int x = 20; x + 200 < m.grey.cols; x += 37) {
-    EXPECT_EQ(worst_difference(cache, m.grey, m.valid, o, cv::Rect(x, 300 + x / 4, 180, 180)), 0.0) << x;
+    const cv::Rect area(x, 300 + x / 4, 180, 180);
+    EXPECT_EQ(worst_difference(from_tiles(cache, area), m.grey, m.valid, o, area), 0.0) << x;
     EXPECT_LE(cache.resident_bytes(), cache.budget_bytes());
   }
   const std::uint64_t made = cache.tiles_made();
   EXPECT_GT(cache.tiles_evicted(), 0u);
-  EXPECT_EQ(worst_difference(cache, m.grey, m.valid, o, cv::Rect(30, 305, 180, 180)), 0.0);
+  const cv::Rect start(30, 305, 180, 180);
+  EXPECT_FALSE(cache.holds(start));
+  EXPECT_EQ(worst_difference(from_tiles(cache, start), m.grey, m.valid, o, start), 0.0);
   EXPECT_GT(cache.tiles_made(), made);  // the start's tiles had gone and were made again
 }
 

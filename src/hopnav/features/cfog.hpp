@@ -34,8 +34,8 @@ struct CfogOptions {
   bool coarse_to_fine = true;
   // The localiser keeps the map's cube in tiles of this much memory at most
   // (features/cfog_map_cache.hpp) instead of cubing each searched square
-  // anew; 0: cube each square. A search square touches up to four 256-px
-  // tiles (2.4 MB each with 9 orientations), so less than ~10 MB thrashes.
+  // anew; 0: cube each square. A search square touches up to nine 128-px
+  // tiles (0.6 MB each with 9 orientations), so less than ~6 MB thrashes.
   double map_cache_mb = 128.0;
 
   void read(JsonReader& in);

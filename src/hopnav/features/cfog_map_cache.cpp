@@ -1,6 +1,8 @@
 #include "hopnav/features/cfog_map_cache.hpp"
 
 #include <algorithm>
+#include <optional>
+#include <utility>
 
 #include "hopnav/core/error.hpp"
 
@@ -39,20 +41,29 @@ CfogMapCache::Planes CfogMapCache::make_tile(int i, int j) const {
   return planes;
 }
 
-std::shared_ptr<const CfogMapCache::Planes> CfogMapCache::tile(int i, int j) {
-  const std::uint64_t key = key_of(i, j);
-  {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    if (const auto it = resident_.find(key); it != resident_.end()) {
-      recency_.splice(recency_.begin(), recency_, it->second.recency);
-      return it->second.planes;
-    }
+std::vector<cv::Point> CfogMapCache::tiles_of(cv::Rect area) const {
+  std::vector<cv::Point> tiles;
+  for (int j = area.y / tile_px_; j * tile_px_ < area.y + area.height; ++j) {
+    for (int i = area.x / tile_px_; i * tile_px_ < area.x + area.width; ++i) tiles.emplace_back(i, j);
   }
+  return tiles;
+}
+
+std::shared_ptr<const CfogMapCache::Planes> CfogMapCache::resident_tile(int i, int j) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = resident_.find(key_of(i, j));
+  if (it == resident_.end()) return nullptr;
+  recency_.splice(recency_.begin(), recency_, it->second.recency);
+  return it->second.planes;
+}
+
+void CfogMapCache::make_and_keep(int i, int j) {
   // Made outside the lock: another thread's search need not wait for it (two
   // making the same tile at once make equal planes; the first kept wins).
   auto made = std::make_shared<const Planes>(make_tile(i, j));
+  const std::uint64_t key = key_of(i, j);
   const std::lock_guard<std::mutex> lock(mutex_);
-  if (const auto it = resident_.find(key); it != resident_.end()) return it->second.planes;
+  if (resident_.count(key) != 0) return;
   ++made_;
   while (!recency_.empty() && (resident_.size() + 1) * tile_bytes_ > budget_bytes_) {
     resident_.erase(recency_.back());
@@ -60,24 +71,58 @@ std::shared_ptr<const CfogMapCache::Planes> CfogMapCache::tile(int i, int j) {
     ++evicted_;
   }
   recency_.push_front(key);
-  resident_[key] = Resident{made, recency_.begin()};
-  return made;
+  resident_[key] = Resident{std::move(made), recency_.begin()};
+}
+
+void CfogMapCache::start_frame() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  made_this_frame_ = false;
+}
+
+bool CfogMapCache::holds(cv::Rect area) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  for (const cv::Point& t : tiles_of(area)) {
+    if (resident_.count(key_of(t.x, t.y)) == 0) return false;
+  }
+  return true;
 }
 
 std::vector<cv::Mat> CfogMapCache::cube(cv::Rect area) {
   if ((area & cv::Rect(0, 0, grey_.cols, grey_.rows)) != area || area.empty()) {
     throw Error("cfog cache: the area asked for is not inside the map");
   }
-  std::vector<cv::Mat> out(static_cast<std::size_t>(options_.orientations));
+  const std::vector<cv::Point> tiles = tiles_of(area);
+  std::vector<std::shared_ptr<const Planes>> found;
+  std::optional<cv::Point> missing;
+  for (const cv::Point& t : tiles) {
+    found.push_back(resident_tile(t.x, t.y));
+    if (!found.back() && !missing) missing = t;
+  }
+  std::vector<cv::Mat> out;
+  if (missing) {
+    // The area's own cut-out (equal values), and one missing tile for later.
+    const int reach = cfog_reach_px(options_);
+    const cv::Rect around = (area + cv::Size(2 * reach, 2 * reach) - cv::Point(reach, reach)) &
+                            cv::Rect(0, 0, grey_.cols, grey_.rows);
+    const std::vector<cv::Mat> cube = cfog_cube(grey_(around), options_, valid_.empty() ? cv::Mat() : valid_(around));
+    for (const cv::Mat& p : cube) out.push_back(p(area - around.tl()));
+    bool make = false;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      ++cubed_;
+      make = !made_this_frame_;
+      made_this_frame_ = true;
+    }
+    if (make) make_and_keep(missing->x, missing->y);
+    return out;
+  }
+  out.resize(static_cast<std::size_t>(options_.orientations));
   for (cv::Mat& p : out) p.create(area.size(), CV_32F);
-  for (int j = area.y / tile_px_; j * tile_px_ < area.y + area.height; ++j) {
-    for (int i = area.x / tile_px_; i * tile_px_ < area.x + area.width; ++i) {
-      const std::shared_ptr<const Planes> planes = tile(i, j);
-      const cv::Rect own = tile_rect(i, j);
-      const cv::Rect part = own & area;
-      for (std::size_t k = 0; k < out.size(); ++k) {
-        (*planes)[k](part - own.tl()).copyTo(out[k](part - area.tl()));
-      }
+  for (std::size_t n = 0; n < tiles.size(); ++n) {
+    const cv::Rect own = tile_rect(tiles[n].x, tiles[n].y);
+    const cv::Rect part = own & area;
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      (*found[n])[k](part - own.tl()).copyTo(out[k](part - area.tl()));
     }
   }
   return out;
@@ -91,6 +136,11 @@ std::size_t CfogMapCache::resident_bytes() const {
 std::uint64_t CfogMapCache::tiles_made() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   return made_;
+}
+
+std::uint64_t CfogMapCache::areas_cubed() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return cubed_;
 }
 
 std::uint64_t CfogMapCache::tiles_evicted() const {

@@ -18,9 +18,17 @@ namespace hopnav {
 // (a 192-px window: 0.8 of 4.1 ms) spent again on pixels cubed the frame
 // before. A tile is cubed from its square and the border the cube's value
 // depends on (cfog_reach_px), so every value equals the cube of any cut-out
-// that holds that border — the one a search made for itself before. Tiles
-// are made when first asked for; beyond the budget the least recently used
-// go. Safe from several threads (one lock; a tile is made outside it).
+// that holds that border — the one a search made for itself before. An area
+// whose tiles are not all resident is cubed as its own cut-out, as before,
+// and one of its missing tiles is made, one a frame at most (start_frame): a
+// frame's searches on ground no search has seen (a global answer's
+// confirmation tries several turns there) cost one tile more than before,
+// not every tile the square touches for each search (four 256-px tiles:
+// 4.7 ms against the square's 0.9 cold on this machine; a latency
+// benchmark's answer frames took 52-72 ms instead of 25-28), and a track
+// entering new ground has its tiles a few frames later. Beyond the budget
+// the least recently used tiles go. Safe from several threads (one lock;
+// cubes are made outside it).
 class CfogMapCache {
  public:
   // `grey`, `valid`: the map's (8-bit; valid may be empty). They must outlive
@@ -32,14 +40,21 @@ class CfogMapCache {
   // of area's size, equal to the planes cfog_cube gives for a cut-out of the
   // map holding `area` and cfog_reach_px around it.
   std::vector<cv::Mat> cube(cv::Rect area);
+  // A new frame: the next miss may make a tile again.
+  void start_frame();
+  // Every tile `area` touches is resident: cube(area) copies from them.
+  bool holds(cv::Rect area) const;
 
   int tile_px() const { return tile_px_; }
   std::size_t budget_bytes() const { return budget_bytes_; }
   std::size_t resident_bytes() const;
   std::uint64_t tiles_made() const;
   std::uint64_t tiles_evicted() const;
+  std::uint64_t areas_cubed() const;  // asked for while some tile was missing
 
-  static constexpr int kDefaultTilePx = 256;
+  // A 232-px square touches up to nine; smaller tiles waste less on a track's
+  // first frames on new ground (a tile is made whole for the part a square needs).
+  static constexpr int kDefaultTilePx = 128;
 
  private:
   using Planes = std::vector<cv::Mat>;
@@ -47,8 +62,12 @@ class CfogMapCache {
     std::shared_ptr<const Planes> planes;
     std::list<std::uint64_t>::iterator recency;  // position in recency_ (front: latest)
   };
-  std::shared_ptr<const Planes> tile(int i, int j);
+  // The resident tile (i, j), or null; a hit counts as its latest use.
+  std::shared_ptr<const Planes> resident_tile(int i, int j);
+  void make_and_keep(int i, int j);
   Planes make_tile(int i, int j) const;
+  // The tiles `area` touches, as (i, j).
+  std::vector<cv::Point> tiles_of(cv::Rect area) const;
   std::uint64_t key_of(int i, int j) const {
     return static_cast<std::uint64_t>(j) * static_cast<std::uint64_t>(tiles_x_) + static_cast<std::uint64_t>(i);
   }
@@ -64,7 +83,8 @@ class CfogMapCache {
   mutable std::mutex mutex_;
   std::unordered_map<std::uint64_t, Resident> resident_;
   std::list<std::uint64_t> recency_;
-  std::uint64_t made_ = 0, evicted_ = 0;
+  std::uint64_t made_ = 0, evicted_ = 0, cubed_ = 0;
+  bool made_this_frame_ = false;
 };
 
 }  // namespace hopnav

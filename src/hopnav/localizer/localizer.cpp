@@ -413,6 +413,7 @@ Estimate Localizer::register_motion(const FrameMotion& from_motion_stage) {
   e.t_ns = from_motion_stage.t_ns;
   e.times = from_motion_stage.times;
   if (from_motion_stage.reject != Reason::none) return reject(e, from_motion_stage.reject);
+  if (map_cubes_) map_cubes_->start_frame();
   const FrameMotion m = brought_up_to_date(from_motion_stage);
   e.times = m.times;
   for (Reason note : m.notes) count(note);
