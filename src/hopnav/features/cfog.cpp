@@ -37,6 +37,15 @@ nlohmann::json CfogOptions::to_json() const {
 
 int cfog_reach_px(const CfogOptions& o) { return 1 + static_cast<int>(std::ceil(kGaussianSigmas * o.sigma_px)); }
 
+std::vector<cv::Mat> cfog_cube_within(const cv::Mat& grey, const cv::Mat& valid, const CfogOptions& o, cv::Rect area) {
+  const int reach = cfog_reach_px(o);
+  const cv::Rect around =
+      (area + cv::Size(2 * reach, 2 * reach) - cv::Point(reach, reach)) & cv::Rect(0, 0, grey.cols, grey.rows);
+  std::vector<cv::Mat> planes = cfog_cube(grey(around), o, valid.empty() ? cv::Mat() : valid(around));
+  for (cv::Mat& p : planes) p = p(area - around.tl());
+  return planes;
+}
+
 std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& o, const cv::Mat& valid) {
   if (grey.type() != CV_8UC1) throw Error("cfog: the image must be 8-bit grey");
   cv::Mat gx, gy;

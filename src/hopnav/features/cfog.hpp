@@ -51,6 +51,12 @@ std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& options, 
 // Gaussian supports): a cut-out needs this border to equal the whole's.
 int cfog_reach_px(const CfogOptions& options);
 
+// The cube over `area` of a larger image (planes of area's size, views into
+// a cube of area and cfog_reach_px around it, as far as the image goes):
+// equal there to the whole image's cube, for the price of the area's.
+std::vector<cv::Mat> cfog_cube_within(const cv::Mat& grey, const cv::Mat& valid, const CfogOptions& options,
+                                      cv::Rect area);
+
 struct CfogMatch {
   bool found = false;       // the search square had a peak
   cv::Point2d top_left;     // sub-pixel, in the searched cube's pixels

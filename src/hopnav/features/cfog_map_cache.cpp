@@ -30,14 +30,8 @@ cv::Rect CfogMapCache::tile_rect(int i, int j) const {
 }
 
 CfogMapCache::Planes CfogMapCache::make_tile(int i, int j) const {
-  const cv::Rect own = tile_rect(i, j);
-  const int reach = cfog_reach_px(options_);
-  const cv::Rect around = (own + cv::Size(2 * reach, 2 * reach) - cv::Point(reach, reach)) &
-                          cv::Rect(0, 0, grey_.cols, grey_.rows);
-  Planes cube = cfog_cube(grey_(around), options_, valid_.empty() ? cv::Mat() : valid_(around));
-  Planes planes;
-  planes.reserve(cube.size());
-  for (const cv::Mat& p : cube) planes.push_back(p(own - around.tl()).clone());
+  Planes planes = cfog_cube_within(grey_, valid_, options_, tile_rect(i, j));
+  for (cv::Mat& p : planes) p = p.clone();  // the tile's own pixels, not its border's
   return planes;
 }
 
@@ -98,14 +92,9 @@ std::vector<cv::Mat> CfogMapCache::cube(cv::Rect area) {
     found.push_back(resident_tile(t.x, t.y));
     if (!found.back() && !missing) missing = t;
   }
-  std::vector<cv::Mat> out;
   if (missing) {
     // The area's own cut-out (equal values), and one missing tile for later.
-    const int reach = cfog_reach_px(options_);
-    const cv::Rect around = (area + cv::Size(2 * reach, 2 * reach) - cv::Point(reach, reach)) &
-                            cv::Rect(0, 0, grey_.cols, grey_.rows);
-    const std::vector<cv::Mat> cube = cfog_cube(grey_(around), options_, valid_.empty() ? cv::Mat() : valid_(around));
-    for (const cv::Mat& p : cube) out.push_back(p(area - around.tl()));
+    std::vector<cv::Mat> out = cfog_cube_within(grey_, valid_, options_, area);
     bool make = false;
     {
       const std::lock_guard<std::mutex> lock(mutex_);
@@ -116,7 +105,7 @@ std::vector<cv::Mat> CfogMapCache::cube(cv::Rect area) {
     if (make) make_and_keep(missing->x, missing->y);
     return out;
   }
-  out.resize(static_cast<std::size_t>(options_.orientations));
+  std::vector<cv::Mat> out(static_cast<std::size_t>(options_.orientations));
   for (cv::Mat& p : out) p.create(area.size(), CV_32F);
   for (std::size_t n = 0; n < tiles.size(); ++n) {
     const cv::Rect own = tile_rect(tiles[n].x, tiles[n].y);

@@ -652,8 +652,9 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
   near.md_comparable = searched && comparable_with_reinit;
   // A jump published only now that it is confirmed; a re-initialisation
   // published at once and not confirmed is gone back from.
+  // (A confirmed lost fix is no reset; register_on_track cancels the
+  // re-initialisation's search as for any fix of the track.)
   if (fallback_ && near.fixed == fallback_->jump && !fallback_->lost_fix) ++resets_;
-  if (fallback_ && near.fixed && fallback_->lost_fix) cancel_global();  // the track found itself
   if (fallback_ && !near.fixed) {
     // The re-initialisation (or lost fix) was not confirmed: back to the
     // track before it, which gets its own local search (the one above was

@@ -31,12 +31,8 @@ class CfogMatcher final : public Matcher {
     // gradients see (as in the map), not the whole rectified frame, which is
     // cut for the largest layout.
     const int border = cfog_reach_px(options_);
-    const cv::Rect middle = middle_window(frame.image, window_side_);
-    const cv::Rect around = (middle + cv::Size(2 * border, 2 * border) - cv::Point(border, border)) &
-                            cv::Rect(0, 0, frame.image.cols, frame.image.rows);
-    const std::vector<cv::Mat> frame_cube = cfog_cube(frame.image(around), options_, frame.covered(around));
-    std::vector<cv::Mat> window;
-    for (const cv::Mat& p : frame_cube) window.push_back(p(middle - around.tl()));
+    const std::vector<cv::Mat> window =
+        cfog_cube_within(frame.image, frame.covered, options_, middle_window(frame.image, window_side_));
 
     const cv::Point2d top_left = registrar_.top_left_of(predicted);
     // The map square every searched window lies in, plus the same neighbours.
@@ -45,17 +41,13 @@ class CfogMatcher final : public Matcher {
                           window_side_ + 2 * (reach_px_ + border), window_side_ + 2 * (reach_px_ + border));
     const cv::Rect area = wanted & cv::Rect(0, 0, map_.width(), map_.height());
     if (area.width < window_side_ + 2 * border || area.height < window_side_ + 2 * border) return m;
-    const cv::Rect inner(border, border, area.width - 2 * border, area.height - 2 * border);
-    std::vector<cv::Mat> search;
-    if (map_cubes_) {
-      search = map_cubes_->cube(inner + area.tl());
-    } else {
-      const std::vector<cv::Mat> map_cube = cfog_cube(map_.grey()(area), options_, map_.valid()(area));
-      for (const cv::Mat& p : map_cube) search.push_back(p(inner));
-    }
+    // The searched places: the square less the border its cube is made with.
+    const cv::Rect inner(area.x + border, area.y + border, area.width - 2 * border, area.height - 2 * border);
+    const std::vector<cv::Mat> search = map_cubes_ ? map_cubes_->cube(inner)
+                                                   : cfog_cube_within(map_.grey(), map_.valid(), options_, inner);
     const CfogMatch r = cfog_match(search, window, options_);
     if (!r.found) return m;
-    const cv::Point2d found(area.x + border + r.top_left.x, area.y + border + r.top_left.y);
+    const cv::Point2d found(inner.x + r.top_left.x, inner.y + r.top_left.y);
     m.centre = registrar_.centre_of(found);
     m.md = 1.0 - r.score;
     m.psr = r.psr;
