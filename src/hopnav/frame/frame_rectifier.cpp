@@ -9,17 +9,25 @@
 namespace hopnav {
 namespace {
 constexpr int kMaxLevels = 6;
+// Farther than this from the frame a mapped point is off it (and beyond
+// fixed-point and int ranges).
+constexpr double kFarPx = 1e6;
 
-// Pinhole pixel -> distorted pixel (Brown-Conrady), as cv::projectPoints.
-cv::Point2f distort(double u, double v, const CameraOptions& c, const std::vector<double>& d) {
-  const double x = (u - c.cx) / c.fx, y = (v - c.cy) / c.fy;
-  const double r2 = x * x + y * y;
-  const double k1 = d[0], k2 = d[1], p1 = d[2], p2 = d[3], k3 = d.size() > 4 ? d[4] : 0.0;
-  const double radial = 1 + k1 * r2 + k2 * r2 * r2 + k3 * r2 * r2 * r2;
-  const double xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
-  const double yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
-  return {static_cast<float>(xd * c.fx + c.cx), static_cast<float>(yd * c.fy + c.cy)};
-}
+// Brown-Conrady distortion, as cv::projectPoints: a normalised camera
+// point (x, y) -> its distorted pixel; the coefficients held by value, so
+// that a loop keeps them in registers.
+struct Lens {
+  Lens(const CameraOptions& c, const std::vector<double>& d)
+      : fx(c.fx), fy(c.fy), cx(c.cx), cy(c.cy), k1(d[0]), k2(d[1]), p1(d[2]), p2(d[3]), k3(d.size() > 4 ? d[4] : 0.0) {}
+  cv::Point2f pixel(double x, double y) const {
+    const double r2 = x * x + y * y;
+    const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const double xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
+    const double yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
+    return {static_cast<float>(xd * fx + cx), static_cast<float>(yd * fy + cy)};
+  }
+  double fx, fy, cx, cy, k1, k2, p1, p2, k3;
+};
 // Output pixels the raw frame covers: the image of the frame's rectangle, a
 // convex quadrilateral when all its corners are in front of the camera
 // (microseconds, where warping an all-255 frame cost a third of the stage).
@@ -36,7 +44,6 @@ cv::Mat covered_by(const Eigen::Matrix3d& frame_from_out, cv::Size raw, int side
   // corners are clipped by it, but must not overflow them.
   constexpr int kShiftBits = 4;
   constexpr double kOne = 1 << kShiftBits;
-  constexpr double kFarPx = 1e6;
   // Pixel centres are integers, so the frame's edge is half a pixel out.
   const double w = raw.width - 0.5, h = raw.height - 0.5;
   std::vector<cv::Point> quad;
@@ -98,20 +105,72 @@ RectifiedFrame rectify_frame(const cv::Mat& raw, const CameraOptions& camera, co
     out.covered = covered_by(frame_from_out, raw.size(), side);
     return out;
   }
-  // With lens distortion: a per-pixel map through the distortion model.
-  cv::Mat blurred = raw;
-  if (level > 0) cv::GaussianBlur(raw, blurred, cv::Size(), 0.5 * std::pow(2.0, level));
+  // With lens distortion: a per-pixel map through the distortion model, then
+  // only the part of the raw frame the map reads is blurred against aliasing
+  // (at 1280 x 960 the whole frame's blur and a per-pixel matrix product made
+  // this 1.4 ms of a frame's 6; the same pixels now in a fraction of it).
   cv::Mat map(side, side, CV_32FC2);
   out.covered = cv::Mat::zeros(side, side, CV_8U);
+  const Lens lens(camera, distortion);
+  // Output pixel -> normalised camera point (the intrinsics taken off the
+  // homography): one division per pixel.
+  Eigen::Matrix3d intrinsics;
+  intrinsics << camera.fx, 0.0, camera.cx, 0.0, camera.fy, camera.cy, 0.0, 0.0, 1.0;
+  const Eigen::Matrix3d n = intrinsics.inverse() * frame_from_out;
+  const double h00 = n(0, 0), h01 = n(0, 1), h02 = n(0, 2);
+  const double h10 = n(1, 0), h11 = n(1, 1), h12 = n(1, 2);
+  const double h20 = n(2, 0), h21 = n(2, 1), h22 = n(2, 2);
+  const auto last_x = static_cast<float>(raw.cols - 1), last_y = static_cast<float>(raw.rows - 1);
+  const auto cols = static_cast<float>(raw.cols), rows = static_cast<float>(raw.rows);
+  // The points whose bilinear sample reads a pixel of the frame: -1 <= q < size.
+  float min_x = cols, min_y = rows, max_x = -1.0f, max_y = -1.0f;
   for (int b = 0; b < side; ++b) {
+    auto* row = map.ptr<cv::Point2f>(b);
     for (int a = 0; a < side; ++a) {
-      const Eigen::Vector3d p = frame_from_out * Eigen::Vector3d(a, b, 1);
-      const cv::Point2f q = distort(p.x() / p.z(), p.y() / p.z(), camera, distortion);
-      map.at<cv::Point2f>(b, a) = q;
-      if (q.x >= 0 && q.y >= 0 && q.x <= raw.cols - 1 && q.y <= raw.rows - 1) out.covered.at<uchar>(b, a) = 255;
+      const double w = 1.0 / (h20 * a + h21 * b + h22);
+      const cv::Point2f q = lens.pixel((h00 * a + h01 * b + h02) * w, (h10 * a + h11 * b + h12) * w);
+      row[a] = q;
     }
   }
-  cv::remap(blurred, out.image, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+  // Apart from the arithmetic above, which the compiler then vectorises.
+  for (int b = 0; b < side; ++b) {
+    const auto* row = map.ptr<cv::Point2f>(b);
+    uchar* covered = out.covered.ptr<uchar>(b);
+    for (int a = 0; a < side; ++a) {
+      const cv::Point2f q = row[a];
+      if (q.x >= 0 && q.y >= 0 && q.x <= last_x && q.y <= last_y) covered[a] = 255;
+      if (q.x >= -1.0f && q.y >= -1.0f && q.x < cols && q.y < rows) {
+        min_x = std::min(min_x, q.x);
+        min_y = std::min(min_y, q.y);
+        max_x = std::max(max_x, q.x);
+        max_y = std::max(max_y, q.y);
+      }
+    }
+  }
+  if (max_x < -0.5f) {
+    out.image = cv::Mat::zeros(side, side, CV_8U);  // the map reads nothing of the frame
+    return out;
+  }
+  const int read_x0 = std::max(0, static_cast<int>(std::floor(min_x)));
+  const int read_y0 = std::max(0, static_cast<int>(std::floor(min_y)));
+  const int read_x1 = std::min(raw.cols - 1, static_cast<int>(std::floor(max_x)) + 1);
+  const int read_y1 = std::min(raw.rows - 1, static_cast<int>(std::floor(max_y)) + 1);
+  // A blur of the part reads the pixels around it as the whole frame's blur
+  // does (OpenCV filters a view with its parent's pixels as the border), and
+  // the map moved by the part's integer origin samples it at the same places.
+  const cv::Rect part(read_x0, read_y0, read_x1 - read_x0 + 1, read_y1 - read_y0 + 1);
+  cv::Mat read = raw(part);
+  if (level > 0) {
+    cv::Mat blurred;
+    cv::GaussianBlur(read, blurred, cv::Size(), 0.5 * std::pow(2.0, level));
+    read = blurred;
+  }
+  const cv::Point2f origin(static_cast<float>(part.x), static_cast<float>(part.y));
+  for (int b = 0; b < side; ++b) {
+    auto* row = map.ptr<cv::Point2f>(b);
+    for (int a = 0; a < side; ++a) row[a] -= origin;
+  }
+  cv::remap(read, out.image, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
   return out;
 }
 
