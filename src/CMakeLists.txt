@@ -38,6 +38,7 @@ add_library(hopnav_core
   hopnav/localizer/reinit_policy.cpp
   hopnav/localizer/uncertainty.cpp
   hopnav/localizer/global_searcher.cpp
+  hopnav/localizer/height_searcher.cpp
   hopnav/localizer/search_worker.cpp
   hopnav/localizer/search_worker_options.cpp
   hopnav/localizer/sensor_buffer.cpp

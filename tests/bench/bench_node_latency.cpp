@@ -47,12 +47,13 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 const char* kUsage = R"(usage: hopnav-bench-latency [--frames N] [--domain D] [--sizes 640,1280] [--transports shm,udp]
-                            [--rates 5,30,max] [--kidnap-m M] [--quick]
+                            [--rates 5,30,max] [--kidnap-m M] [--frames-csv FILE] [--quick]
   --frames N      frames per run (default 150; the 5 Hz runs use N/3)
   --sizes W,...   frame widths to run (640: 640 x 480, 1280: 1280 x 960; default both)
   --transports    shm, udp or both (default both)
   --rates         5, 30, max or a list of them (default all three)
   --kidnap-m M    halfway the UAV jumps M metres north unseen (default 600; 0: no jump)
+  --frames-csv F  every measured frame of every run: its latency, the node's own, state, search level
   --quick         one run: 640 x 480, shared memory, 30 Hz
 )";
 
@@ -123,7 +124,17 @@ Flight render_flight(const hopnav::Map& world, const Size& size, int count, doub
   return f;
 }
 
+// One measured frame, as the node answered it.
+struct FrameRecord {
+  std::int64_t t_ns = 0;
+  double latency_ms = -1.0;  // write() to the geo-pose's reception; -1: no pose
+  double node_ms = -1.0;     // the status's own (arrival to publication)
+  std::string state, level;
+  bool searching = false;    // a global search ran beside it
+};
+
 struct RunResult {
+  std::vector<FrameRecord> frames;
   int published = 0, statuses = 0, poses = 0;
   double p50_ms = 0, p99_ms = 0, max_ms = 0;
   // Frames whose own registration was a global search (first fix,
@@ -160,6 +171,7 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
   std::map<std::int64_t, double> latency_of;       // by frame stamp
   std::map<std::int64_t, std::string> level_of;    // the status's search level
   std::map<std::int64_t, bool> searching_at;       // ... and whether a global search ran beside
+  std::map<std::int64_t, FrameRecord> status_of;   // the status's fields, by frame stamp
   std::vector<double> node_ms;                     // the status's own latency (arrival to publication)
   int statuses = 0;
   GeoPoseReader poses(participant, hopnav::dds_topic_name("uav0", n.topics.geopose), hopnav::dds::reliable_reader_qos(),
@@ -180,6 +192,8 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
                         level_of[t] = m.search_level();
                         searching_at[t] = m.global_search_running();
                         node_ms.push_back(m.latency_total_ms());
+                        status_of[t] = {t, -1.0, m.latency_total_ms(), m.state(), m.search_level(),
+                                        m.global_search_running()};
                       });
   ImageWriter images(participant, hopnav::dds_topic_name("uav0", n.topics.image), hopnav::dds::sensor_data_writer_qos());
   ImuWriter imu(participant, hopnav::dds_topic_name("uav0", n.topics.imu), hopnav::dds::sensor_data_writer_qos());
@@ -221,6 +235,7 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
     latencies.clear();
     latency_of.clear();
     node_ms.clear();
+    status_of.clear();
   }
   const auto start = Clock::now();
   for (int k = 1; k <= frames && k < static_cast<int>(flight.frames.size()); ++k) {
@@ -268,13 +283,19 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
     }
   }
   if (!others.empty()) r.others_p99_ms = hopnav::percentile(others, 99);
+  for (auto [t, record] : status_of) {
+    const auto latency = latency_of.find(t);
+    if (latency != latency_of.end()) record.latency_ms = latency->second;
+    r.frames.push_back(record);
+  }
   if (!node_ms.empty()) r.node_p50_ms = hopnav::percentile(node_ms, 50);
   std::remove(config_file.c_str());
   return r;
 }
 
 int bench(int argc, char** argv) {
-  const hopnav::cli::Args args(argc, argv, {"frames", "domain", "sizes", "transports", "rates", "kidnap-m", "quick", "help"});
+  const hopnav::cli::Args args(argc, argv,
+                               {"frames", "domain", "sizes", "transports", "rates", "kidnap-m", "frames-csv", "quick", "help"});
   if (args.has("help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -298,6 +319,12 @@ int bench(int argc, char** argv) {
     transports.resize(1);
     rates = {{"30 Hz", 30.0}};
   }
+  std::ofstream csv;
+  if (args.has("frames-csv")) {
+    csv.open(args.one("frames-csv"));
+    if (!csv) throw std::runtime_error("cannot write '" + args.one("frames-csv") + "'");
+    csv << "size,transport,rate,t_ns,latency_ms,node_ms,state,search_level,global_search_running\n";
+  }
   std::printf("%-10s %-14s %-6s %9s %9s %7s %7s %9s %9s %9s %7s %11s %11s %10s %14s %12s\n", "frames",
               "transport", "rate", "published", "answered", "lost", "poses", "p50 ms", "p99 ms", "max ms", "global",
               "global max", "others p99", "searching", "searching max", "node p50 ms");
@@ -314,6 +341,11 @@ int bench(int argc, char** argv) {
                     r.global_max_ms, r.others_p99_ms, r.searching_frames, r.searching_max_ms,
                     r.node_p50_ms);
         std::fflush(stdout);
+        for (const FrameRecord& f : r.frames) {
+          if (!csv.is_open()) break;
+          csv << size.width << "x" << size.height << "," << transport << "," << rate_name << "," << f.t_ns << ","
+              << f.latency_ms << "," << f.node_ms << "," << f.state << "," << f.level << "," << f.searching << "\n";
+        }
       }
     }
   }

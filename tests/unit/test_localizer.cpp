@@ -487,11 +487,16 @@ struct BaroFlight {
 
 // `ahead`: each frame's motion stage runs before the previous frame is
 // registered, as the pipelined stages run them.
-BaroFlight fly_baro_high(const Flight& f, double search_percent, bool ahead) {
+// `schedule`: localizer.search_worker's ("inline": the height search runs on
+// the frame whose local search failed); `threaded`: the searches on their
+// own threads.
+BaroFlight fly_baro_high(const Flight& f, double search_percent, bool ahead, const std::string& schedule = "inline",
+                         bool threaded = false) {
   hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
-  config.localizer.search_worker.schedule = "inline";
+  config.localizer.search_worker.schedule = schedule;
   config.localizer.height_search_percent = search_percent;
   hopnav::Localizer loc(demo().map, config);
+  if (threaded) loc.start_search_thread();
   auto feed = [&](int k) { feed_sensors(loc, k, k >= kBaroRiseAt ? kReadHeightM : kTrueHeightM); };
   auto motion = [&](int k) { return loc.motion(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]); };
   BaroFlight out;
@@ -517,8 +522,17 @@ BaroFlight fly_baro_high(const Flight& f, double search_percent, bool ahead) {
       register_frame(motion(k));
     }
   }
+  loc.stop_search_thread();
   out.counts = loc.rejected();
   return out;
+}
+
+// The first frame rectified at a corrected height.
+int first_corrected_frame(const BaroFlight& run) {
+  for (int k = kBaroRiseAt; k < kBaroFrames; ++k) {
+    if (run.heights_m[static_cast<size_t>(k)] != kReadHeightM) return k;
+  }
+  return -1;
 }
 
 TEST(LocalizerHeight, FailedLocalSearchFindsTheHeightAboveTheGroundAndCorrectsTheFramesAfterIt) {
@@ -572,6 +586,33 @@ TEST(LocalizerHeight, CorrectionsLandOnTheNextFrameWhenTheMotionStageRunsAFrameA
   for (size_t k = 0; k < in_turn.estimates.size(); ++k) {
     EXPECT_EQ(ahead.estimates[k].state, in_turn.estimates[k].state) << k;
     EXPECT_EQ(ahead.estimates[k].map_px, in_turn.estimates[k].map_px) << k;
+  }
+}
+
+// Beside the tracking (the background schedule) the frame whose local search
+// failed does not wait for the four heights' matches: the next frame applies
+// what they found, one frame later than the inline search, and its own
+// thread gives what the deterministic replay does.
+TEST(LocalizerHeight, BesideTheTrackingTheSearchLandsOnTheNextFrameAndItsThreadChangesNothing) {
+  const Flight f = straight_flight(kBaroFrames, 100, 0.0);
+  const BaroFlight inline_search = fly_baro_high(f, 20.0, false, "inline");
+  const BaroFlight beside = fly_baro_high(f, 20.0, false, "background");
+  const BaroFlight threaded = fly_baro_high(f, 20.0, false, "background", true);
+  ASSERT_GE(beside.counted("registration_height_corrected"), 1);
+  ASSERT_GE(first_corrected_frame(inline_search), kBaroRiseAt);
+  EXPECT_EQ(first_corrected_frame(beside), first_corrected_frame(inline_search) + 1);
+  // Closer to the true height than the barometer by at least half the way.
+  EXPECT_LT(std::abs(beside.heights_m.back() - kTrueHeightM), 0.5 * (kReadHeightM - kTrueHeightM));
+  // The same counts but for a thread's search not done by its frame (the
+  // frames here come as fast as they are registered).
+  std::map<std::string, int> threaded_counts = threaded.counts;
+  threaded_counts.erase("global_search_late");
+  EXPECT_EQ(threaded_counts, beside.counts);
+  ASSERT_EQ(threaded.estimates.size(), beside.estimates.size());
+  for (size_t k = 0; k < beside.estimates.size(); ++k) {
+    EXPECT_EQ(threaded.estimates[k].state, beside.estimates[k].state) << k;
+    EXPECT_EQ(threaded.estimates[k].map_px, beside.estimates[k].map_px) << k;
+    EXPECT_EQ(threaded.heights_m[k], beside.heights_m[k]) << k;
   }
 }
 

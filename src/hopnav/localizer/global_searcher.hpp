@@ -60,6 +60,8 @@ struct GlobalSearchResult {
 // thread, at any time.
 class GlobalSearcher {
  public:
+  using Request = GlobalSearchRequest;
+  using Result = GlobalSearchResult;
   GlobalSearcher(const Map& map, const HopConfig& config, const std::vector<HogOptions>& layouts);
   GlobalSearcher(const GlobalSearcher&) = delete;
   GlobalSearcher& operator=(const GlobalSearcher&) = delete;

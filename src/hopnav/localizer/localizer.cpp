@@ -32,12 +32,6 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 constexpr double kRadiusSigmas = 3.0;
 // The MD history is trusted for the rise test from this many fixes.
 constexpr size_t kMinMdHistory = 5;
-// Two heights' local peaks at the same place: within this share of the
-// window's side (8 px of a 192-px window), at least 4 px.
-constexpr double kHeightAgreeShare = 0.04;
-constexpr double kMinHeightAgreePx = 4.0;
-// The smallest height a search tries, as a share of the frame's.
-constexpr double kMinHeightScale = 0.3;
 constexpr double kBytesPerMb = 1024.0 * 1024.0;
 
 // Where a local match puts the vehicle: the window's centre minus its
@@ -47,6 +41,23 @@ cv::Point2d vehicle_at(const LocalMatch& r, cv::Point2d offset_px) {
     return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   }
   return r.centre - offset_px;
+}
+// The map's cube serves the searches near the track, which overlap from
+// frame to frame; the global searches' verifications are scattered over the
+// map and cube only their squares. Null unless the matcher is CFOG with a
+// cache budget.
+std::shared_ptr<CfogMapCache> map_cube_cache(const Map& map, const LocalizerOptions& options) {
+  if (options.matcher != "cfog" || options.cfog.map_cache_mb <= 0.0) return nullptr;
+  return std::make_shared<CfogMapCache>(map.grey(), map.valid(), options.cfog,
+                                        static_cast<std::size_t>(options.cfog.map_cache_mb * kBytesPerMb));
+}
+
+// A height search is applied by the frame after the one that failed (the
+// ground changes little in one frame), on the global searches' thread
+// priority.
+SearchWorkerOptions height_worker_options(SearchWorkerOptions options) {
+  options.apply_after_s = 0.0;
+  return options;
 }
 }  // namespace
 
@@ -67,18 +78,14 @@ Localizer::Localizer(const Map& map, const HopConfig& config, std::shared_ptr<co
       options_(config.localizer),
       camera_(config.camera),
       hog_layouts_(matching_layouts(config.hog, config.localizer.geometry)),
+      map_cubes_(map_cube_cache(map, config.localizer)),
       searches_(std::make_unique<GlobalSearcher>(map, config, hog_layouts_), config.localizer.search_worker),
+      heights_(std::make_unique<HeightSearcher>(map, config, hog_layouts_, map_cubes_),
+               height_worker_options(config.localizer.search_worker)),
       tracker_(config.localizer.tracker),
       attitude_(kSensorCapacity),
       altitude_(kSensorCapacity),
       scatter_(config.localizer.uncertainty) {
-  // The map's cube serves the searches near the track, which overlap from
-  // frame to frame; the global searches' verifications are scattered over
-  // the map and cube only their squares.
-  if (options_.matcher == "cfog" && options_.cfog.map_cache_mb > 0.0) {
-    map_cubes_ = std::make_shared<CfogMapCache>(map.grey(), map.valid(), options_.cfog,
-                                                static_cast<std::size_t>(options_.cfog.map_cache_mb * kBytesPerMb));
-  }
   // Every layout's HOG tiles are built when a frame first needs them. The
   // global searches have registrars of their own (GlobalSearcher).
   for (const HogOptions& hog : hog_layouts_) {
@@ -170,6 +177,7 @@ cv::Matx22d Localizer::fix_covariance(const FrameView& view, const LocalMatch& m
 
 void Localizer::mark_fixed(const Fix& fix) {
   track_ = Track{TrackState::registered, fix.position_px, fix.covariance_m2, 0.0, 0};
+  heights_.cancel();  // a height search of the track before it no longer applies
   // The frames after it are rectified with the heading the fix found.
   if (fix.turn_deg != 0.0) heading_turn_deg_ = heading_turn_deg_ + fix.turn_deg;
   held_by_flow_ = true;
@@ -414,11 +422,15 @@ Estimate Localizer::register_motion(const FrameMotion& from_motion_stage) {
   e.times = from_motion_stage.times;
   if (from_motion_stage.reject != Reason::none) return reject(e, from_motion_stage.reject);
   if (map_cubes_) map_cubes_->start_frame();
+  if (background()) collect_height(from_motion_stage);
   const FrameMotion m = brought_up_to_date(from_motion_stage);
   e.times = m.times;
   for (Reason note : m.notes) count(note);
   if (!m.can_register) count(Reason::registration_frame_does_not_cover_the_window);
-  if (m.gap) cancel_global();  // the flow since its frame is broken
+  if (m.gap) {
+    cancel_global();  // the flow since its frame is broken
+    heights_.cancel();
+  }
   if (m.gap && track_.state != TrackState::initialising) lose_track_over_gap(m.gap_s);
   e.tracks = m.tracks;
   e.accepted = true;
@@ -452,10 +464,15 @@ Estimate Localizer::register_motion(const FrameMotion& from_motion_stage) {
 }
 
 void Localizer::start_search_thread() {
-  if (background()) searches_.start_thread();
+  if (!background()) return;
+  searches_.start_thread();
+  heights_.start_thread();
 }
 
-void Localizer::stop_search_thread() { searches_.stop_thread(); }
+void Localizer::stop_search_thread() {
+  searches_.stop_thread();
+  heights_.stop_thread();
+}
 
 void Localizer::request_global(const FrameView& view, const FrameMotion& m, cv::Point2d near, double radius_m) {
   searches_.submit(global_request(view, m, near, radius_m, true));
@@ -616,10 +633,23 @@ void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimat
   }
   track_.position_px = near.track_px;
   if (height_search_due(view, near)) {
-    if (const std::optional<Fix> fix = search_height(view, e)) {
-      mark_fixed(*fix);
-      cancel_global();
-      return;
+    if (background()) {
+      // Four more matches: beside the tracking, applied by the next frame,
+      // so that this one does not wait for them (a frame that ran them took
+      // 23-26 ms against 6).
+      if (!heights_.pending()) heights_.submit(height_request(view, e));
+    } else {
+      const HeightSearchResult r = heights_.search_now(height_request(view, e));
+      if (const std::optional<Fix> fix = take_height(r)) {
+        e.md = r.match.md;
+        e.psr = r.match.psr;
+        e.level = r.match.level;
+        e.match_px = r.vehicle_px;
+        e.match_refused = Reason::none;
+        mark_fixed(*fix);
+        cancel_global();
+        return;
+      }
     }
   }
   ++track_.failures;
@@ -696,80 +726,43 @@ bool Localizer::height_search_due(const FrameView& view, const NearTrack& near) 
   return track_.failures % options_.height_search_every_failures == 0;
 }
 
-std::optional<Localizer::Fix> Localizer::search_height(FrameView& view, Estimate& e) {
-  struct Trial {
-    double scale;
-    LocalMatch match;
-    cv::Point2d vehicle_px;  // where the match puts the vehicle
-  };
-  Matcher& matcher = *view.layout.matcher;
-  std::vector<Trial> trials;
-  // The height the frame came with: the local search's own result.
-  LocalMatch as_is;
-  as_is.md = e.md;
-  trials.push_back({1.0, as_is, e.match_px});
-  const double step = options_.height_search_step_percent / 100.0;
-  const double reach = options_.height_search_percent / 100.0 + 1e-9;
-  for (double k = step; k <= reach; k += step) {
-    for (const double scale : {1.0 + k, 1.0 - k}) {
-      if (scale < kMinHeightScale) continue;
-      // The window's centre lies offset_px from the point below the camera
-      // at the frame's height: scale times as far at this one.
-      const cv::Point2d offset = view.offset_px * scale;
-      const LocalMatch r = matcher.match_near(scaled(view.frame, scale), track_.position_px + offset);
-      trials.push_back({scale, r, vehicle_at(r, offset)});
-    }
-  }
-  // Each height is one more draw at a wrong place that passes the matcher's
-  // test: the match stands only where a neighbouring height's peak (passed or
-  // not) lies at the same place, as the right place's does and a wrong
-  // place's seldom does.
-  const double agree_px = std::max(kMinHeightAgreePx, kHeightAgreeShare * view.layout.config.hog.window);
-  const auto neighbour = [&](const Trial& t, double scale) -> const Trial* {
-    for (const Trial& other : trials) {
-      if (std::abs(other.scale - scale) < step / 2 && &other != &t) return &other;
-    }
-    return nullptr;
-  };
-  const auto agreed = [&](const Trial& t) {
-    for (const double side : {-step, step}) {
-      const Trial* n = neighbour(t, t.scale + side);
-      if (n && std::isfinite(n->vehicle_px.x) && cv::norm(n->vehicle_px - t.vehicle_px) <= agree_px) return true;
-    }
-    return false;
-  };
-  // And, as a frame after a fix, near the flow's prediction.
-  const auto predicted = [&](const Trial& t) {
-    return within_sigmas(track_, t.vehicle_px, fix_covariance(view, t.match), kRadiusSigmas);
-  };
-  // And matching better than the frame at its own height did: a height that
-  // passes the test only by its PSR while scoring lower is no evidence that
-  // the height is off.
-  const double as_is_md = trials.front().match.md;
-  const Trial* best = nullptr;
-  for (const Trial& t : trials) {
-    if (t.scale != 1.0 && t.match.fixed && t.match.md < as_is_md && agreed(t) && predicted(t) &&
-        (!best || t.match.md < best->match.md)) {
-      best = &t;
-    }
-  }
-  if (!best) return std::nullopt;
-  // Between its neighbours' scores, where both were tried and bend up
-  // around it (a minimum between them).
-  double scale = best->scale;
-  const Trial* below = neighbour(*best, best->scale - step);
-  const Trial* above = neighbour(*best, best->scale + step);
-  if (below && above && below->match.md + above->match.md > 2.0 * best->match.md) {
-    scale += step * parabola_vertex_offset(below->match.md, best->match.md, above->match.md);
-  }
-  ground_rise_m_ = ground_rise_m_ + options_.height_search_gain * view.altitude_m * (1.0 - scale);
+HeightSearchRequest Localizer::height_request(const FrameView& view, const Estimate& e) {
+  HeightSearchRequest r;
+  r.id = next_search_id_++;
+  r.t_ns = e.t_ns;
+  r.frame.image = view.frame.image.clone();  // the frame's buffers are the caller's
+  r.frame.covered = view.frame.covered.clone();
+  r.layout = static_cast<int>(std::find_if(layouts_.begin(), layouts_.end(),
+                                           [&](const auto& l) { return l.get() == &view.layout; }) -
+                              layouts_.begin());
+  r.offset_px = view.offset_px;
+  r.altitude_m = view.altitude_m;
+  r.track_px = track_.position_px;
+  r.track_covariance_m2 = track_.total_covariance_m2();
+  r.as_is_md = e.md;
+  r.as_is_vehicle_px = e.match_px;
+  r.sources.scatter_sigma_m = scatter_.sigma_m();
+  r.sources.altitude_m = view.altitude_m;
+  r.sources.georeference_sigma_m = config_.map.georeference_sigma_m;
+  return r;
+}
+
+std::optional<Localizer::Fix> Localizer::take_height(const HeightSearchResult& r) {
+  if (!r.fixed) return std::nullopt;
+  ground_rise_m_ = ground_rise_m_ + options_.height_search_gain * r.altitude_m * (1.0 - r.scale);
   count(Reason::registration_height_corrected);
-  e.md = best->match.md;
-  e.psr = best->match.psr;
-  e.level = best->match.level;
-  e.match_px = best->vehicle_px;
-  e.match_refused = Reason::none;
-  return Fix{best->vehicle_px, fix_covariance(view, best->match)};
+  return Fix{r.vehicle_px, r.covariance_m2};
+}
+
+void Localizer::collect_height(const FrameMotion& m) {
+  const auto collected = heights_.collect(m.t_ns);
+  if (!collected || track_.state == TrackState::initialising) return;
+  // A fix of the searched frame: this frame's flow step carries it on, and
+  // its local search looks around it at the height found.
+  if (const std::optional<Fix> fix = take_height(collected->result)) {
+    mark_fixed(*fix);
+    cancel_global();
+  }
 }
 
 bool Localizer::reinitialise(FrameView& view, const FrameMotion& m, const NearTrack& near, Estimate& e) {

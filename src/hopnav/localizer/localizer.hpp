@@ -20,6 +20,7 @@
 #include "hopnav/geo/terrain.hpp"
 #include "hopnav/localizer/localizer_options.hpp"
 #include "hopnav/localizer/global_searcher.hpp"
+#include "hopnav/localizer/height_searcher.hpp"
 #include "hopnav/localizer/matcher.hpp"
 #include "hopnav/localizer/reasons.hpp"
 #include "hopnav/localizer/reinit_policy.hpp"
@@ -228,7 +229,13 @@ class Localizer {
   // The frame at other heights above the ground around the track, after its
   // local search at the height it came with failed (height_search_percent).
   bool height_search_due(const FrameView& view, const NearTrack& near) const;
-  std::optional<Fix> search_height(FrameView& view, Estimate& e);
+  HeightSearchRequest height_request(const FrameView& view, const Estimate& e);
+  // A height search's fix (for its frame), the ground's rise it found taken
+  // for the frames after it.
+  std::optional<Fix> take_height(const HeightSearchResult& r);
+  // The background schedule's: the previous frame's height search, applied
+  // before this frame is registered.
+  void collect_height(const FrameMotion& m);
   bool reinitialise(FrameView& view, const FrameMotion& m, const NearTrack& near, Estimate& e);
 
   // The background schedule's stages.
@@ -288,6 +295,7 @@ class Localizer {
   std::shared_ptr<CfogMapCache> map_cubes_;
   std::vector<std::unique_ptr<Layout>> layouts_;  // one per hog_layouts_ entry
   SearchWorker searches_;  // the global searches, on registrars of their own
+  HeightWorker heights_;   // the height searches, on matchers of their own
   FeatureTracker tracker_;
   AttitudeBuffer attitude_;
   ScalarBuffer altitude_;

@@ -1,0 +1,135 @@
+#include "hopnav/localizer/height_searcher.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "hopnav/localizer/background_worker.hpp"
+#include "hopnav/localizer/global_searcher.hpp"
+#include "hopnav/search/parabola.hpp"
+
+namespace hopnav {
+namespace {
+// Two heights' local peaks at the same place: within this share of the
+// window's side (8 px of a 192-px window), at least 4 px.
+constexpr double kHeightAgreeShare = 0.04;
+constexpr double kMinHeightAgreePx = 4.0;
+// The smallest height a search tries, as a share of the frame's.
+constexpr double kMinHeightScale = 0.3;
+// A height's match is near the flow's prediction within this many sigmas of
+// both (as a global fix is, Localizer's kRadiusSigmas).
+constexpr double kPredictedSigmas = 3.0;
+
+// Where a local match puts the vehicle: the window's centre minus its
+// offset from the point below the camera; NaN where the search found no peak.
+cv::Point2d vehicle_at(const LocalMatch& r, cv::Point2d offset_px) {
+  if (r.refused == Reason::registration_search_off_map) {
+    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  }
+  return r.centre - offset_px;
+}
+}  // namespace
+
+HeightSearcher::HeightSearcher(const Map& map, const HopConfig& config, const std::vector<HogOptions>& layouts,
+                               std::shared_ptr<CfogMapCache> map_cubes)
+    : map_(map), options_(config.localizer) {
+  for (const HogOptions& hog : layouts) {
+    auto layout = std::make_unique<Layout>();
+    layout->config = config;
+    layout->config.hog = hog;
+    layout->registrar = std::make_unique<Registrar>(map, layout->config);
+    layout->matcher = make_matcher(map, layout->config, config.localizer, *layout->registrar, map_cubes);
+    layouts_.push_back(std::move(layout));
+  }
+}
+
+HeightSearchResult HeightSearcher::search(const HeightSearchRequest& request) {
+  struct Trial {
+    double scale;
+    LocalMatch match;
+    cv::Point2d vehicle_px;  // where the match puts the vehicle
+  };
+  HeightSearchResult out;
+  out.id = request.id;
+  out.altitude_m = request.altitude_m;
+  const Layout& layout = *layouts_.at(static_cast<size_t>(request.layout));
+  Matcher& matcher = *layout.matcher;
+  const double px_per_m = map_.px_per_m();
+  std::vector<Trial> trials;
+  // The height the frame came with: the local search's own result.
+  LocalMatch as_is;
+  as_is.md = request.as_is_md;
+  trials.push_back({1.0, as_is, request.as_is_vehicle_px});
+  const double step = options_.height_search_step_percent / 100.0;
+  const double reach = options_.height_search_percent / 100.0 + 1e-9;
+  for (double k = step; k <= reach; k += step) {
+    for (const double scale : {1.0 + k, 1.0 - k}) {
+      if (scale < kMinHeightScale) continue;
+      // The window's centre lies offset_px from the point below the camera
+      // at the frame's height: scale times as far at this one.
+      const cv::Point2d offset = request.offset_px * scale;
+      const LocalMatch r = matcher.match_near(scaled(request.frame, scale), request.track_px + offset);
+      trials.push_back({scale, r, vehicle_at(r, offset)});
+    }
+  }
+  const auto covariance_of = [&](const LocalMatch& match) {
+    FixErrorSources sources = request.sources;
+    sources.match_px2 = match.covariance_px2;
+    sources.score_margin = match.score_margin;
+    return fix_covariance_m2(sources, px_per_m, options_.uncertainty, options_.fix_sigma_px);
+  };
+  // Each height is one more draw at a wrong place that passes the matcher's
+  // test: the match stands only where a neighbouring height's peak (passed or
+  // not) lies at the same place, as the right place's does and a wrong
+  // place's seldom does.
+  const double agree_px = std::max(kMinHeightAgreePx, kHeightAgreeShare * layout.config.hog.window);
+  const auto neighbour = [&](const Trial& t, double scale) -> const Trial* {
+    for (const Trial& other : trials) {
+      if (std::abs(other.scale - scale) < step / 2 && &other != &t) return &other;
+    }
+    return nullptr;
+  };
+  const auto agreed = [&](const Trial& t) {
+    for (const double side : {-step, step}) {
+      const Trial* n = neighbour(t, t.scale + side);
+      if (n && std::isfinite(n->vehicle_px.x) && cv::norm(n->vehicle_px - t.vehicle_px) <= agree_px) return true;
+    }
+    return false;
+  };
+  // And, as a frame after a fix, near the flow's prediction.
+  const auto predicted = [&](const Trial& t) {
+    const cv::Point2d off_m = (t.vehicle_px - request.track_px) * (1.0 / px_per_m);
+    return squared_mahalanobis(off_m, request.track_covariance_m2 + covariance_of(t.match)) <=
+           kPredictedSigmas * kPredictedSigmas;
+  };
+  // And matching better than the frame at its own height did: a height that
+  // passes the test only by its PSR while scoring lower is no evidence that
+  // the height is off.
+  const double as_is_md = trials.front().match.md;
+  const Trial* best = nullptr;
+  for (const Trial& t : trials) {
+    if (t.scale != 1.0 && t.match.fixed && t.match.md < as_is_md && agreed(t) && predicted(t) &&
+        (!best || t.match.md < best->match.md)) {
+      best = &t;
+    }
+  }
+  if (!best) return out;
+  // Between its neighbours' scores, where both were tried and bend up
+  // around it (a minimum between them).
+  double scale = best->scale;
+  const Trial* below = neighbour(*best, best->scale - step);
+  const Trial* above = neighbour(*best, best->scale + step);
+  if (below && above && below->match.md + above->match.md > 2.0 * best->match.md) {
+    scale += step * parabola_vertex_offset(below->match.md, best->match.md, above->match.md);
+  }
+  out.fixed = true;
+  out.scale = scale;
+  out.match = best->match;
+  out.vehicle_px = best->vehicle_px;
+  out.covariance_m2 = covariance_of(best->match);
+  return out;
+}
+
+template class BackgroundWorker<HeightSearcher>;
+
+}  // namespace hopnav
