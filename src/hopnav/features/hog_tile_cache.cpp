@@ -4,11 +4,11 @@
 #include <string>
 
 #include "hopnav/core/error.hpp"
+#include "hopnav/core/units.hpp"
 #include "hopnav/features/descriptor_distance.hpp"
 
 namespace hopnav {
 namespace {
-constexpr double kBytesPerMib = 1024.0 * 1024.0;
 // A search square can straddle this many tiles at once.
 constexpr size_t kTilesAtOnce = 4;
 }  // namespace

@@ -72,8 +72,10 @@ Warped warp_onto(const SourceRaster& r, GDALDataset* src, const MapGrid& grid, c
   } else {
     w.grey = read_band(1);
   }
-  // Full alpha: 255 in the source's units (less half a level of rounding), 1 for the warper's own.
-  w.valid = read_band(bands) > (source_alpha ? kOpaqueResampledAlpha : 0.5f);
+  // Full alpha: 255 in the source's units less half a level of rounding (as
+  // the remapper's test), 1 for the warper's own.
+  const cv::Mat alpha = read_band(bands);
+  w.valid = source_alpha ? alpha >= kOpaqueResampledAlpha : alpha > 0.5f;
   if (const std::string failure = what_failed(); CPLGetLastErrorType() >= CE_Failure || !workers.first_failure().empty()) {
     // GDALWarp reports a source block it could not read but may carry on.
     throw Error("geo: '" + r.info.path + "' cannot be read (truncated or damaged?): " + failure);

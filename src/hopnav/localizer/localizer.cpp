@@ -13,6 +13,7 @@
 #include "hopnav/motion/translation.hpp"
 #include "hopnav/search/parabola.hpp"
 #include "hopnav/core/statistics.hpp"
+#include "hopnav/core/units.hpp"
 
 namespace hopnav {
 namespace {
@@ -32,7 +33,6 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 constexpr double kRadiusSigmas = 3.0;
 // The MD history is trusted for the rise test from this many fixes.
 constexpr size_t kMinMdHistory = 5;
-constexpr double kBytesPerMb = 1024.0 * 1024.0;
 
 // Where a local match puts the vehicle: the window's centre minus its
 // offset from the point below the camera; NaN where the search found no peak.
@@ -49,7 +49,7 @@ cv::Point2d vehicle_at(const LocalMatch& r, cv::Point2d offset_px) {
 std::shared_ptr<CfogMapCache> map_cube_cache(const Map& map, const LocalizerOptions& options) {
   if (options.matcher != "cfog" || options.cfog.map_cache_mb <= 0.0) return nullptr;
   return std::make_shared<CfogMapCache>(map.grey(), map.valid(), options.cfog,
-                                        static_cast<std::size_t>(options.cfog.map_cache_mb * kBytesPerMb));
+                                        static_cast<std::size_t>(options.cfog.map_cache_mb * kBytesPerMib));
 }
 
 // A height search is applied by the frame after the one that failed (the
