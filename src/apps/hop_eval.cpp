@@ -75,6 +75,15 @@ int run(int argc, char** argv) {
     std::printf("\n");
     report["methods"][r.name] = r.to_json();
   }
+  std::printf("\nfirst fix (nothing is scored before it):");
+  for (const auto& r : reports) {
+    if (r.first_fix_frame < 0) {
+      std::printf("  %s NONE in %zu frames: nothing scored, every frame a failure;", r.name.c_str(), d.frames.size());
+    } else {
+      std::printf("  %s frame %d (%.1f s);", r.name.c_str(), r.first_fix_frame, r.first_fix_s);
+    }
+  }
+  std::printf("\n");
   std::printf("\ndrift (RMSE over the true path flown; end: the last frame's error; steep: frames over relief "
               "above %.0f %% of the height):\n", 100 * hopnav::MethodReport::kSteepReliefShare);
   for (const auto& r : reports) {

@@ -684,6 +684,37 @@ TEST(LocalizerIntegrity, ALostTracksFixTheNextFrameDoesNotConfirmIsDropped) {
 // A frame the localiser rejects (here: no attitude sample near its time) is
 // no fix, whatever state its track was in; hop-eval counted the last frame of
 // every flight (its stamp after the attitude log's end) as a registered one.
+// Nothing is scored before the first fix: the report says when it came, and
+// a flight where none came scores nothing rather than a perfect 0 m.
+TEST(Evaluator, TheFirstFixIsReportedAndAFlightWithoutOneScoresNothing) {
+  hopnav::Dataset d = hopnav::test::demo_dataset();
+  const hopnav::Map map = hopnav::dataset_map(d);
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  // The first ten frames lose their attitude: rejected, no fix before frame 10.
+  const std::int64_t until = d.frames[10].t_ns - static_cast<std::int64_t>(2e9 * config.localizer.max_sensor_gap_s);
+  hopnav::Dataset late = d;
+  late.imu.erase(std::remove_if(late.imu.begin(), late.imu.end(), [&](const hopnav::ImuSample& s) { return s.t_ns < until; }),
+                 late.imu.end());
+  const auto on_time = hopnav::run_method("hop", d, map, config, nullptr);
+  const auto delayed = hopnav::run_method("hop", late, map, config, nullptr);
+  ASSERT_GE(on_time.first_fix_frame, 0);
+  EXPECT_LT(on_time.first_fix_frame, 5);
+  EXPECT_GE(delayed.first_fix_frame, 10);
+  EXPECT_NEAR(delayed.first_fix_s,
+              (d.frames[static_cast<size_t>(delayed.first_fix_frame)].t_ns - d.frames.front().t_ns) * 1e-9, 1e-6);
+  EXPECT_LT(delayed.scored, on_time.scored);
+  EXPECT_EQ(delayed.to_json()["first_fix_frame"].get<int>(), delayed.first_fix_frame);
+  // No attitude at all: every frame rejected, no first fix.
+  hopnav::Dataset blind = d;
+  blind.imu.clear();
+  const auto none = hopnav::run_method("hop", blind, map, config, nullptr);
+  EXPECT_EQ(none.first_fix_frame, -1);
+  EXPECT_EQ(none.scored, 0);
+  EXPECT_TRUE(std::isnan(none.rmse_m));
+  EXPECT_DOUBLE_EQ(none.failure_rate, 1.0);
+  EXPECT_TRUE(nlohmann::json::parse(none.to_json().dump())["rmse_m"].is_null());  // JSON has no NaN
+}
+
 TEST(Evaluator, ARejectedFrameIsNotCountedAsAFix) {
   hopnav::Dataset d = hopnav::test::demo_dataset();
   const hopnav::Map map = hopnav::dataset_map(d);

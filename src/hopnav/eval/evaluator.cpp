@@ -220,6 +220,10 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
           report.wrong_fixes += out.error_m > limit_m;
         }
       }
+      if (!fixed_once) {
+        report.first_fix_frame = static_cast<int>(k);
+        report.first_fix_s = static_cast<double>(out.estimate.t_ns - d.frames.front().t_ns) * 1e-9;
+      }
       fixed_once = true;
     }
     report.frames.push_back(out);
@@ -237,7 +241,12 @@ MethodReport run_method(const std::string& method, const Dataset& d, const Map& 
   report.covariance_registered = registered_only.result();
   report.covariance_predicted = predicted_only.result();
   if (report.registered > 0) report.wrong_fix_rate = report.wrong_fixes / static_cast<double>(report.registered);
-  if (!errors.empty()) {
+  if (errors.empty()) {
+    // No fix, or none after the first: nothing to score, and no frame had a fix.
+    const double none = std::numeric_limits<double>::quiet_NaN();
+    report.mean_m = report.rmse_m = report.p95_m = report.max_m = report.end_error_m = none;
+    report.failure_rate = 1.0;
+  } else {
     double sum = 0, sum2 = 0;
     for (double e : errors) sum += e, sum2 += e * e;
     report.mean_m = sum / static_cast<double>(errors.size());
@@ -268,7 +277,10 @@ nlohmann::json MethodReport::to_json() const {
   for (const auto& [side, n] : windows) windows_json[std::to_string(side)] = n;
   return {{"rmse_m", rmse_m},        {"mean_m", mean_m},           {"p95_m", p95_m},
           {"max_m", max_m},          {"failure_rate", failure_rate}, {"ms_per_frame_median", ms_median},
-          {"ms_per_frame_p99", ms_p99}, {"cpu_ms_per_frame_median", cpu_ms_median}, {"hz", hz},                 {"frames_scored", scored},
+          {"ms_per_frame_p99", ms_p99}, {"cpu_ms_per_frame_median", cpu_ms_median}, {"hz", hz},
+          {"frames_scored", scored},
+          {"first_fix_frame", first_fix_frame},
+          {"first_fix_s", first_fix_s},
           {"stage_ms", {{"rectify_median", rectify_ms}, {"flow_median", flow_ms}, {"search_median", search_ms},
                         {"global_mean_per_frame", global_ms_mean}}},
           {"rejected", rejected},

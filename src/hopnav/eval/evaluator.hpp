@@ -1,5 +1,6 @@
 #pragma once
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -44,6 +45,11 @@ struct MethodReport {
   std::string name;
   std::vector<FrameOutcome> frames;
   std::map<std::string, int> rejected;
+  // The first fix: its frame (-1: none came) and how long after the flight's
+  // first frame it came. Until then nothing is scored, so a method that never
+  // fixes scores nothing: its errors are NaN and every frame a failure.
+  int first_fix_frame = -1;
+  double first_fix_s = std::numeric_limits<double>::quiet_NaN();
   // Over the frames after the first fix (evaluation.md):
   int scored = 0;
   double rmse_m = 0, mean_m = 0, p95_m = 0, max_m = 0, failure_rate = 0;
