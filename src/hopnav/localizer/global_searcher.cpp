@@ -15,14 +15,7 @@ constexpr double kMinAgreePx = 4.0;
 GlobalSearcher::GlobalSearcher(const Map& map, const HopConfig& config, const std::vector<HogOptions>& layouts)
     : global_min_psr_(config.localizer.global_min_psr),
       global_(std::make_shared<SharedGlobalSearch>(map, config.global)) {
-  for (const HogOptions& hog : layouts) {
-    auto layout = std::make_unique<Layout>();
-    layout->config = config;
-    layout->config.hog = hog;
-    layout->registrar = std::make_unique<Registrar>(map, layout->config, cv::Rect(), global_);
-    layout->matcher = make_matcher(map, layout->config, config.localizer, *layout->registrar);
-    layouts_.push_back(std::move(layout));
-  }
+  for (const HogOptions& hog : layouts) layouts_.push_back(make_matcher_layout(map, config, hog, nullptr, global_));
 }
 
 namespace {
@@ -84,7 +77,7 @@ GlobalSearchResult GlobalSearcher::search(const GlobalSearchRequest& request) {
 GlobalSearchResult GlobalSearcher::search_turned(const GlobalSearchRequest& request, const RectifiedFrame& frame) {
   GlobalSearchResult out;
   out.id = request.id;
-  Layout& layout = *layouts_.at(static_cast<size_t>(request.layout));
+  MatcherLayout& layout = *layouts_.at(static_cast<size_t>(request.layout));
   Matcher& matcher = *layout.matcher;
   // A matcher that verifies the peak itself needs no HOG MD there.
   const Registration r = layout.registrar->locate_global(frame.image, request.near_px + request.offset_px,

@@ -70,14 +70,9 @@ class GlobalSearcher {
 
  private:
   GlobalSearchResult search_turned(const GlobalSearchRequest& request, const RectifiedFrame& frame);
-  struct Layout {
-    HopConfig config;
-    std::unique_ptr<Registrar> registrar;
-    std::unique_ptr<Matcher> matcher;  // refers to registrar
-  };
   double global_min_psr_;
   std::shared_ptr<SharedGlobalSearch> global_;  // one for every layout
-  std::vector<std::unique_ptr<Layout>> layouts_;
+  std::vector<std::unique_ptr<MatcherLayout>> layouts_;
 };
 
 }  // namespace hopnav

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "hopnav/localizer/background_worker.hpp"
 #include "hopnav/localizer/global_searcher.hpp"
@@ -19,28 +18,12 @@ constexpr double kMinHeightScale = 0.3;
 // A height's match is near the flow's prediction within this many sigmas of
 // both (as a global fix is, Localizer's kRadiusSigmas).
 constexpr double kPredictedSigmas = 3.0;
-
-// Where a local match puts the vehicle: the window's centre minus its
-// offset from the point below the camera; NaN where the search found no peak.
-cv::Point2d vehicle_at(const LocalMatch& r, cv::Point2d offset_px) {
-  if (r.refused == Reason::registration_search_off_map) {
-    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
-  }
-  return r.centre - offset_px;
-}
 }  // namespace
 
 HeightSearcher::HeightSearcher(const Map& map, const HopConfig& config, const std::vector<HogOptions>& layouts,
                                std::shared_ptr<CfogMapCache> map_cubes)
     : map_(map), options_(config.localizer) {
-  for (const HogOptions& hog : layouts) {
-    auto layout = std::make_unique<Layout>();
-    layout->config = config;
-    layout->config.hog = hog;
-    layout->registrar = std::make_unique<Registrar>(map, layout->config);
-    layout->matcher = make_matcher(map, layout->config, config.localizer, *layout->registrar, map_cubes);
-    layouts_.push_back(std::move(layout));
-  }
+  for (const HogOptions& hog : layouts) layouts_.push_back(make_matcher_layout(map, config, hog, map_cubes));
 }
 
 HeightSearchResult HeightSearcher::search(const HeightSearchRequest& request) {
@@ -52,7 +35,7 @@ HeightSearchResult HeightSearcher::search(const HeightSearchRequest& request) {
   HeightSearchResult out;
   out.id = request.id;
   out.altitude_m = request.altitude_m;
-  const Layout& layout = *layouts_.at(static_cast<size_t>(request.layout));
+  const MatcherLayout& layout = *layouts_.at(static_cast<size_t>(request.layout));
   Matcher& matcher = *layout.matcher;
   const double px_per_m = map_.px_per_m();
   std::vector<Trial> trials;

@@ -59,14 +59,9 @@ class HeightSearcher {
   HeightSearchResult search(const HeightSearchRequest& request);
 
  private:
-  struct Layout {
-    HopConfig config;
-    std::unique_ptr<Registrar> registrar;
-    std::unique_ptr<Matcher> matcher;  // refers to registrar
-  };
   const Map& map_;
   LocalizerOptions options_;
-  std::vector<std::unique_ptr<Layout>> layouts_;
+  std::vector<std::unique_ptr<MatcherLayout>> layouts_;
 };
 
 // The height searches beside the tracking: submitted by a frame whose local

@@ -34,14 +34,6 @@ constexpr double kRadiusSigmas = 3.0;
 // The MD history is trusted for the rise test from this many fixes.
 constexpr size_t kMinMdHistory = 5;
 
-// Where a local match puts the vehicle: the window's centre minus its
-// offset from the point below the camera; NaN where the search found no peak.
-cv::Point2d vehicle_at(const LocalMatch& r, cv::Point2d offset_px) {
-  if (r.refused == Reason::registration_search_off_map) {
-    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
-  }
-  return r.centre - offset_px;
-}
 // The map's cube serves the searches near the track, which overlap from
 // frame to frame; the global searches' verifications are scattered over the
 // map and cube only their squares. Null unless the matcher is CFOG with a
@@ -90,10 +82,8 @@ Localizer::Localizer(const Map& map, const HopConfig& config, std::shared_ptr<co
   // global searches have registrars of their own (GlobalSearcher).
   for (const HogOptions& hog : hog_layouts_) {
     auto layout = std::make_unique<Layout>();
-    layout->config = config;
-    layout->config.hog = hog;
-    layout->registrar = std::make_unique<Registrar>(map, layout->config);
-    layout->matcher = make_matcher(map, layout->config, config.localizer, *layout->registrar, map_cubes_);
+    // The registrar and matcher are on the heap: moved, the matcher still refers to its registrar.
+    static_cast<MatcherLayout&>(*layout) = std::move(*make_matcher_layout(map, config, hog, map_cubes_));
     layouts_.push_back(std::move(layout));
   }
 }

@@ -170,12 +170,10 @@ class Localizer {
   TrackState state() const { return track_.state; }
 
  private:
-  // One HOG layout (matching_geometry.hpp) and what matches with it.
-  struct Layout {
-    HopConfig config;                   // the localiser's, with this layout as hog
-    std::unique_ptr<Registrar> registrar;
-    std::unique_ptr<Matcher> matcher;   // refers to registrar
-    std::deque<double> recent_md;       // MDs of the last fixes with this layout
+  // One HOG layout and what matches with it (MatcherLayout), with the MDs of
+  // its last fixes.
+  struct Layout : MatcherLayout {
+    std::deque<double> recent_md;
   };
   // A frame as the searches see it: the rectified image, centred on the
   // window, its layout, and where the vehicle is relative to the window.

@@ -1,10 +1,29 @@
 #include "hopnav/localizer/matcher.hpp"
 
+#include <limits>
 #include <utility>
 
 #include "hopnav/core/error.hpp"
 
 namespace hopnav {
+
+std::unique_ptr<MatcherLayout> make_matcher_layout(const Map& map, const HopConfig& config, const HogOptions& hog,
+                                                   std::shared_ptr<CfogMapCache> map_cubes,
+                                                   std::shared_ptr<SharedGlobalSearch> global) {
+  auto layout = std::make_unique<MatcherLayout>();
+  layout->config = config;
+  layout->config.hog = hog;
+  layout->registrar = std::make_unique<Registrar>(map, layout->config, cv::Rect(), std::move(global));
+  layout->matcher = make_matcher(map, layout->config, config.localizer, *layout->registrar, std::move(map_cubes));
+  return layout;
+}
+
+cv::Point2d vehicle_at(const LocalMatch& match, cv::Point2d offset_px) {
+  if (match.refused == Reason::registration_search_off_map) {
+    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  }
+  return match.centre - offset_px;
+}
 
 cv::Rect middle_window(const cv::Mat& rectified, int w) {
   return {(rectified.cols - w) / 2, (rectified.rows - w) / 2, w, w};

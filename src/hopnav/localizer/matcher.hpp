@@ -71,6 +71,25 @@ std::unique_ptr<Matcher> make_cfog_matcher(const Map& map, const HopConfig& conf
 std::unique_ptr<Matcher> make_feature_matcher(const Map& map, const HopConfig& config,
                                               const LocalizerOptions& options);
 
+// One HOG layout (matching_geometry.hpp) with a matcher of its own: the
+// configuration with that layout as hog, its registrar and the matcher that
+// refers to it. The localiser's local searches, the global searches and the
+// height searches each hold one per layout, so that none shares mutable
+// state with another thread's (the map's CFOG cube cache is thread-safe).
+struct MatcherLayout {
+  HopConfig config;
+  std::unique_ptr<Registrar> registrar;
+  std::unique_ptr<Matcher> matcher;  // refers to registrar
+};
+// `global`: a global search shared with the other layouts' registrars.
+std::unique_ptr<MatcherLayout> make_matcher_layout(const Map& map, const HopConfig& config, const HogOptions& hog,
+                                                   std::shared_ptr<CfogMapCache> map_cubes = nullptr,
+                                                   std::shared_ptr<SharedGlobalSearch> global = nullptr);
+
+// Where a local match puts the vehicle: the window's centre minus its
+// offset from the point below the camera; NaN where the search found no peak.
+cv::Point2d vehicle_at(const LocalMatch& match, cv::Point2d offset_px);
+
 // The matched window (side w) in the middle of the rectified frame, whose
 // margin holds the neighbours the window's edge gradients see.
 cv::Rect middle_window(const cv::Mat& rectified, int w);
