@@ -15,9 +15,6 @@ constexpr double kHeightAgreeShare = 0.04;
 constexpr double kMinHeightAgreePx = 4.0;
 // The smallest height a search tries, as a share of the frame's.
 constexpr double kMinHeightScale = 0.3;
-// A height's match is near the flow's prediction within this many sigmas of
-// both (as a global fix is, Localizer's kRadiusSigmas).
-constexpr double kPredictedSigmas = 3.0;
 }  // namespace
 
 HeightSearcher::HeightSearcher(const Map& map, const HopConfig& config, const std::vector<HogOptions>& layouts,
@@ -82,8 +79,7 @@ HeightSearchResult HeightSearcher::search(const HeightSearchRequest& request) {
   // And, as a frame after a fix, near the flow's prediction.
   const auto predicted = [&](const Trial& t) {
     const cv::Point2d off_m = (t.vehicle_px - request.track_px) * (1.0 / px_per_m);
-    return squared_mahalanobis(off_m, request.track_covariance_m2 + covariance_of(t.match)) <=
-           kPredictedSigmas * kPredictedSigmas;
+    return within_sigmas(off_m, request.track_covariance_m2 + covariance_of(t.match), request.prediction_sigmas);
   };
   // And matching better than the frame at its own height did: a height that
   // passes the test only by its PSR while scoring lower is no evidence that

@@ -21,12 +21,13 @@ class CfogMapCache;
 struct HeightSearchRequest {
   std::uint64_t id = 0;           // the localiser's, one per request
   std::int64_t t_ns = 0;          // the searched frame's time
-  RectifiedFrame frame;           // its pixels shared with the frame, never written
+  RectifiedFrame frame;           // a copy (background), or the frame's own (inline); never written
   int layout = 0;                 // index into the localiser's HOG layouts
   cv::Point2d offset_px;          // window centre minus the point below the camera, map px
   double altitude_m = 0.0;        // the frame's height above the ground
   cv::Point2d track_px;           // the prediction the local search looked around
   cv::Matx22d track_covariance_m2 = cv::Matx22d::zeros();
+  double prediction_sigmas = 3.0;  // a height's match lies within this many sigmas of the prediction
   double as_is_md = 1.0;          // the local search's own, at the frame's height
   cv::Point2d as_is_vehicle_px;   // ... and where it put the vehicle
   FixErrorSources sources;        // a fix's error sources but its match's

@@ -47,6 +47,12 @@ std::shared_ptr<CfogMapCache> map_cube_cache(const Map& map, const LocalizerOpti
 // A height search is applied by the frame after the one that failed (the
 // ground changes little in one frame), on the global searches' thread
 // priority.
+// A search's frame: a background search outlives the frame's motion, so it
+// gets its own copy; one on the frame's own thread shares its pixels.
+RectifiedFrame request_frame(const RectifiedFrame& frame, bool copy) {
+  return copy ? RectifiedFrame{frame.image.clone(), frame.covered.clone()} : frame;
+}
+
 SearchWorkerOptions height_worker_options(SearchWorkerOptions options) {
   options.apply_after_s = 0.0;
   return options;
@@ -176,7 +182,7 @@ void Localizer::mark_fixed(const Fix& fix) {
 bool Localizer::within_sigmas(const Track& track, cv::Point2d position_px, const cv::Matx22d& covariance_m2,
                               double sigmas) const {
   const cv::Point2d off_m = (position_px - track.position_px) * (1.0 / map_.px_per_m());
-  return squared_mahalanobis(off_m, track.total_covariance_m2() + covariance_m2) <= sigmas * sigmas;
+  return hopnav::within_sigmas(off_m, track.total_covariance_m2() + covariance_m2, sigmas);
 }
 
 bool Localizer::md_rose(const Layout& layout, double md, const LocalizerOptions& options) {
@@ -233,8 +239,7 @@ GlobalSearchRequest Localizer::global_request(const FrameView& view, const Frame
   GlobalSearchRequest request;
   request.id = next_search_id_++;
   request.t_ns = m.t_ns;
-  // A background search outlives the frame's motion: it gets its own copy.
-  request.frame = copy ? RectifiedFrame{view.frame.image.clone(), view.frame.covered.clone()} : view.frame;
+  request.frame = request_frame(view.frame, copy);
   request.layout = m.layout;
   request.offset_px = view.offset_px;
   request.near_px = near;
@@ -627,9 +632,9 @@ void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimat
       // Four more matches: beside the tracking, applied by the next frame,
       // so that this one does not wait for them (a frame that ran them took
       // 23-26 ms against 6).
-      if (!heights_.pending()) heights_.submit(height_request(view, e));
+      if (!heights_.pending()) heights_.submit(height_request(view, m, e, true));
     } else {
-      const HeightSearchResult r = heights_.search_now(height_request(view, e));
+      const HeightSearchResult r = heights_.search_now(height_request(view, m, e, false));
       if (const std::optional<Fix> fix = take_height(r)) {
         e.md = r.match.md;
         e.psr = r.match.psr;
@@ -716,19 +721,18 @@ bool Localizer::height_search_due(const FrameView& view, const NearTrack& near) 
   return track_.failures % options_.height_search_every_failures == 0;
 }
 
-HeightSearchRequest Localizer::height_request(const FrameView& view, const Estimate& e) {
+HeightSearchRequest Localizer::height_request(const FrameView& view, const FrameMotion& m, const Estimate& e,
+                                              bool copy) {
   HeightSearchRequest r;
   r.id = next_search_id_++;
-  r.t_ns = e.t_ns;
-  r.frame.image = view.frame.image.clone();  // the frame's buffers are the caller's
-  r.frame.covered = view.frame.covered.clone();
-  r.layout = static_cast<int>(std::find_if(layouts_.begin(), layouts_.end(),
-                                           [&](const auto& l) { return l.get() == &view.layout; }) -
-                              layouts_.begin());
+  r.t_ns = m.t_ns;
+  r.frame = request_frame(view.frame, copy);
+  r.layout = m.layout;
   r.offset_px = view.offset_px;
   r.altitude_m = view.altitude_m;
   r.track_px = track_.position_px;
   r.track_covariance_m2 = track_.total_covariance_m2();
+  r.prediction_sigmas = kRadiusSigmas;
   r.as_is_md = e.md;
   r.as_is_vehicle_px = e.match_px;
   r.sources.scatter_sigma_m = scatter_.sigma_m();

@@ -55,6 +55,10 @@ double squared_mahalanobis(cv::Point2d error, const cv::Matx22d& c) {
   return (c(1, 1) * error.x * error.x - 2.0 * c(0, 1) * error.x * error.y + c(0, 0) * error.y * error.y) / det;
 }
 
+bool within_sigmas(cv::Point2d offset_m, const cv::Matx22d& covariance, double sigmas) {
+  return squared_mahalanobis(offset_m, covariance) <= sigmas * sigmas;
+}
+
 cv::Matx22d east_north(const cv::Matx22d& c) { return cv::Matx22d(c(0, 0), -c(0, 1), -c(1, 0), c(1, 1)); }
 
 cv::Matx22d fix_covariance_m2(const FixErrorSources& s, double px_per_m, const UncertaintyOptions& o,

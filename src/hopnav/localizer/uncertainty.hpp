@@ -68,6 +68,8 @@ cv::Matx22d isotropic_covariance(double sigma_m);
 double horizontal_sigma_m(const cv::Matx22d& covariance);
 // error' C^-1 error (infinity for a singular C and a nonzero error).
 double squared_mahalanobis(cv::Point2d error, const cv::Matx22d& covariance);
+// An offset (m) within `sigmas` of a covariance: squared Mahalanobis <= sigmas^2.
+bool within_sigmas(cv::Point2d offset_m, const cv::Matx22d& covariance, double sigmas);
 // The same covariance on (east, north) axes: the cross term changes sign.
 cv::Matx22d east_north(const cv::Matx22d& east_south);
 
