@@ -131,6 +131,8 @@ struct FrameRecord {
   double node_ms = -1.0;     // the status's own (arrival to publication)
   std::string state, level;
   bool searching = false;    // a global search ran beside it
+  // The node's stages (its status): where a slow frame spent its time.
+  double rectify_ms = -1.0, flow_ms = -1.0, search_ms = -1.0, global_ms = -1.0;
 };
 
 struct RunResult {
@@ -192,8 +194,16 @@ RunResult run(const Flight& flight, const Size& size, const std::string& profile
                         level_of[t] = m.search_level();
                         searching_at[t] = m.global_search_running();
                         node_ms.push_back(m.latency_total_ms());
-                        status_of[t] = {t, -1.0, m.latency_total_ms(), m.state(), m.search_level(),
-                                        m.global_search_running()};
+                        status_of[t] = {t,
+                                        -1.0,
+                                        m.latency_total_ms(),
+                                        m.state(),
+                                        m.search_level(),
+                                        m.global_search_running(),
+                                        m.latency_rectify_ms(),
+                                        m.latency_flow_ms(),
+                                        m.latency_search_ms(),
+                                        m.latency_global_ms()};
                       });
   ImageWriter images(participant, hopnav::dds_topic_name("uav0", n.topics.image), hopnav::dds::sensor_data_writer_qos());
   ImuWriter imu(participant, hopnav::dds_topic_name("uav0", n.topics.imu), hopnav::dds::sensor_data_writer_qos());
@@ -323,7 +333,8 @@ int bench(int argc, char** argv) {
   if (args.has("frames-csv")) {
     csv.open(args.one("frames-csv"));
     if (!csv) throw std::runtime_error("cannot write '" + args.one("frames-csv") + "'");
-    csv << "size,transport,rate,t_ns,latency_ms,node_ms,state,search_level,global_search_running\n";
+    csv << "size,transport,rate,t_ns,latency_ms,node_ms,state,search_level,global_search_running,"
+           "rectify_ms,flow_ms,search_ms,global_ms\n";
   }
   std::printf("%-10s %-14s %-6s %9s %9s %7s %7s %9s %9s %9s %7s %11s %11s %10s %14s %12s\n", "frames",
               "transport", "rate", "published", "answered", "lost", "poses", "p50 ms", "p99 ms", "max ms", "global",
@@ -344,7 +355,8 @@ int bench(int argc, char** argv) {
         for (const FrameRecord& f : r.frames) {
           if (!csv.is_open()) break;
           csv << size.width << "x" << size.height << "," << transport << "," << rate_name << "," << f.t_ns << ","
-              << f.latency_ms << "," << f.node_ms << "," << f.state << "," << f.level << "," << f.searching << "\n";
+              << f.latency_ms << "," << f.node_ms << "," << f.state << "," << f.level << "," << f.searching << ","
+              << f.rectify_ms << "," << f.flow_ms << "," << f.search_ms << "," << f.global_ms << "\n";
         }
       }
     }

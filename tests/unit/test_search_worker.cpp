@@ -48,9 +48,11 @@ void feed_sensors(hopnav::Localizer& loc, int k) {
   }
 }
 
-std::vector<hopnav::Estimate> fly(const hopnav::HopConfig& config, const Flight& f, bool threaded) {
+std::vector<hopnav::Estimate> fly(const hopnav::HopConfig& config, const Flight& f, bool threaded,
+                                  bool warmed_up = false) {
   hopnav::Localizer loc(demo_map(), config);
   if (threaded) loc.start_search_thread();
+  if (warmed_up) loc.warm_up();
   std::vector<hopnav::Estimate> out;
   for (size_t k = 0; k < f.frames.size(); ++k) {
     feed_sensors(loc, static_cast<int>(k));
@@ -98,6 +100,24 @@ TEST(SearchWorker, ThreadedSearchesGiveTheDeterministicResults) {
   EXPECT_EQ(replay.back().state, hopnav::TrackState::registered);
   EXPECT_LT(error_m(replay.back(), f, replay.size() - 1), 50.0);
   EXPECT_EQ(replay.back().resets, 1) << "the kidnapping's re-initialisation";
+}
+
+// The registration thread's warm-up (its local searches run once on the map
+// before the first frame) leaves the flight exactly as it was: first fix,
+// tracking and the kidnapping's re-initialisation alike.
+TEST(SearchWorker, AWarmUpBeforeTheFirstFrameChangesNoEstimate) {
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  const Flight f = straight_flight(14, 6, 500.0);
+  const auto cold = fly(config, f, false);
+  const auto warm = fly(config, f, false, true);
+  ASSERT_EQ(cold.size(), warm.size());
+  for (size_t k = 0; k < cold.size(); ++k) {
+    EXPECT_EQ(cold[k].state, warm[k].state) << k;
+    EXPECT_EQ(cold[k].map_px, warm[k].map_px) << k;
+    EXPECT_EQ(cold[k].md, warm[k].md) << k;
+    EXPECT_EQ(cold[k].covariance_en_m2, warm[k].covariance_en_m2) << k;
+  }
+  EXPECT_EQ(warm.back().state, hopnav::TrackState::registered);
 }
 
 // With a search that takes longer than the frames, the frames in between are

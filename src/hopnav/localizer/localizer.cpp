@@ -469,6 +469,17 @@ void Localizer::stop_search_thread() {
   heights_.stop_thread();
 }
 
+void Localizer::warm_up() {
+  const int side = hog_layouts_.front().window + 2 * options_.frame_margin_px;
+  if (map_.width() < side || map_.height() < side) return;
+  const cv::Rect middle((map_.width() - side) / 2, (map_.height() - side) / 2, side, side);
+  RectifiedFrame frame;
+  frame.image = map_.grey()(middle).clone();
+  frame.covered = cv::Mat(side, side, CV_8U, cv::Scalar(255));
+  const cv::Point2d centre(middle.x + side / 2.0, middle.y + side / 2.0);
+  for (const auto& layout : layouts_) layout->matcher->match_near(frame, centre);
+}
+
 void Localizer::request_global(const FrameView& view, const FrameMotion& m, cv::Point2d near, double radius_m) {
   searches_.submit(global_request(view, m, near, radius_m, true));
   pending_ = PendingSearch{};  // flown from the origin, nothing collected

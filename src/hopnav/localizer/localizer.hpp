@@ -165,6 +165,14 @@ class Localizer {
   void start_search_thread();
   void stop_search_thread();
 
+  // Runs every layout's local search once on a cut-out of the map, changing
+  // no state, so that the calling thread's heap holds the search's buffers
+  // before the first frame needs them. Called by a registration thread as it
+  // starts: the first search in a fresh thread first-touches its buffers page
+  // by page (23 ms against 4-6 ms after, on the first fix of the latency
+  // benchmark's 1280 x 960 frames).
+  void warm_up();
+
   // Counts by reason name, so far (a copy: the stages count from their threads).
   std::map<std::string, int> rejected() const;
   TrackState state() const { return track_.state; }

@@ -94,6 +94,7 @@ void LocalizerPipeline::finish(Moved moved) {
 }
 
 void LocalizerPipeline::run_registration() {
+  localizer_.warm_up();
   while (auto moved = moved_.pop()) finish(std::move(*moved));
 }
 
