@@ -39,23 +39,24 @@ Flight straight_flight(int frames, int jump_at, double jump_m) {
 
 std::int64_t frame_time(int k) { return k * 2 * kSecond + 50000000; }
 
-void feed_sensors(hopnav::Localizer& loc, int k) {
+// `altitude_m`: what the barometer says (the frames are taken at 2000 m).
+void feed_sensors(hopnav::Localizer& loc, int k, double altitude_m = 2000.0) {
   const auto q = hopnav::attitude_quaternion(0, 0, M_PI / 2);
   for (int i = -5; i <= 5; ++i) {
     const std::int64_t t = k * 2 * kSecond + i * 100000000;
     loc.feed_attitude(t, q, Eigen::Vector3d::Zero());
-    loc.feed_altitude(t + 1000000, 2000.0);
+    loc.feed_altitude(t + 1000000, altitude_m);
   }
 }
 
 std::vector<hopnav::Estimate> fly(const hopnav::HopConfig& config, const Flight& f, bool threaded,
-                                  bool warmed_up = false) {
+                                  bool warmed_up = false, double altitude_m = 2000.0) {
   hopnav::Localizer loc(demo_map(), config);
   if (threaded) loc.start_search_thread();
   if (warmed_up) loc.warm_up();
   std::vector<hopnav::Estimate> out;
   for (size_t k = 0; k < f.frames.size(); ++k) {
-    feed_sensors(loc, static_cast<int>(k));
+    feed_sensors(loc, static_cast<int>(k), altitude_m);
     out.push_back(loc.feed_image(frame_time(static_cast<int>(k)), f.frames[k]));
   }
   loc.stop_search_thread();
@@ -66,13 +67,14 @@ double error_m(const hopnav::Estimate& e, const Flight& f, size_t k) {
   return cv::norm(e.map_px - f.truth_px[k]) / demo_map().px_per_m();
 }
 
-// One global search request of the first frame, as the localiser makes it.
-hopnav::GlobalSearchRequest first_frame_request(const Flight& f, std::uint64_t id) {
+// One global search request of the first frame, as the localiser makes it,
+// rectified at `height_m` (the frame is taken at 2000 m).
+hopnav::GlobalSearchRequest first_frame_request(const Flight& f, std::uint64_t id, double height_m = 2000.0) {
   hopnav::GlobalSearchRequest r;
   r.id = id;
   r.t_ns = frame_time(0);
   r.frame = hopnav::rectify_frame(f.frames[0], hopnav::CameraOptions{}, hopnav::attitude_quaternion(0, 0, M_PI / 2),
-                                  2000.0, demo_map().px_per_m(), 208);
+                                  height_m, demo_map().px_per_m(), 208);
   return r;
 }
 
@@ -186,4 +188,51 @@ TEST(SearchWorker, ResultsComeAtTheirFrameWhicheverThreadSearched) {
   EXPECT_EQ(b->result.position_px, a->result.position_px);
   EXPECT_EQ(b->result.md, a->result.md);
   threaded.stop_thread();
+}
+
+// A barometer zeroed on a hilltop says 1600 m where the ground below is 2000 m
+// down: the frame rectified at 1600 m shows the ground 20 % too small and the
+// global search finds no place; tried from the heights around, it finds the
+// place at the height scale that undoes it (2000 / 1600 = 1.25).
+TEST(GlobalSearcher, AFrameRectifiedAtTheWrongHeightIsFoundAtTheHeightScaleThatUndoesIt) {
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  const Flight f = straight_flight(1, 100, 0.0);
+  hopnav::GlobalSearcher searcher(demo_map(), config, {config.hog});
+  hopnav::GlobalSearchRequest request = first_frame_request(f, 1, 1600.0);
+  const hopnav::GlobalSearchResult as_is = searcher.search(request);
+  EXPECT_FALSE(as_is.fixed && cv::norm(as_is.position_px - f.truth_px[0]) / demo_map().px_per_m() < 50.0)
+      << "at one height the frame is not found";
+  request.scales = {1.0, 1.1, 0.9, 1.2, 0.8, 1.3, 0.7};
+  const hopnav::GlobalSearchResult r = searcher.search(request);
+  ASSERT_TRUE(r.fixed);
+  EXPECT_NEAR(r.scale, 1.25, 0.051);
+  EXPECT_LT(cv::norm(r.position_px - f.truth_px[0]) / demo_map().px_per_m(), 50.0);
+}
+
+// The same flight through the localiser: its first fix comes from the height
+// trials, and the frames after it, rectified at the height found, are fixed
+// by their local searches; without the trials no frame is ever placed.
+TEST(SearchWorker, AFirstFixUnderAWrongBarometricHeightIsFoundAndTheHeightCorrected) {
+  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  const Flight f = straight_flight(8, 100, 0.0);
+  for (const std::string schedule : {"inline", "background"}) {
+    SCOPED_TRACE(schedule);
+    config.localizer.search_worker.schedule = schedule;
+    const auto e = fly(config, f, false, false, 1600.0);
+    size_t first = e.size();
+    for (size_t k = 0; k < e.size() && first == e.size(); ++k) {
+      if (e[k].has_position) first = k;
+    }
+    ASSERT_LT(first, e.size()) << "a first fix";
+    EXPECT_LT(error_m(e[first], f, first), 50.0);
+    int fine = 0;
+    for (size_t k = first + 1; k < e.size(); ++k) {
+      EXPECT_LT(error_m(e[k], f, k), 50.0) << k;
+      fine += e[k].state == hopnav::TrackState::registered && e[k].level == hopnav::SearchLevel::fine;
+    }
+    EXPECT_GE(fine, static_cast<int>(e.size() - first) - 2) << "the local searches fix the frames at the height found";
+  }
+
+  config.localizer.first_fix_height_percent = 0.0;
+  for (const auto& estimate : fly(config, f, false, false, 1600.0)) EXPECT_FALSE(estimate.has_position);
 }

@@ -50,6 +50,9 @@ HopConfig HopConfig::from_preset(const std::string& name) {
     // height (levir-low, 15 m under 40 m: 8.3 % wrong fixes without it).
     c.localizer.height_search_percent = 20.0;
     c.localizer.height_search_step_percent = 10.0;
+    // Before a first fix the ground under the vehicle is unknown, DEM or
+    // not: 30 % is 30 m of relief since take-off under 100 m.
+    c.localizer.first_fix_height_percent = 30.0;
     // A lost track's drifted prediction makes its local fix a draw as much
     // as a find (levir-low: one wrong fix 47 m off held the track there).
     c.localizer.confirm_lost_fixes = true;

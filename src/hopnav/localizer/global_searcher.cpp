@@ -44,21 +44,18 @@ GlobalSearchResult GlobalSearcher::search(const GlobalSearchRequest& request) {
     r.search_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return r;
   };
-  // The frame as it comes first: turns are tried only when it fails, so a
-  // frame the search already places is not given more chances to be wrong.
-  const GlobalSearchResult as_is = search_turned(request, request.frame);
-  if (as_is.fixed || request.turns_deg.size() <= 1) return timed(as_is);
+  // The frame as it comes first: turns are tried only when it fails, and
+  // heights only when the turns fail too, so that a frame the search already
+  // places is not given more chances to be wrong (an AHRS's heading is off on
+  // every flight, the ground under the vehicle only over relief).
+  const GlobalSearchResult as_is = search_turned(request, request.frame, request.offset_px);
+  if (as_is.fixed) return timed(as_is);
   std::vector<GlobalSearchResult> tried;
-  for (double turn : request.turns_deg) {
-    if (turn == 0.0) continue;
-    GlobalSearchResult r = search_turned(request, turned(request.frame, turn));
-    r.turn_deg = turn;
-    tried.push_back(r);
-  }
-  // Each turn is one more draw at a wrong place that passes the tests: a
-  // turned fix stands only where another turn's peak (verified or not, the
-  // frame as it came included) lies at the same place, as the right place's
-  // does under a turn of a few degrees and a wrong place's seldom does.
+  // Each turn or height is one more draw at a wrong place that passes the
+  // tests: such a fix stands only where another trial's peak (verified or
+  // not, the frame as it came included) lies at the same place, as the right
+  // place's does under a turn of a few degrees or a neighbouring height and a
+  // wrong place's seldom does. The most distinct of those wins.
   const double agree_px = std::max(kMinAgreePx, kAgreeShare * request.frame.image.cols);
   const auto agreed = [&](const GlobalSearchResult& r) {
     if (as_is.peak && cv::norm(*as_is.peak - r.position_px) <= agree_px) return true;
@@ -67,25 +64,47 @@ GlobalSearchResult GlobalSearcher::search(const GlobalSearchRequest& request) {
     }
     return false;
   };
-  const GlobalSearchResult* best = nullptr;
-  for (const auto& r : tried) {
-    if (r.fixed && agreed(r) && (!best || r.psr > best->psr)) best = &r;  // the most distinct peak
+  const auto best_from = [&](size_t first) -> std::optional<GlobalSearchResult> {
+    const GlobalSearchResult* best = nullptr;
+    for (size_t i = first; i < tried.size(); ++i) {
+      const GlobalSearchResult& r = tried[i];
+      if (r.fixed && agreed(r) && (!best || r.psr > best->psr)) best = &r;
+    }
+    if (!best) return std::nullopt;
+    return *best;
+  };
+  for (double turn : request.turns_deg) {
+    if (turn == 0.0) continue;
+    GlobalSearchResult r = search_turned(request, turned(request.frame, turn), request.offset_px);
+    r.turn_deg = turn;
+    tried.push_back(r);
   }
-  return timed(best ? *best : as_is);
+  if (const auto turned_fix = best_from(0)) return timed(*turned_fix);
+  const size_t first_height = tried.size();
+  for (double scale : request.scales) {
+    if (scale == 1.0) continue;
+    // The window's centre is scale times as far from the vehicle at that height.
+    GlobalSearchResult r = search_turned(request, scaled(request.frame, scale), request.offset_px * scale);
+    r.scale = scale;
+    tried.push_back(r);
+  }
+  if (const auto height_fix = best_from(first_height)) return timed(*height_fix);
+  return timed(as_is);
 }
 
-GlobalSearchResult GlobalSearcher::search_turned(const GlobalSearchRequest& request, const RectifiedFrame& frame) {
+GlobalSearchResult GlobalSearcher::search_turned(const GlobalSearchRequest& request, const RectifiedFrame& frame,
+                                                 cv::Point2d offset_px) {
   GlobalSearchResult out;
   out.id = request.id;
   MatcherLayout& layout = *layouts_.at(static_cast<size_t>(request.layout));
   Matcher& matcher = *layout.matcher;
   // A matcher that verifies the peak itself needs no HOG MD there.
-  const Registration r = layout.registrar->locate_global(frame.image, request.near_px + request.offset_px,
+  const Registration r = layout.registrar->locate_global(frame.image, request.near_px + offset_px,
                                                          request.radius_px, !matcher.verifies_global_peaks());
   out.md = r.md;
   out.psr = r.psr;
   out.match.level = SearchLevel::global;
-  if (r.found) out.peak = r.centre - request.offset_px;
+  if (r.found) out.peak = r.centre - offset_px;
   if (!(matcher.verifies_global_peaks() ? r.found : r.fixed)) return out;
   if (r.psr < global_min_psr_) {
     out.reason = Reason::global_fix_weak_psr;
@@ -108,7 +127,7 @@ GlobalSearchResult GlobalSearcher::search_turned(const GlobalSearchRequest& requ
   }
   out.match.level = SearchLevel::global;
   out.fixed = true;
-  out.position_px = out.match.centre - request.offset_px;
+  out.position_px = out.match.centre - offset_px;
   return out;
 }
 

@@ -28,6 +28,10 @@ struct GlobalSearchRequest {
   // The frame is also tried turned by each of these (degrees, counter-
   // clockwise on the image about its centre); the best verified wins.
   std::vector<double> turns_deg = {0.0};
+  // ... and, unturned, as seen from each of these times its height above the
+  // ground (scaled()): before a first fix the ground under the vehicle is
+  // unknown, so a barometric height is off by the relief since take-off.
+  std::vector<double> scales = {1.0};
 };
 
 // The rectified frame turned by `turn_deg` (counter-clockwise on the image)
@@ -49,6 +53,7 @@ struct GlobalSearchResult {
   double psr = 0.0;
   double search_ms = 0.0;       // wall time of the search
   double turn_deg = 0.0;        // the request's turn that found it
+  double scale = 1.0;           // ... and its height scale (the true height over the frame's)
   std::optional<cv::Point2d> peak;  // the vehicle's place at the search's peak, verified or not
 };
 
@@ -69,7 +74,10 @@ class GlobalSearcher {
   GlobalSearchResult search(const GlobalSearchRequest& request);
 
  private:
-  GlobalSearchResult search_turned(const GlobalSearchRequest& request, const RectifiedFrame& frame);
+  // One trial: the frame as given (turned or scaled), its window centre
+  // `offset_px` from the vehicle.
+  GlobalSearchResult search_turned(const GlobalSearchRequest& request, const RectifiedFrame& frame,
+                                   cv::Point2d offset_px);
   double global_min_psr_;
   std::shared_ptr<SharedGlobalSearch> global_;  // one for every layout
   std::vector<std::unique_ptr<MatcherLayout>> layouts_;

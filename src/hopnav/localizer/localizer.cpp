@@ -31,6 +31,9 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 // A global fix is searched within this many of the track's 1-sigmas (or the
 // configured radius, whichever is wider); beyond them it is a jump.
 constexpr double kRadiusSigmas = 3.0;
+// A first fix's height trials stop at this share of the barometric height
+// (the frame's ground magnified no more than twice).
+constexpr double kMinGlobalHeightScale = 0.5;
 // The MD history is trusted for the rise test from this many fixes.
 constexpr size_t kMinMdHistory = 5;
 
@@ -176,6 +179,8 @@ void Localizer::mark_fixed(const Fix& fix) {
   heights_.cancel();  // a height search of the track before it no longer applies
   // The frames after it are rectified with the heading the fix found.
   if (fix.turn_deg != 0.0) heading_turn_deg_ = heading_turn_deg_ + fix.turn_deg;
+  // ... and the height above the ground it found.
+  if (fix.ground_rise_m != 0.0) ground_rise_m_ = ground_rise_m_ + fix.ground_rise_m;
   held_by_flow_ = true;
 }
 
@@ -251,6 +256,16 @@ GlobalSearchRequest Localizer::global_request(const FrameView& view, const Frame
     request.turns_deg.push_back(turn);
     request.turns_deg.push_back(-turn);
   }
+  // Before the first fix, the heights the ground under an unknown place may
+  // put the vehicle at: nearest first, as the turns.
+  const double height_step = options_.height_search_step_percent / 100.0;
+  for (double k = height_step; track_.state == TrackState::initialising && options_.first_fix_height_percent > 0.0 &&
+                               k <= options_.first_fix_height_percent / 100.0 + 1e-9;
+       k += height_step) {
+    for (const double scale : {1.0 + k, 1.0 - k}) {
+      if (scale >= kMinGlobalHeightScale) request.scales.push_back(scale);
+    }
+  }
   return request;
 }
 
@@ -264,7 +279,9 @@ bool Localizer::global_fix(FrameView& view, const FrameMotion& m, cv::Point2d ne
   e.psr = r.psr;
   if (r.reason != Reason::none) count(r.reason);
   if (!r.fixed) return false;
-  *fix = Fix{r.position_px, fix_covariance(view, r.match), r.turn_deg};
+  // Without map.dem the frames after it are rectified at the height found.
+  *fix = Fix{r.position_px, fix_covariance(view, r.match), r.turn_deg,
+             terrain_ ? 0.0 : view.altitude_m * (1.0 - r.scale)};
   return true;
 }
 
@@ -509,11 +526,15 @@ std::optional<Localizer::Fix> Localizer::confirm_global(FrameView& view, const G
   candidate.position_px += r.position_px;
   candidate.covariance_m2 += fix_covariance(view, r.match);
   Fix fix;
-  // Confirmed on this frame turned as the search's frame was.
-  const RectifiedFrame frame = turned(view.frame, r.turn_deg);
-  FrameView confirming{frame, view.layout, view.offset_px, view.altitude_m};
+  // Confirmed on this frame turned or scaled as the search's frame was (the
+  // scales are tried unturned).
+  const RectifiedFrame frame = r.scale != 1.0 ? scaled(view.frame, r.scale) : turned(view.frame, r.turn_deg);
+  FrameView confirming{frame, view.layout, view.offset_px * r.scale, view.altitude_m * r.scale};
   if (!match_near(confirming, candidate, e, &fix)) return std::nullopt;
   fix.turn_deg = r.turn_deg;
+  // With map.dem the ground under the fix is known from then on; without it
+  // the frames after it are rectified at the height found.
+  if (!terrain_) fix.ground_rise_m = view.altitude_m * (1.0 - r.scale);
   // The frame reports the search that found the place (the local match
   // only confirmed it), as a frame of the inline schedule does.
   e.level = SearchLevel::global;

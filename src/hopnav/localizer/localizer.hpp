@@ -196,6 +196,7 @@ class Localizer {
     cv::Point2d position_px;
     cv::Matx22d covariance_m2;
     double turn_deg = 0.0;  // the heading turn a global search found it with (heading_search_deg)
+    double ground_rise_m = 0.0;  // ... and the ground's rise its height scale found (first_fix_height_percent)
   };
   // What the local search of one frame found near the track.
   struct NearTrack {

@@ -70,6 +70,17 @@ struct LocalizerOptions {
   // 0: off (the paper).
   double height_search_percent = 0.0;
   double height_search_step_percent = 10.0;
+  // Before the first fix the ground under the vehicle is unknown (with
+  // map.dem too: the map's mean ground stands for it), so the height above it
+  // is off by the relief between take-off and there: levir-hills seed 2 took
+  // off from a hilltop, flew up to 30 % higher above the valleys than its
+  // barometer said, and its global searches found no place in 272 s. A first
+  // fix's global search that fails also tries the frame as seen from every
+  // multiple of height_search_step_percent up to this many percent more or
+  // less height (unturned; kept only where another trial's peak agrees), and
+  // the frames after it are rectified at the height found (without map.dem).
+  // 0: off (the paper).
+  double first_fix_height_percent = 0.0;
   int height_search_every_failures = 5;
   double height_search_gain = 0.5;
   // A local fix farther from the flow's prediction than this many combined
