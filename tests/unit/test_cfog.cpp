@@ -6,7 +6,10 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
+#include "hopnav/config/hop_config.hpp"
+#include "hopnav/eval/crop_trials.hpp"
 #include "hopnav/features/cfog.hpp"
+#include "hopnav/localizer/matcher.hpp"
 #include "support/demo_maps.hpp"
 
 using hopnav::test::demo_map;
@@ -104,4 +107,47 @@ TEST(Cfog, AWrongSquareFailsTheTest) {
   ASSERT_TRUE(m.found);
   std::printf("wrong square: score %.3f, PSR %.2f\n", m.score, m.psr);
   EXPECT_FALSE(m.score >= o.min_score && m.psr >= o.min_psr) << "score " << m.score << " psr " << m.psr;
+}
+
+// The second opinion (CfogOptions::agree_px): second-date crops of the demo
+// searched around a prediction up to 15 px off, and in squares 120 px from
+// the truth that cannot hold it, by the CFOG matcher with and without it. It
+// only ever adds fixes, every one it adds lies where the truth is (within the
+// dates' own ~2 px shift and a pixel), and none in the wrong squares.
+TEST(Cfog, ASecondDescriptorAgreeingMakesAnIndistinctRightPeakAFixAndNoWrongOne) {
+  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  config.hog.window = kWindow;
+  config.hog.cell = kWindow / 12;
+  config.hog.block = 2 * config.hog.cell;
+  config.hog.stride = config.hog.cell;
+  hopnav::Registrar registrar(demo_map(), config);
+  hopnav::LocalizerOptions alone = config.localizer;
+  alone.cfog.agree_px = 0.0;
+  const auto with = hopnav::make_matcher(demo_map(), config, config.localizer, registrar);
+  const auto without = hopnav::make_matcher(demo_map(), config, alone, registrar);
+  for (const double wrong_offset : {0.0, 120.0}) {
+    hopnav::CropTrialOptions o;
+    o.count = 120;
+    o.seed = 5;
+    o.wrong_offset_px = wrong_offset;
+    const auto a = hopnav::run_crop_trials(demo_map(), demo_world(), registrar, o, hopnav::locate_by(*with));
+    const auto b = hopnav::run_crop_trials(demo_map(), demo_world(), registrar, o, hopnav::locate_by(*without));
+    ASSERT_EQ(a.size(), b.size());
+    int added = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_TRUE(a[i].result.fixed || !b[i].result.fixed) << i << ": a fix of CFOG alone was lost";
+      if (a[i].result.fixed && !b[i].result.fixed) {
+        ++added;
+        EXPECT_LT(a[i].error_px, 4.0) << i;
+        std::printf("  added: error %.1f px, score %.3f, psr %.2f, %.1f px from the prediction\n", a[i].error_px, 1 - a[i].result.md, a[i].result.psr, cv::norm(a[i].result.centre - a[i].predicted));
+      }
+    }
+    std::printf("%s squares: %zu crops, %d fixes added by the second opinion\n", wrong_offset > 0 ? "wrong" : "right",
+                a.size(), added);
+    if (wrong_offset > 0) {
+      EXPECT_EQ(added, 0);
+    } else {
+      EXPECT_GE(added, 1) << "the second opinion rescued no indistinct right peak";
+    }
+  }
 }

@@ -25,6 +25,9 @@ void CfogOptions::read(JsonReader& in) {
   sigma_px = in.number("sigma_px", sigma_px, 0.0, 10.0, "Gaussian smoothing of each plane in space, px");
   min_score = in.number("min_score", min_score, -1.0, 1.0, "similarity a match's peak needs (1: identical)");
   min_psr = in.number("min_psr", min_psr, 0.0, 1000.0, "peak-to-sidelobe ratio a match needs");
+  agree_px = in.number("agree_px", agree_px, 0.0, 100.0, "a peak short of min_psr is a fix when the NCC of gradient orientation over the same square peaks within this distance of it, px; 0 = off");
+  agree_min_score = in.number("agree_min_score", agree_min_score, -1.0, 1.0, "the score such a peak needs");
+  agree_min_psr = in.number("agree_min_psr", agree_min_psr, 0.0, 1000.0, "... and its peak-to-sidelobe ratio");
   psr_exclusion_px = in.integer("psr_exclusion_px", psr_exclusion_px, 0, 100, "the PSR's sidelobes start this far from the peak, px");
   coarse_to_fine = in.boolean("coarse_to_fine", coarse_to_fine, "search at half resolution, then climb to the peak at full resolution (a quarter of the cost)");
   map_cache_mb = in.number("map_cache_mb", map_cache_mb, 0.0, 65536.0, "memory for the map's descriptor cube kept in tiles between local searches, MB (0: cube each searched square anew)");
@@ -32,7 +35,7 @@ void CfogOptions::read(JsonReader& in) {
 
 nlohmann::json CfogOptions::to_json() const {
   return {{"orientations", orientations}, {"sigma_px", sigma_px}, {"min_score", min_score},
-          {"min_psr", min_psr}, {"psr_exclusion_px", psr_exclusion_px}, {"coarse_to_fine", coarse_to_fine}, {"map_cache_mb", map_cache_mb}};
+           {"min_psr", min_psr}, {"agree_px", agree_px}, {"agree_min_score", agree_min_score}, {"agree_min_psr", agree_min_psr}, {"psr_exclusion_px", psr_exclusion_px}, {"coarse_to_fine", coarse_to_fine}, {"map_cache_mb", map_cache_mb}};
 }
 
 int cfog_reach_px(const CfogOptions& o) { return 1 + static_cast<int>(std::ceil(kGaussianSigmas * o.sigma_px)); }

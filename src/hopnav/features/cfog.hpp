@@ -27,6 +27,21 @@ struct CfogOptions {
   // 17-px date shift aside) 35 % of the right ones.
   double min_score = 0.06;
   double min_psr = 4.0;
+  // A peak that scores but is not distinct enough by itself is a fix when
+  // a second descriptor, the NCC of gradient orientation (unit gradient
+  // vectors, 2-px blur) over the same square, peaks within agree_px of it
+  // and not on the square's edge, and CFOG's peak has at least
+  // agree_min_score and agree_min_psr. Measured by hop-bench-accuracy
+  // --matcher cfog with and without it (100 second-date crops, ±15 px off,
+  // each LEVIR pair and Sentinel-2 at 96 and 192 px; docs/evaluation.md):
+  // LEVIR searches fixed within 3 px 35.0 -> 40.2 %, Sentinel-2 83 -> 84 %;
+  // searches that cannot hold the truth (120 px off) passed 1.4 -> 1.7 % on
+  // LEVIR, 1 -> 1 % on Sentinel-2. Right peaks it rescues have PSR 2.2-4.0,
+  // the wrong ones that agree 2.3-3.6, half of them below 3.
+  // 0: off.
+  double agree_px = 1.5;
+  double agree_min_score = 0.06;
+  double agree_min_psr = 3.0;
   int psr_exclusion_px = 3;  // the PSR's sidelobes start this far from the peak
   // Search the square at half resolution first, then climb to the peak at
   // full resolution (a quarter of the cost); false: the full square at full

@@ -215,6 +215,15 @@ bool Localizer::match_near(FrameView& view, const Track& track, Estimate& e, Fix
   e.inliers = r.inliers;
   e.match_refused = r.refused;
   e.match_px = vehicle_at(r, view.offset_px);
+  // A lost track's square may not hold the truth at all, and there an
+  // indistinct peak is a draw, whatever a second descriptor says: on the
+  // crops that could not hold it, the second opinion let 1.7 % pass against
+  // CFOG's own 1.4 %.
+  if (r.fixed && r.by_second_opinion && track.state == TrackState::lost) {
+    e.match_refused = Reason::registration_match_not_distinct;
+    count(Reason::registration_match_not_distinct);
+    return false;
+  }
   if (!r.fixed) {
     if (r.refused != Reason::none) count(r.refused);
     return false;

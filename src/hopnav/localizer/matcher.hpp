@@ -32,6 +32,10 @@ struct LocalMatch {
   double score_margin = std::numeric_limits<double>::quiet_NaN();
   int evaluated = 0;         // particles the search scored (HOG)
   int inliers = 0;           // RANSAC inliers (features)
+  // Fixed only because a second descriptor peaked at the same place (CFOG's
+  // agree_px): a peak not distinct by itself, which the localiser takes only
+  // where its prediction says the truth is in the square.
+  bool by_second_opinion = false;
 };
 
 // How the localiser registers a frame near its prediction: chosen once, from

@@ -3,14 +3,24 @@
 // best similarity's sub-pixel place, accepted by its own score and PSR. It
 // also verifies the global search's peaks, where the HOG MD across dates
 // refuses right places (levir-2date: MD 0.8-1.0 at most right peaks).
+#include <cmath>
 #include <utility>
 
 #include "hopnav/features/cfog.hpp"
 #include "hopnav/features/cfog_map_cache.hpp"
 #include "hopnav/localizer/matcher.hpp"
+#include "hopnav/search/correlation_signal.hpp"
+#include "hopnav/search/ncc_search.hpp"
 
 namespace hopnav {
 namespace {
+
+// The second opinion's signal: unit gradient vectors after a Gaussian of this
+// many px (the gradient NCC baseline's; docs/evaluation.md's crop table).
+constexpr const char* kSecondOpinionSignal = "orientation";
+constexpr double kSecondOpinionBlurPx = 2.0;
+// The signal at a pixel depends on the image this far around it.
+constexpr int kSecondOpinionReachPx = 8;
 
 class CfogMatcher final : public Matcher {
  public:
@@ -54,6 +64,11 @@ class CfogMatcher final : public Matcher {
     m.covariance_px2 = r.covariance_px2;
     if (options_.min_score > 0.0) m.score_margin = r.score / options_.min_score - 1.0;
     m.fixed = r.score >= options_.min_score && r.psr >= options_.min_psr;
+    if (!m.fixed && options_.agree_px > 0.0 && r.score >= options_.agree_min_score &&
+        r.psr >= options_.agree_min_psr) {
+      m.fixed = second_opinion_agrees(frame, top_left, found);
+      m.by_second_opinion = m.fixed;
+    }
     m.refused = m.fixed                        ? Reason::none
                 : r.score < options_.min_score ? Reason::registration_match_weak
                                                : Reason::registration_match_not_distinct;
@@ -63,6 +78,32 @@ class CfogMatcher final : public Matcher {
   bool verifies_global_peaks() const override { return true; }
 
  private:
+  // Whether the NCC of gradient orientation of the window, over the same
+  // square around `predicted_top_left`, peaks within agree_px of CFOG's
+  // `found` top-left and not on the square's edge (where a peak only says
+  // the best place lies beyond it). The map's signal is made for the square
+  // alone, so a large map costs nothing up front.
+  bool second_opinion_agrees(const RectifiedFrame& frame, cv::Point2d predicted_top_left, cv::Point2d found) const {
+    const cv::Rect middle = middle_window(frame.image, window_side_);
+    const cv::Mat window = correlation_image(frame.image, kSecondOpinionSignal, kSecondOpinionBlurPx)(middle);
+    const int x0 = static_cast<int>(std::lround(predicted_top_left.x)) - reach_px_;
+    const int y0 = static_cast<int>(std::lround(predicted_top_left.y)) - reach_px_;
+    const int side = window_side_ + 2 * reach_px_;
+    const cv::Rect wanted(x0 - kSecondOpinionReachPx, y0 - kSecondOpinionReachPx, side + 2 * kSecondOpinionReachPx,
+                          side + 2 * kSecondOpinionReachPx);
+    const cv::Rect cut = wanted & cv::Rect(0, 0, map_.width(), map_.height());
+    if (cut.width < side || cut.height < side) return false;
+    cv::Mat signal = correlation_image(map_.grey()(cut), kSecondOpinionSignal, kSecondOpinionBlurPx);
+    if (!map_.valid().empty()) signal.setTo(0, map_.valid()(cut) == 0);
+    // Its score is on another scale than CFOG's: only its place is asked.
+    const NccResult r = ncc_search(signal, window, predicted_top_left - cv::Point2d(cut.tl()), 2 * reach_px_, -1.0);
+    if (!r.accepted) return false;
+    const cv::Point2d second = r.top_left + cv::Point2d(cut.tl());
+    const cv::Point2d off = second - predicted_top_left;
+    const double edge = reach_px_ - 1.0;
+    return std::abs(off.x) < edge && std::abs(off.y) < edge && cv::norm(second - found) <= options_.agree_px;
+  }
+
   const Map& map_;
   const int window_side_, reach_px_;
   const CfogOptions options_;
