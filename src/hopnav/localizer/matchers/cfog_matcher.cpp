@@ -85,7 +85,9 @@ class CfogMatcher final : public Matcher {
   // alone, so a large map costs nothing up front.
   bool second_opinion_agrees(const RectifiedFrame& frame, cv::Point2d predicted_top_left, cv::Point2d found) const {
     const cv::Rect middle = middle_window(frame.image, window_side_);
-    const cv::Mat window = correlation_image(frame.image, kSecondOpinionSignal, kSecondOpinionBlurPx)(middle);
+    // Where the raw frame does not reach, its edge is no edge of the ground.
+    cv::Mat window = correlation_image(frame.image, kSecondOpinionSignal, kSecondOpinionBlurPx)(middle).clone();
+    if (!frame.covered.empty()) window.setTo(0, frame.covered(middle) == 0);
     const int x0 = static_cast<int>(std::lround(predicted_top_left.x)) - reach_px_;
     const int y0 = static_cast<int>(std::lround(predicted_top_left.y)) - reach_px_;
     const int side = window_side_ + 2 * reach_px_;
