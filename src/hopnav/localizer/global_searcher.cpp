@@ -38,6 +38,18 @@ RectifiedFrame scaled(const RectifiedFrame& frame, double scale) {
   return scale == 1.0 ? frame : about_centre(frame, 0.0, scale);
 }
 
+std::vector<double> height_scales(double step_percent, double reach_percent, double min_scale) {
+  std::vector<double> scales;
+  const double step = step_percent / 100.0;
+  const double reach = reach_percent / 100.0 + 1e-9;
+  for (double k = step; reach_percent > 0.0 && k <= reach; k += step) {
+    for (const double scale : {1.0 + k, 1.0 - k}) {
+      if (scale >= min_scale) scales.push_back(scale);
+    }
+  }
+  return scales;
+}
+
 GlobalSearchResult GlobalSearcher::search(const GlobalSearchRequest& request) {
   const auto start = std::chrono::steady_clock::now();
   const auto timed = [&](GlobalSearchResult r) {

@@ -40,6 +40,10 @@ RectifiedFrame turned(const RectifiedFrame& frame, double turn_deg);
 // The rectified frame as rectified from `scale` times the height it was: its
 // ground magnified by `scale` about the frame's centre (the window's).
 RectifiedFrame scaled(const RectifiedFrame& frame, double scale);
+// The height scales a search tries besides the frame's own, nearest first:
+// 1 + k and 1 - k for every multiple k of step_percent up to reach_percent,
+// none below min_scale.
+std::vector<double> height_scales(double step_percent, double reach_percent, double min_scale);
 
 // What it found, for the searched frame (the localiser moves it on by the
 // flow to the frame that applies it).

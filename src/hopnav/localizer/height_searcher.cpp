@@ -40,17 +40,14 @@ HeightSearchResult HeightSearcher::search(const HeightSearchRequest& request) {
   LocalMatch as_is;
   as_is.md = request.as_is_md;
   trials.push_back({1.0, as_is, request.as_is_vehicle_px});
-  const double step = options_.height_search_step_percent / 100.0;
-  const double reach = options_.height_search_percent / 100.0 + 1e-9;
-  for (double k = step; k <= reach; k += step) {
-    for (const double scale : {1.0 + k, 1.0 - k}) {
-      if (scale < kMinHeightScale) continue;
-      // The window's centre lies offset_px from the point below the camera
-      // at the frame's height: scale times as far at this one.
-      const cv::Point2d offset = request.offset_px * scale;
-      const LocalMatch r = matcher.match_near(scaled(request.frame, scale), request.track_px + offset);
-      trials.push_back({scale, r, vehicle_at(r, offset)});
-    }
+  const double step = options_.height_search_step_percent / 100.0;  // between neighbouring heights
+  for (const double scale :
+       height_scales(options_.height_search_step_percent, options_.height_search_percent, kMinHeightScale)) {
+    // The window's centre lies offset_px from the point below the camera
+    // at the frame's height: scale times as far at this one.
+    const cv::Point2d offset = request.offset_px * scale;
+    const LocalMatch r = matcher.match_near(scaled(request.frame, scale), request.track_px + offset);
+    trials.push_back({scale, r, vehicle_at(r, offset)});
   }
   const auto covariance_of = [&](const LocalMatch& match) {
     FixErrorSources sources = request.sources;

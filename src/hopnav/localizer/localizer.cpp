@@ -267,15 +267,19 @@ GlobalSearchRequest Localizer::global_request(const FrameView& view, const Frame
   }
   // Before the first fix, the heights the ground under an unknown place may
   // put the vehicle at: nearest first, as the turns.
-  const double height_step = options_.height_search_step_percent / 100.0;
-  for (double k = height_step; track_.state == TrackState::initialising && options_.first_fix_height_percent > 0.0 &&
-                               k <= options_.first_fix_height_percent / 100.0 + 1e-9;
-       k += height_step) {
-    for (const double scale : {1.0 + k, 1.0 - k}) {
-      if (scale >= kMinGlobalHeightScale) request.scales.push_back(scale);
+  if (track_.state == TrackState::initialising) {
+    for (const double scale : height_scales(options_.height_search_step_percent, options_.first_fix_height_percent,
+                                            kMinGlobalHeightScale)) {
+      request.scales.push_back(scale);
     }
   }
   return request;
+}
+
+double Localizer::ground_rise_found_m(const FrameView& view, const GlobalSearchResult& r) const {
+  // With map.dem the ground under the fix is known from then on; without it
+  // the frames after it are rectified at the height the search found.
+  return terrain_ ? 0.0 : view.altitude_m * (1.0 - r.scale);
 }
 
 bool Localizer::global_fix(FrameView& view, const FrameMotion& m, cv::Point2d near, double radius_m, Estimate& e,
@@ -288,9 +292,7 @@ bool Localizer::global_fix(FrameView& view, const FrameMotion& m, cv::Point2d ne
   e.psr = r.psr;
   if (r.reason != Reason::none) count(r.reason);
   if (!r.fixed) return false;
-  // Without map.dem the frames after it are rectified at the height found.
-  *fix = Fix{r.position_px, fix_covariance(view, r.match), r.turn_deg,
-             terrain_ ? 0.0 : view.altitude_m * (1.0 - r.scale)};
+  *fix = Fix{r.position_px, fix_covariance(view, r.match), r.turn_deg, ground_rise_found_m(view, r)};
   return true;
 }
 
@@ -541,9 +543,7 @@ std::optional<Localizer::Fix> Localizer::confirm_global(FrameView& view, const G
   FrameView confirming{frame, view.layout, view.offset_px * r.scale, view.altitude_m * r.scale};
   if (!match_near(confirming, candidate, e, &fix)) return std::nullopt;
   fix.turn_deg = r.turn_deg;
-  // With map.dem the ground under the fix is known from then on; without it
-  // the frames after it are rectified at the height found.
-  if (!terrain_) fix.ground_rise_m = view.altitude_m * (1.0 - r.scale);
+  fix.ground_rise_m = ground_rise_found_m(view, r);
   // The frame reports the search that found the place (the local match
   // only confirmed it), as a frame of the inline schedule does.
   e.level = SearchLevel::global;

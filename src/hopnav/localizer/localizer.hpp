@@ -236,6 +236,8 @@ class Localizer {
   // The frame at other heights above the ground around the track, after its
   // local search at the height it came with failed (height_search_percent).
   bool height_search_due(const FrameView& view, const NearTrack& near) const;
+  // The rise of the ground a global search's height scale implies (0 with map.dem).
+  double ground_rise_found_m(const FrameView& view, const GlobalSearchResult& r) const;
   // `copy`: the request outlives the frame (background schedule).
   HeightSearchRequest height_request(const FrameView& view, const FrameMotion& m, const Estimate& e, bool copy);
   // A height search's fix (for its frame), the ground's rise it found taken
