@@ -92,6 +92,55 @@ TEST(Cfog, FindsTheSecondDateInTheFirstDatesSquare) {
   EXPECT_NEAR(coarse_to_fine.score, full.score, 0.05);
   EXPECT_GE(coarse_to_fine.score, o.min_score);
   EXPECT_GE(coarse_to_fine.psr, o.min_psr);
+  EXPECT_FALSE(coarse_to_fine.on_edge);
+  EXPECT_FALSE(full.on_edge);
+}
+
+// The same window searched around a prediction 22 px off, so that its place
+// lies 2 px beyond the +-20 px square: the best place searched is on the
+// square's border, which says only that the best may lie beyond. The match
+// flags it, and the matcher refuses it for that reason, however high it
+// scores: levir-low seed 2's track, cut by the map's edge, took 40 such
+// border peaks 70-330 m off as fixes.
+TEST(Cfog, APeakOnTheSquaresBorderIsFlaggedAndTheMatcherRefusesIt) {
+  const hopnav::CfogOptions o;
+  const int border = hopnav::cfog_reach_px(o);
+  const cv::Rect square(kWindowAt.x - kReach + 22 - border, kWindowAt.y - kReach - border,
+                        kWindow + 2 * (kReach + border), kWindow + 2 * (kReach + border));
+  const auto map_cube = hopnav::cfog_cube(demo_map().grey()(square), o, demo_map().valid()(square));
+  const auto search = cut(map_cube, cv::Rect(border, border, square.width - 2 * border, square.height - 2 * border));
+  const cv::Rect frame_area(kWindowAt.x - 8, kWindowAt.y - 8, kWindow + 16, kWindow + 16);
+  const auto window = cut(hopnav::cfog_cube(demo_world().grey()(frame_area), o), cv::Rect(8, 8, kWindow, kWindow));
+  hopnav::CfogOptions full_options = o;
+  full_options.coarse_to_fine = false;
+  for (const hopnav::CfogOptions& options : {o, full_options}) {
+    const hopnav::CfogMatch m = hopnav::cfog_match(search, window, options);
+    ASSERT_TRUE(m.found);
+    std::printf("beyond the square (coarse to fine %d): peak at (%.2f, %.2f), score %.3f, PSR %.2f\n",
+                options.coarse_to_fine, m.top_left.x, m.top_left.y, m.score, m.psr);
+    EXPECT_TRUE(m.on_edge);
+    EXPECT_LT(m.top_left.x, 1.0);  // the square's left border, nearest the place
+  }
+
+  // The matcher, on the frame holding that window, predicted 22 px off.
+  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  config.hog.window = kWindow;
+  config.hog.cell = kWindow / 12;
+  config.hog.block = 2 * config.hog.cell;
+  config.hog.stride = config.hog.cell;
+  ASSERT_EQ(config.search.coarse_side / 2, kReach);
+  hopnav::Registrar registrar(demo_map(), config);
+  const auto matcher = hopnav::make_matcher(demo_map(), config, config.localizer, registrar);
+  hopnav::RectifiedFrame frame;
+  frame.image = demo_world().grey()(frame_area).clone();
+  frame.covered = cv::Mat(frame.image.size(), CV_8U, cv::Scalar(255));
+  const cv::Point2d truth = registrar.centre_of(cv::Point2d(kWindowAt));
+  const hopnav::LocalMatch near = matcher->match_near(frame, truth + cv::Point2d(3, 0));
+  EXPECT_TRUE(near.fixed) << "inside the square, the place is found";
+  EXPECT_LT(cv::norm(near.centre - truth), 3.0);
+  const hopnav::LocalMatch beyond = matcher->match_near(frame, truth + cv::Point2d(22, 0));
+  EXPECT_FALSE(beyond.fixed);
+  EXPECT_EQ(beyond.refused, hopnav::Reason::registration_match_on_search_edge);
 }
 
 // A window of one place searched in a square that does not hold it: the

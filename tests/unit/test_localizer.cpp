@@ -490,11 +490,14 @@ struct BaroFlight {
 // `schedule`: localizer.search_worker's ("inline": the height search runs on
 // the frame whose local search failed); `threaded`: the searches on their
 // own threads.
+// `reinit_sigma_m`: the track re-initialises (and, where that fails, is
+// lost) on any failure once its sigma exceeds it.
 BaroFlight fly_baro_high(const Flight& f, double search_percent, bool ahead, const std::string& schedule = "inline",
-                         bool threaded = false) {
+                         bool threaded = false, double reinit_sigma_m = 0.0) {
   hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   config.localizer.search_worker.schedule = schedule;
   config.localizer.height_search_percent = search_percent;
+  if (reinit_sigma_m > 0.0) config.localizer.reinit_sigma_m = reinit_sigma_m;
   hopnav::Localizer loc(demo().map, config);
   if (threaded) loc.start_search_thread();
   auto feed = [&](int k) { feed_sensors(loc, k, k >= kBaroRiseAt ? kReadHeightM : kTrueHeightM); };
@@ -613,6 +616,45 @@ TEST(LocalizerHeight, BesideTheTrackingTheSearchLandsOnTheNextFrameAndItsThreadC
     EXPECT_EQ(threaded.estimates[k].state, beside.estimates[k].state) << k;
     EXPECT_EQ(threaded.estimates[k].map_px, beside.estimates[k].map_px) << k;
     EXPECT_EQ(threaded.heights_m[k], beside.heights_m[k]) << k;
+  }
+}
+
+// A lost track tries no heights: they would be tried in its own square,
+// which a lost track's may not hold (levir-low seed 2: a lost track 29 m off
+// was "fixed" 40 m off there at a sigma of 1.7 m). Here frames 3-5 are
+// blurred past registering and the flow, so the track is lost, and from
+// frame 3 on the barometer reads 20 % high: every frame after a lost one is
+// rectified at the barometer's height, and no lost frame is followed by a
+// height correction.
+TEST(LocalizerHeight, ALostTrackTriesNoHeightsInItsOwnSquare) {
+  constexpr int kFrames = 14, kBlurredTo = kBaroRiseAt + 2;
+  const Flight f = straight_flight(kFrames, 100, 0.0);
+  for (const std::string schedule : {"inline", "background"}) {
+    hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+    config.localizer.search_worker.schedule = schedule;
+    config.localizer.height_search_percent = 20.0;
+    hopnav::Localizer loc(demo().map, config);
+    std::vector<hopnav::Estimate> estimates;
+    std::vector<double> heights_m;
+    for (int k = 0; k < kFrames; ++k) {
+      feed_sensors(loc, k, k >= kBaroRiseAt ? kReadHeightM : kTrueHeightM);
+      cv::Mat frame = f.frames[static_cast<size_t>(k)].clone();
+      if (k >= kBaroRiseAt && k <= kBlurredTo) cv::GaussianBlur(frame, frame, cv::Size(), 25.0);
+      const hopnav::FrameMotion m = loc.motion(k * 2 * kSecond + 50000000, frame);
+      estimates.push_back(loc.register_motion(m));
+      heights_m.push_back(m.altitude_m);
+      std::printf("%s frame %d: %s (%s), rectified at %.0f m\n", schedule.c_str(), k,
+                  hopnav::to_string(estimates.back().state).c_str(), hopnav::to_string(estimates.back().level).c_str(),
+                  m.altitude_m);
+    }
+    int lost = 0;
+    for (int k = kBaroRiseAt; k + 1 < kFrames; ++k) {
+      if (estimates[static_cast<size_t>(k)].state != hopnav::TrackState::lost) continue;
+      ++lost;
+      EXPECT_EQ(heights_m[static_cast<size_t>(k) + 1], kReadHeightM) << schedule << ": frame " << k + 1;
+    }
+    EXPECT_GE(lost, 4) << schedule;
+    EXPECT_EQ(loc.rejected().count("registration_height_corrected"), 0u) << schedule;
   }
 }
 

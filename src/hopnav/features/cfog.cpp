@@ -304,6 +304,11 @@ cv::Matx22d peak_covariance_at(cv::Point at, Value value, cv::Size templ, cv::Si
   return peak_covariance_px2(around, templ.area(), widest_variance_px2(search, templ));
 }
 
+// Whether `at` lies on the border of a surface of `size` top-lefts.
+bool on_border(cv::Point at, cv::Size size) {
+  return at.x <= 0 || at.y <= 0 || at.x >= size.width - 1 || at.y >= size.height - 1;
+}
+
 // A template this small is matched at full resolution only.
 constexpr int kMinHalvedTemplate = 32;
 // Steps of the full-resolution climb from the coarse peak (each one pixel).
@@ -330,6 +335,7 @@ CfogMatch cfog_match(const std::vector<cv::Mat>& search, const std::vector<cv::M
     m.score = peak;
     m.top_left = subpixel_peak(score, at);
     m.psr = psr_of(score, at, o.psr_exclusion_px);
+    m.on_edge = on_border(at, score.size());
     const cv::Rect surface(0, 0, score.cols, score.rows);
     m.covariance_px2 = peak_covariance_at(
         at, [&](cv::Point p) { return surface.contains(p) ? score.at<float>(p) : peak; }, ts, ss);
@@ -362,6 +368,7 @@ CfogMatch cfog_match(const std::vector<cv::Mat>& search, const std::vector<cv::M
   }
   m.found = true;
   m.score = fine.at(best);
+  m.on_edge = on_border(best, ss - ts + cv::Size(1, 1));
   cv::Point2d sub(best.x, best.y);
   const auto axis = [&](cv::Point before, cv::Point after) {
     return fine.inside(before) && fine.inside(after) ? parabola_vertex_offset(fine.at(before), m.score, fine.at(after))

@@ -77,6 +77,10 @@ struct CfogMatch {
   cv::Point2d top_left;     // sub-pixel, in the searched cube's pixels
   double score = -1.0;      // zero-mean normalised correlation of the cubes at the peak, in [-1, 1]
   double psr = 0.0;         // (peak - mean) / std of the rest of the square
+  // The peak lies on the border of the places searched: the best place may
+  // lie beyond the square (or beyond the map, where a square is cut by its
+  // edge), and the parabola has no neighbour on one side.
+  bool on_edge = false;
   // Of top_left, px^2 (x right, y down): the peak's noise precision,
   // search/peak_covariance.hpp. Zero when not found.
   cv::Matx22d covariance_px2 = cv::Matx22d::zeros();

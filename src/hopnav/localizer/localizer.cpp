@@ -753,7 +753,15 @@ bool Localizer::height_search_due(const FrameView& view, const NearTrack& near) 
   // With map.dem the ground is known to better than the search's steps (a
   // DEM's metres against 10 % of the height): levir-low with its DEM, 3.2 m
   // RMSE without the search and 14 m with it.
-  if (terrain_ || options_.height_search_percent <= 0.0 || near.fixed || !near.searched ||
+  // Nor for a lost track: the heights are tried in the track's own square,
+  // which a lost track's may not hold, and each is one more draw at a wrong
+  // place (levir-low seed 2: a lost track 29 m off with a 21 m sigma was
+  // "fixed" 40 m off at 1.7 m; holding such fixes for the next frame's
+  // confirmation instead measured worse, levir-low 4.9 -> 12.7 m, as the
+  // next frame confirms the same wrong place, and so did trying the heights
+  // in the lost track's re-initialisation: levir-low seeds 1-3 4.9, 11.4,
+  // 7.4 m -> 5.1, 10.6, 12.2 m).
+  if (terrain_ || options_.height_search_percent <= 0.0 || near.fixed || !near.searched || near.lost ||
       view.layout.matcher->absorbs_scale()) {
     return false;
   }

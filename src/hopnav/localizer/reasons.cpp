@@ -30,6 +30,7 @@ const char* name_of(Reason reason) {
     case Reason::registration_search_off_map: return "registration_search_off_map";
     case Reason::registration_height_corrected: return "registration_height_corrected";
     case Reason::registration_lost_fix_not_confirmed: return "registration_lost_fix_not_confirmed";
+    case Reason::registration_match_on_search_edge: return "registration_match_on_search_edge";
   }
   return "";
 }

@@ -47,9 +47,12 @@ enum class Reason {
   // A lost track's local fix that the next frame's local search did not
   // confirm (localizer.confirm_lost_fixes): the track went back to lost.
   registration_lost_fix_not_confirmed,
+  // The local search's best place lies on the border of the square it
+  // searched (CFOG): the best may lie beyond, outside the square or the map.
+  registration_match_on_search_edge,
 };
 
-constexpr int kReasonCount = static_cast<int>(Reason::registration_lost_fix_not_confirmed) + 1;
+constexpr int kReasonCount = static_cast<int>(Reason::registration_match_on_search_edge) + 1;
 
 // "frame_out_of_order" and so on; "" for Reason::none.
 const char* name_of(Reason reason);
