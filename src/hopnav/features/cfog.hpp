@@ -34,9 +34,9 @@ struct CfogOptions {
   // agree_min_score and agree_min_psr. Measured by hop-bench-accuracy
   // --matcher cfog with and without it (100 second-date crops, ±15 px off,
   // each LEVIR pair and Sentinel-2 at 96 and 192 px; docs/evaluation.md):
-  // LEVIR searches fixed within 3 px 35.0 -> 40.2 %, Sentinel-2 83 -> 84 %;
-  // searches that cannot hold the truth (120 px off) passed 1.4 -> 1.7 % on
-  // LEVIR, 1 -> 1 % on Sentinel-2. Right peaks it rescues have PSR 2.2-4.0,
+  // LEVIR searches fixed within 3 px 36.8 -> 41.4 %, Sentinel-2 83 -> 84 %;
+  // searches that cannot hold the truth (120 px off) passed 0.9 -> 1.1 % on
+  // LEVIR, 0 -> 0 % on Sentinel-2 (with border peaks refused). Right peaks it rescues have PSR 2.2-4.0,
   // the wrong ones that agree 2.3-3.6, half of them below 3.
   // 0: off.
   double agree_px = 1.5;
