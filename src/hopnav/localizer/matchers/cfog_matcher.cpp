@@ -19,8 +19,10 @@ namespace {
 // many px (the gradient NCC baseline's; docs/evaluation.md's crop table).
 constexpr const char* kSecondOpinionSignal = "orientation";
 constexpr double kSecondOpinionBlurPx = 2.0;
-// The signal at a pixel depends on the image this far around it.
-constexpr int kSecondOpinionReachPx = 8;
+// The signal at a pixel depends on the image this far around it: the
+// Gaussian's radius (OpenCV's kernel for a float image spans 4 sigmas each
+// side) and the Sobel's pixel.
+constexpr int kSecondOpinionReachPx = 9;
 
 class CfogMatcher final : public Matcher {
  public:
