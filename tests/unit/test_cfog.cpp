@@ -19,11 +19,39 @@ namespace {
 constexpr int kWindow = 96;
 constexpr int kReach = 20;                       // the matcher's search square: +-20 px
 const cv::Point kWindowAt(400, 380);             // a textured part of both dates
+// The second date's frame around the window: the window and 8 px the cube's edge gradients see.
+const cv::Rect kFrameArea(kWindowAt.x - 8, kWindowAt.y - 8, kWindow + 16, kWindow + 16);
 
 std::vector<cv::Mat> cut(const std::vector<cv::Mat>& cube, cv::Rect r) {
   std::vector<cv::Mat> out;
   for (const cv::Mat& p : cube) out.push_back(p(r).clone());
   return out;
+}
+
+// The second date's window at kWindowAt and the first date's square the
+// matcher searches for it around a prediction `off` px from it: the window's
+// place lies at (kReach, kReach) - off in the square.
+struct SearchedSquare {
+  std::vector<cv::Mat> search, window;
+};
+SearchedSquare square_around(cv::Point off, const hopnav::CfogOptions& o) {
+  const int border = hopnav::cfog_reach_px(o);
+  const cv::Rect square(kWindowAt.x + off.x - kReach - border, kWindowAt.y + off.y - kReach - border,
+                        kWindow + 2 * (kReach + border), kWindow + 2 * (kReach + border));
+  const auto map_cube = hopnav::cfog_cube(demo_map().grey()(square), o, demo_map().valid()(square));
+  return {cut(map_cube, cv::Rect(border, border, square.width - 2 * border, square.height - 2 * border)),
+          cut(hopnav::cfog_cube(demo_world().grey()(kFrameArea), o), cv::Rect(8, 8, kWindow, kWindow))};
+}
+
+// The hopnav preset with the tests' window, 12 HOG cells across as the
+// per-frame layouts have.
+hopnav::HopConfig config_with_window() {
+  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  config.hog.window = kWindow;
+  config.hog.cell = kWindow / 12;
+  config.hog.block = 2 * config.hog.cell;
+  config.hog.stride = config.hog.cell;
+  return config;
 }
 }  // namespace
 
@@ -68,14 +96,9 @@ TEST(Cfog, InvalidPixelsAndTheirNeighboursAreZero) {
 // a distinct peak; coarse to fine agrees with the full-resolution search.
 TEST(Cfog, FindsTheSecondDateInTheFirstDatesSquare) {
   const hopnav::CfogOptions o;
-  const int border = hopnav::cfog_reach_px(o);
-  const cv::Rect square(kWindowAt.x - kReach - 7 - border, kWindowAt.y - kReach + 5 - border,
-                        kWindow + 2 * (kReach + border), kWindow + 2 * (kReach + border));
-  const auto map_cube = hopnav::cfog_cube(demo_map().grey()(square), o, demo_map().valid()(square));
-  const auto search = cut(map_cube, cv::Rect(border, border, square.width - 2 * border, square.height - 2 * border));
-  const cv::Rect frame_area(kWindowAt.x - 8, kWindowAt.y - 8, kWindow + 16, kWindow + 16);
-  const auto frame_cube = hopnav::cfog_cube(demo_world().grey()(frame_area), o);
-  const auto window = cut(frame_cube, cv::Rect(8, 8, kWindow, kWindow));
+  const SearchedSquare square = square_around({-7, 5}, o);
+  const auto& search = square.search;
+  const auto& window = square.window;
   const cv::Point2d truth(kReach + 7, kReach - 5);  // the window's top-left in the search square
 
   const hopnav::CfogMatch coarse_to_fine = hopnav::cfog_match(search, window, o);
@@ -104,17 +127,11 @@ TEST(Cfog, FindsTheSecondDateInTheFirstDatesSquare) {
 // border peaks 70-330 m off as fixes.
 TEST(Cfog, APeakOnTheSquaresBorderIsFlaggedAndTheMatcherRefusesIt) {
   const hopnav::CfogOptions o;
-  const int border = hopnav::cfog_reach_px(o);
-  const cv::Rect square(kWindowAt.x - kReach + 22 - border, kWindowAt.y - kReach - border,
-                        kWindow + 2 * (kReach + border), kWindow + 2 * (kReach + border));
-  const auto map_cube = hopnav::cfog_cube(demo_map().grey()(square), o, demo_map().valid()(square));
-  const auto search = cut(map_cube, cv::Rect(border, border, square.width - 2 * border, square.height - 2 * border));
-  const cv::Rect frame_area(kWindowAt.x - 8, kWindowAt.y - 8, kWindow + 16, kWindow + 16);
-  const auto window = cut(hopnav::cfog_cube(demo_world().grey()(frame_area), o), cv::Rect(8, 8, kWindow, kWindow));
+  const SearchedSquare square = square_around({22, 0}, o);
   hopnav::CfogOptions full_options = o;
   full_options.coarse_to_fine = false;
   for (const hopnav::CfogOptions& options : {o, full_options}) {
-    const hopnav::CfogMatch m = hopnav::cfog_match(search, window, options);
+    const hopnav::CfogMatch m = hopnav::cfog_match(square.search, square.window, options);
     ASSERT_TRUE(m.found);
     std::printf("beyond the square (coarse to fine %d): peak at (%.2f, %.2f), score %.3f, PSR %.2f\n",
                 options.coarse_to_fine, m.top_left.x, m.top_left.y, m.score, m.psr);
@@ -123,16 +140,12 @@ TEST(Cfog, APeakOnTheSquaresBorderIsFlaggedAndTheMatcherRefusesIt) {
   }
 
   // The matcher, on the frame holding that window, predicted 22 px off.
-  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
-  config.hog.window = kWindow;
-  config.hog.cell = kWindow / 12;
-  config.hog.block = 2 * config.hog.cell;
-  config.hog.stride = config.hog.cell;
+  const hopnav::HopConfig config = config_with_window();
   ASSERT_EQ(config.search.coarse_side / 2, kReach);
   hopnav::Registrar registrar(demo_map(), config);
   const auto matcher = hopnav::make_matcher(demo_map(), config, config.localizer, registrar);
   hopnav::RectifiedFrame frame;
-  frame.image = demo_world().grey()(frame_area).clone();
+  frame.image = demo_world().grey()(kFrameArea).clone();
   frame.covered = cv::Mat(frame.image.size(), CV_8U, cv::Scalar(255));
   const cv::Point2d truth = registrar.centre_of(cv::Point2d(kWindowAt));
   const hopnav::LocalMatch near = matcher->match_near(frame, truth + cv::Point2d(3, 0));
@@ -164,11 +177,7 @@ TEST(Cfog, AWrongSquareFailsTheTest) {
 // only ever adds fixes, every one it adds lies where the truth is (within the
 // dates' own ~2 px shift and a pixel), and none in the wrong squares.
 TEST(Cfog, ASecondDescriptorAgreeingMakesAnIndistinctRightPeakAFixAndNoWrongOne) {
-  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
-  config.hog.window = kWindow;
-  config.hog.cell = kWindow / 12;
-  config.hog.block = 2 * config.hog.cell;
-  config.hog.stride = config.hog.cell;
+  const hopnav::HopConfig config = config_with_window();
   hopnav::Registrar registrar(demo_map(), config);
   hopnav::LocalizerOptions alone = config.localizer;
   alone.cfog.agree_px = 0.0;

@@ -490,14 +490,11 @@ struct BaroFlight {
 // `schedule`: localizer.search_worker's ("inline": the height search runs on
 // the frame whose local search failed); `threaded`: the searches on their
 // own threads.
-// `reinit_sigma_m`: the track re-initialises (and, where that fails, is
-// lost) on any failure once its sigma exceeds it.
 BaroFlight fly_baro_high(const Flight& f, double search_percent, bool ahead, const std::string& schedule = "inline",
-                         bool threaded = false, double reinit_sigma_m = 0.0) {
+                         bool threaded = false) {
   hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   config.localizer.search_worker.schedule = schedule;
   config.localizer.height_search_percent = search_percent;
-  if (reinit_sigma_m > 0.0) config.localizer.reinit_sigma_m = reinit_sigma_m;
   hopnav::Localizer loc(demo().map, config);
   if (threaded) loc.start_search_thread();
   auto feed = [&](int k) { feed_sensors(loc, k, k >= kBaroRiseAt ? kReadHeightM : kTrueHeightM); };

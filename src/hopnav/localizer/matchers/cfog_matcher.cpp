@@ -65,14 +65,19 @@ class CfogMatcher final : public Matcher {
     m.psr = r.psr;
     m.covariance_px2 = r.covariance_px2;
     if (options_.min_score > 0.0) m.score_margin = r.score / options_.min_score - 1.0;
-    m.fixed = !r.on_edge && r.score >= options_.min_score && r.psr >= options_.min_psr;
-    if (!m.fixed && !r.on_edge && options_.agree_px > 0.0 && r.score >= options_.agree_min_score &&
+    // A peak on the square's border is no fix however it scores: the best
+    // place may lie beyond (no second opinion either).
+    if (r.on_edge) {
+      m.refused = Reason::registration_match_on_search_edge;
+      return m;
+    }
+    m.fixed = r.score >= options_.min_score && r.psr >= options_.min_psr;
+    if (!m.fixed && options_.agree_px > 0.0 && r.score >= options_.agree_min_score &&
         r.psr >= options_.agree_min_psr) {
       m.fixed = second_opinion_agrees(frame, top_left, found);
       m.by_second_opinion = m.fixed;
     }
     m.refused = m.fixed                        ? Reason::none
-                : r.on_edge                    ? Reason::registration_match_on_search_edge
                 : r.score < options_.min_score ? Reason::registration_match_weak
                                                : Reason::registration_match_not_distinct;
     return m;
