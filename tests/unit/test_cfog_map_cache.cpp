@@ -4,7 +4,9 @@
 // flight localised with it gives the estimates it gave without.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <opencv2/imgproc.hpp>
+#include <thread>
 
 #include "hopnav/eval/evaluator.hpp"
 #include "hopnav/features/cfog.hpp"
@@ -103,6 +105,39 @@ TEST(CfogMapCache, AnAreaAskedForOnceMakesOneTile) {
   cache.start_frame();
   cache.cube(square + cv::Point(frames, 0));
   EXPECT_EQ(cache.areas_cubed(), cubed);  // served from the tiles
+}
+
+// Beside the tracking the tiles are the maker thread's: the frame that finds
+// them missing makes none itself, and soon after its square's tiles and the
+// ground around them are resident, with the values its cut-out had.
+TEST(CfogMapCache, BesideTheTrackingTheMakerThreadMakesTheTilesAroundTheSquare) {
+  const hopnav::Map& map = hopnav::test::demo_map();
+  const hopnav::CfogOptions o;
+  hopnav::CfogMapCache cache(map.grey(), map.valid(), o, 64u << 20, 128);
+  cache.start_maker(0);
+  const cv::Rect square(150, 150, 232, 232);  // x, y 150-381: 2 x 2 tiles of 128 px
+  const std::vector<cv::Mat> cold = cache.cube(square);
+  EXPECT_EQ(cache.areas_cubed(), 1u);
+  EXPECT_LT(worst_difference(cold, map.grey(), map.valid(), o, square), 1e-6);
+  // With half a tile around it (86-445): 4 x 4 tiles.
+  constexpr std::uint64_t kAround = 16;
+  for (int waited_ms = 0; cache.tiles_made() < kAround && waited_ms < 10000; waited_ms += 10) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(cache.tiles_made(), kAround);
+  EXPECT_EQ(cache.tiles_queued(), 0u);
+  // The next frames' squares, 60 px on, are served from tiles made by then.
+  const cv::Rect moved = square + cv::Point(60, 60);
+  EXPECT_TRUE(cache.holds(moved));
+  const std::vector<cv::Mat> warm = cache.cube(moved);
+  EXPECT_EQ(cache.areas_cubed(), 1u);
+  EXPECT_LT(worst_difference(warm, map.grey(), map.valid(), o, moved), 1e-6);
+  cache.stop_maker();
+  // Stopped: a miss makes one tile a frame on the caller's thread again.
+  const cv::Rect far(500, 500, 232, 232);  // the map is 760 px square
+  cache.start_frame();
+  cache.cube(far);
+  EXPECT_EQ(cache.tiles_made(), kAround + 1);
 }
 
 TEST(CfogMapCache, StaysWithinItsBudgetAndGivesTheSameCubeAfterEvicting) {

@@ -1,5 +1,9 @@
 #include "hopnav/features/cfog_map_cache.hpp"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <optional>
 #include <utility>
@@ -23,6 +27,66 @@ CfogMapCache::CfogMapCache(const cv::Mat& grey, const cv::Mat& valid, const Cfog
     throw Error("cfog cache: the validity mask must be 8-bit and of the map's size");
   }
   if (tile_px < 1) throw Error("cfog cache: tiles need at least one pixel");
+}
+
+CfogMapCache::~CfogMapCache() { stop_maker(); }
+
+void CfogMapCache::start_maker(int nice) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (maker_.joinable()) return;
+  maker_stopping_ = false;
+  maker_ = std::thread([this, nice] { run_maker(nice); });
+}
+
+void CfogMapCache::stop_maker() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!maker_.joinable()) return;
+    maker_stopping_ = true;
+  }
+  queued_changed_.notify_all();
+  maker_.join();
+  const std::lock_guard<std::mutex> lock(mutex_);
+  queue_.clear();
+  queued_.clear();
+}
+
+void CfogMapCache::run_maker(int nice) {
+  // Linux: a thread's niceness is its own (setpriority on its thread id).
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), nice);
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    queued_changed_.wait(lock, [&] { return maker_stopping_ || !queue_.empty(); });
+    if (maker_stopping_) return;
+    const cv::Point tile = queue_.front();
+    queue_.pop_front();
+    lock.unlock();
+    make_and_keep(tile.x, tile.y);
+    lock.lock();
+    queued_.erase(key_of(tile.x, tile.y));
+  }
+}
+
+void CfogMapCache::queue_missing_around(cv::Rect area) {
+  // The ground a track flies onto next: half a tile around the area.
+  const int around = tile_px_ / 2;
+  const cv::Rect wider = (area + cv::Size(2 * around, 2 * around) - cv::Point(around, around)) &
+                         cv::Rect(0, 0, grey_.cols, grey_.rows);
+  bool queued = false;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    // The area's own tiles first: the next frame's square needs them most.
+    for (const cv::Rect& part : {area, wider}) {
+      for (const cv::Point& t : tiles_of(part)) {
+        const std::uint64_t key = key_of(t.x, t.y);
+        if (resident_.count(key) != 0 || queued_.count(key) != 0 || queue_.size() >= kMaxQueuedTiles) continue;
+        queue_.push_back(t);
+        queued_.insert(key);
+        queued = true;
+      }
+    }
+  }
+  if (queued) queued_changed_.notify_all();
 }
 
 cv::Rect CfogMapCache::tile_rect(int i, int j) const {
@@ -92,15 +156,22 @@ std::vector<cv::Mat> CfogMapCache::cube(cv::Rect area) {
     found.push_back(resident_tile(t.x, t.y));
     if (!found.back() && !missing) missing = t;
   }
+  bool maker_running = false;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    maker_running = maker_.joinable() && !maker_stopping_;
+  }
+  if (maker_running) queue_missing_around(area);
   if (missing) {
-    // The area's own cut-out (equal values), and one missing tile for later.
+    // The area's own cut-out (equal values), and without the maker one
+    // missing tile for later.
     std::vector<cv::Mat> out = cfog_cube_within(grey_, valid_, options_, area);
     bool make = false;
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       ++cubed_;
-      make = !made_this_frame_;
-      made_this_frame_ = true;
+      make = !maker_running && !made_this_frame_;
+      made_this_frame_ = made_this_frame_ || make;
     }
     if (make) make_and_keep(missing->x, missing->y);
     return out;
@@ -130,6 +201,11 @@ std::uint64_t CfogMapCache::tiles_made() const {
 std::uint64_t CfogMapCache::areas_cubed() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   return cubed_;
+}
+
+std::size_t CfogMapCache::tiles_queued() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return queue_.size();
 }
 
 std::uint64_t CfogMapCache::tiles_evicted() const {

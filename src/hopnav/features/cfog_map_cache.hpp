@@ -1,11 +1,15 @@
 #pragma once
 #include <cstddef>
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <list>
 #include <memory>
 #include <mutex>
 #include <opencv2/core.hpp>
+#include <thread>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "hopnav/features/cfog.hpp"
@@ -29,12 +33,29 @@ namespace hopnav {
 // entering new ground has its tiles a few frames later. Beyond the budget
 // the least recently used tiles go. Safe from several threads (one lock;
 // cubes are made outside it).
+//
+// Beside the tracking (start_maker), the missing tiles are made on the
+// cache's own thread instead, with those of the ground around the area
+// asked for (where the next frames' squares go), so that no frame pays for
+// a tile: in the latency benchmark the frames after a first fix searched in
+// 6.5-7 ms against 2.5-3.5 while the track's tiles were made one a frame.
+// What cube() gives is the same either way (a tile's values are its
+// cut-out's).
 class CfogMapCache {
  public:
   // `grey`, `valid`: the map's (8-bit; valid may be empty). They must outlive
   // the cache.
   CfogMapCache(const cv::Mat& grey, const cv::Mat& valid, const CfogOptions& options, std::size_t budget_bytes,
                int tile_px = kDefaultTilePx);
+  ~CfogMapCache();
+  CfogMapCache(const CfogMapCache&) = delete;
+  CfogMapCache& operator=(const CfogMapCache&) = delete;
+
+  // The tile maker's thread, at this niceness (Linux, as the search
+  // workers'); stop_maker lets the tile it is making finish. Without it
+  // (deterministic mode) a miss makes one tile a frame on the caller's thread.
+  void start_maker(int nice);
+  void stop_maker();
 
   // The cube over `area` (which must lie inside the map): orientations planes
   // of area's size, equal to the planes cfog_cube gives for a cut-out of the
@@ -51,10 +72,14 @@ class CfogMapCache {
   std::uint64_t tiles_made() const;
   std::uint64_t tiles_evicted() const;
   std::uint64_t areas_cubed() const;  // asked for while some tile was missing
+  std::size_t tiles_queued() const;   // waiting for the maker
 
   // A 232-px square touches up to nine; smaller tiles waste less on a track's
   // first frames on new ground (a tile is made whole for the part a square needs).
   static constexpr int kDefaultTilePx = 128;
+  // The maker's queue holds at most this many tiles (a 232-px square and the
+  // ground around it touch up to 16); beyond, a miss asks again later.
+  static constexpr std::size_t kMaxQueuedTiles = 32;
 
  private:
   using Planes = std::vector<cv::Mat>;
@@ -72,6 +97,9 @@ class CfogMapCache {
     return static_cast<std::uint64_t>(j) * static_cast<std::uint64_t>(tiles_x_) + static_cast<std::uint64_t>(i);
   }
   cv::Rect tile_rect(int i, int j) const;
+  // Queues the missing tiles `area` and the ground around it touch (maker running).
+  void queue_missing_around(cv::Rect area);
+  void run_maker(int nice);
 
   const cv::Mat grey_, valid_;
   const CfogOptions options_;
@@ -85,6 +113,13 @@ class CfogMapCache {
   std::list<std::uint64_t> recency_;
   std::uint64_t made_ = 0, evicted_ = 0, cubed_ = 0;
   bool made_this_frame_ = false;
+
+  // The maker: tiles to make, first asked first made, and the thread.
+  std::condition_variable queued_changed_;
+  std::deque<cv::Point> queue_;
+  std::unordered_set<std::uint64_t> queued_;
+  bool maker_stopping_ = false;
+  std::thread maker_;
 };
 
 }  // namespace hopnav

@@ -490,11 +490,13 @@ void Localizer::start_search_thread() {
   if (!background()) return;
   searches_.start_thread();
   heights_.start_thread();
+  if (map_cubes_) map_cubes_->start_maker(options_.search_worker.nice);
 }
 
 void Localizer::stop_search_thread() {
   searches_.stop_thread();
   heights_.stop_thread();
+  if (map_cubes_) map_cubes_->stop_maker();
 }
 
 void Localizer::warm_up() {
