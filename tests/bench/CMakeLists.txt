@@ -1,6 +1,9 @@
 add_executable(hop-bench-accuracy registration_accuracy.cpp)
 target_link_libraries(hop-bench-accuracy PRIVATE hopnav_eval hopnav_cli)
 
+add_executable(hop-bench-ceiling bench_ceiling.cpp)
+target_link_libraries(hop-bench-ceiling PRIVATE hopnav_eval hopnav_cli)
+
 find_package(benchmark REQUIRED)
 add_executable(hop-bench-core bench_core.cpp bench_tracking.cpp bench_flight.cpp bench_large_map.cpp)
 target_link_libraries(hop-bench-core PRIVATE hopnav_eval benchmark::benchmark)
