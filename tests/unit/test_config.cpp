@@ -132,6 +132,11 @@ TEST(Config, MalformedFileIsAnErrorNamingTheFile) {
   EXPECT_NE(e.find(file.string()), std::string::npos) << e;
   EXPECT_NE(e.find("not valid JSON"), std::string::npos) << e;
   EXPECT_NE(error_of([] { HopConfig::load("/nonexistent/hop.json"); }).find("cannot open"), std::string::npos);
+  // A number no double holds is invalid JSON too, not an escaping exception
+  // (fuzz_dataset found it in a dataset's meta.json).
+  std::ofstream(file, std::ios::trunc) << "{ \"search\": { \"particles\": 3922.221920E929126 } }";
+  const std::string overflow = error_of([&] { HopConfig::load(file.string()); });
+  EXPECT_NE(overflow.find("not valid JSON"), std::string::npos) << overflow;
 }
 
 TEST(Config, TrackerKeysAreReadEchoedAndBounded) {

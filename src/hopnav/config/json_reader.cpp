@@ -236,7 +236,9 @@ nlohmann::json read_json_file(const std::string& file) {
   if (!in) throw Error("config: cannot open '" + file + "'");
   try {
     return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // Not only a syntax error (parse_error): a number too large for a double
+    // (out_of_range 406, "1E929126") is one too.
     throw Error("config: '" + file + "' is not valid JSON: " + e.what());
   }
 }
