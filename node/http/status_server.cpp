@@ -1,13 +1,10 @@
 #include "http/status_server.hpp"
 
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <map>
 
 #include "hopnav/core/error.hpp"
+#include "hopnav/core/thread_niceness.hpp"
 #include "http/access.hpp"
 #include "http/api_documents.hpp"
 #include "http/api_routes.hpp"
@@ -31,9 +28,8 @@ class LowPriorityWorkers : public httplib::TaskQueue {
   explicit LowPriorityWorkers(size_t threads) : pool_(threads) {}
   void enqueue(std::function<void()> fn) override {
     pool_.enqueue([fn = std::move(fn)] {
-      // Linux keeps a nice value per thread: set once for each worker.
-      static thread_local const bool lowered =
-          ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), kWorkerNiceness) == 0;
+      // Set once for each worker (the nice value is the thread's own).
+      static thread_local const bool lowered = hopnav::set_this_thread_niceness(kWorkerNiceness);
       (void)lowered;
       fn();
     });

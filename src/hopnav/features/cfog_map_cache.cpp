@@ -1,14 +1,11 @@
 #include "hopnav/features/cfog_map_cache.hpp"
 
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <optional>
 #include <utility>
 
 #include "hopnav/core/error.hpp"
+#include "hopnav/core/thread_niceness.hpp"
 
 namespace hopnav {
 
@@ -52,8 +49,7 @@ void CfogMapCache::stop_maker() {
 }
 
 void CfogMapCache::run_maker(int nice) {
-  // Linux: a thread's niceness is its own (setpriority on its thread id).
-  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), nice);
+  set_this_thread_niceness(nice);
   std::unique_lock<std::mutex> lock(mutex_);
   while (true) {
     queued_changed_.wait(lock, [&] { return maker_stopping_ || !queue_.empty(); });

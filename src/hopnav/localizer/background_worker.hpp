@@ -1,8 +1,4 @@
 #pragma once
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -12,6 +8,7 @@
 #include <optional>
 #include <thread>
 
+#include "hopnav/core/thread_niceness.hpp"
 #include "hopnav/localizer/search_worker_options.hpp"
 
 namespace hopnav {
@@ -115,8 +112,7 @@ class BackgroundWorker {
 
  private:
   void run() {
-    // Linux: a thread's niceness is its own (setpriority on its thread id).
-    setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), options_.nice);
+    set_this_thread_niceness(options_.nice);
     std::unique_lock<std::mutex> lock(mutex_);
     while (true) {
       changed_.wait(lock, [&] { return stopping_ || (pending_ && !result_ && started_ != pending_->id); });
