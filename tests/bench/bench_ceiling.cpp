@@ -19,6 +19,7 @@
 
 #include "hopnav/cli/args.hpp"
 #include "hopnav/config/hop_config.hpp"
+#include "hopnav/core/units.hpp"
 #include "hopnav/eval/evaluator.hpp"
 #include "hopnav/features/cfog_map_cache.hpp"
 #include "hopnav/geo/terrain_io.hpp"
@@ -75,7 +76,7 @@ int run(int argc, char** argv) {
   hopnav::Localizer localizer(map, config, hopnav::load_map_terrain(config.map, map.grid()));
   auto cubes = std::make_shared<hopnav::CfogMapCache>(
       map.grey(), map.valid(), config.localizer.cfog,
-      static_cast<std::size_t>(std::max(1.0, config.localizer.cfog.map_cache_mb) * 1024 * 1024));
+      static_cast<std::size_t>(std::max(1.0, config.localizer.cfog.map_cache_mb) * hopnav::kBytesPerMib));
   std::vector<std::unique_ptr<hopnav::MatcherLayout>> layouts;
   for (const hopnav::HogOptions& hog : hopnav::matching_layouts(config.hog, config.localizer.geometry)) {
     layouts.push_back(hopnav::make_matcher_layout(map, config, hog, cubes));

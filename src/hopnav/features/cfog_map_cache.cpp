@@ -63,7 +63,7 @@ void CfogMapCache::run_maker(int nice) {
   }
 }
 
-void CfogMapCache::queue_missing_around(cv::Rect area) {
+bool CfogMapCache::queue_missing_around(cv::Rect area) {
   // The ground a track flies onto next: half a tile around the area.
   const int around = tile_px_ / 2;
   const cv::Rect wider = (area + cv::Size(2 * around, 2 * around) - cv::Point(around, around)) &
@@ -71,6 +71,7 @@ void CfogMapCache::queue_missing_around(cv::Rect area) {
   bool queued = false;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
+    if (!maker_.joinable() || maker_stopping_) return false;
     // The area's own tiles first: the next frame's square needs them most.
     for (const cv::Rect& part : {area, wider}) {
       for (const cv::Point& t : tiles_of(part)) {
@@ -83,6 +84,7 @@ void CfogMapCache::queue_missing_around(cv::Rect area) {
     }
   }
   if (queued) queued_changed_.notify_all();
+  return true;
 }
 
 cv::Rect CfogMapCache::tile_rect(int i, int j) const {
@@ -152,12 +154,7 @@ std::vector<cv::Mat> CfogMapCache::cube(cv::Rect area) {
     found.push_back(resident_tile(t.x, t.y));
     if (!found.back() && !missing) missing = t;
   }
-  bool maker_running = false;
-  {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    maker_running = maker_.joinable() && !maker_stopping_;
-  }
-  if (maker_running) queue_missing_around(area);
+  const bool maker_running = queue_missing_around(area);
   if (missing) {
     // The area's own cut-out (equal values), and without the maker one
     // missing tile for later.

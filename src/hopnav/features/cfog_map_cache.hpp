@@ -97,8 +97,9 @@ class CfogMapCache {
     return static_cast<std::uint64_t>(j) * static_cast<std::uint64_t>(tiles_x_) + static_cast<std::uint64_t>(i);
   }
   cv::Rect tile_rect(int i, int j) const;
-  // Queues the missing tiles `area` and the ground around it touch (maker running).
-  void queue_missing_around(cv::Rect area);
+  // Queues the missing tiles `area` and the ground around it touch, if the
+  // maker runs; whether it does.
+  bool queue_missing_around(cv::Rect area);
   void run_maker(int nice);
 
   const cv::Mat grey_, valid_;
