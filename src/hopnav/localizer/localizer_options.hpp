@@ -52,9 +52,12 @@ struct LocalizerOptions {
   // An AHRS's heading is off by degrees (magnetometer), which turns the
   // rectified frame against the map: a global search also tries the frame
   // turned by every multiple of heading_search_step_deg up to
-  // heading_search_deg either way, keeps the best verified, and the heading
-  // correction it found is applied to the frames after it (their
-  // rectification and flow) until the next global fix. 0: off (the paper).
+  // heading_search_deg either way, keeps the best verified, and the frames
+  // after it are rectified with the heading correction it found until the
+  // next global fix. The flow's steps keep the attitude's heading: turned by
+  // the correction too, the track drifted further (levir-2date 5.47 -> 7.02 m;
+  // the AHRS error wanders off a turn found once: docs/evaluation.md, "The
+  // flow's own errors"). 0: off (the paper).
   double heading_search_deg = 0.0;
   double heading_search_step_deg = 2.0;
   // A barometric altitude is the height above the take-off ground, not above
