@@ -20,7 +20,12 @@ constexpr double kFitPx = 10.0;
 constexpr double kTrimPx = 2.0;
 constexpr int kFitRounds = 3;
 
-std::vector<double> errors_after_displacement(const std::vector<hopnav::CropTrial>& trials) {
+struct DisplacementFit {
+  std::vector<double> residual_px;   // each crop's error after the field
+  std::vector<cv::Point2d> field_px;  // the field at each crop's truth
+};
+
+DisplacementFit errors_after_displacement(const std::vector<hopnav::CropTrial>& trials) {
   std::vector<bool> use(trials.size());
   for (size_t i = 0; i < trials.size(); ++i) use[i] = trials[i].error_px <= kFitPx;
   cv::Mat coeffs;  // 3 x 2: offset = [x y 1] * coeffs
@@ -42,10 +47,12 @@ std::vector<double> errors_after_displacement(const std::vector<hopnav::CropTria
       use[i] = t.error_px <= kFitPx && cv::norm(d) <= kTrimPx;
     }
   }
-  std::vector<double> out;
+  DisplacementFit out;
   for (const auto& t : trials) {
     const cv::Mat f = cv::Mat(cv::Matx13d(t.truth.x, t.truth.y, 1.0)) * coeffs;
-    out.push_back(cv::norm(t.result.centre - t.truth - cv::Point2d(f.at<double>(0), f.at<double>(1))));
+    const cv::Point2d field(f.at<double>(0), f.at<double>(1));
+    out.field_px.push_back(field);
+    out.residual_px.push_back(cv::norm(t.result.centre - t.truth - field));
   }
   return out;
 }
@@ -150,12 +157,26 @@ int run(int argc, char** argv) {
   {
     std::vector<double> raw;
     for (const auto& t : right) raw.push_back(t.error_px);
-    const std::vector<double> relative = errors_after_displacement(right);
+    const DisplacementFit fit = errors_after_displacement(right);
+    const std::vector<double>& relative = fit.residual_px;
     std::printf("table: within 1 / 1.5 px and median, against the georeference: %.1f %% / %.1f %% / %.2f px; "
                 "after the pair's displacement: %.1f %% / %.1f %% / %.2f px\n",
                 100 * share_within(raw, 1.0), 100 * share_within(raw, 1.5), hopnav::median(raw),
                 100 * share_within(relative, 1.0), 100 * share_within(relative, 1.5),
                 relative.empty() ? -1.0 : hopnav::median(relative));
+    if (!fit.field_px.empty()) {
+      // What a map's georeference error (map.georeference_sigma_m) is against
+      // the world a flight over the second date sees: the field's size per axis.
+      double squares = 0.0;
+      cv::Point2d mean_field;
+      for (const cv::Point2d& d : fit.field_px) {
+        squares += d.dot(d);
+        mean_field += d * (1.0 / static_cast<double>(fit.field_px.size()));
+      }
+      const double rms_axis_px = std::sqrt(squares / (2.0 * static_cast<double>(fit.field_px.size())));
+      std::printf("displacement field at the crops: per-axis RMS %.2f px (%.2f m), mean (%.2f, %.2f) px\n",
+                  rms_axis_px, rms_axis_px / map.px_per_m(), mean_field.x, mean_field.y);
+    }
   }
   using hopnav::median;
   std::vector<double> best_errors;
