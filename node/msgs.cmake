@@ -9,7 +9,7 @@ set(HOPNAV_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
 file(GLOB_RECURSE HOPNAV_ALL_IDL CONFIGURE_DEPENDS ${HOPNAV_IDL_DIR}/*.idl)
 
 set(HOPNAV_MSG_SOURCES "")
-foreach(package builtin_interfaces std_msgs geometry_msgs sensor_msgs geographic_msgs mavros_msgs hopnav_msgs px4_msgs)
+foreach(package builtin_interfaces std_msgs geometry_msgs sensor_msgs geographic_msgs mavros_msgs hopnav_msgs px4_msgs px4_msgs_1_15)
   file(GLOB package_idl CONFIGURE_DEPENDS ${HOPNAV_IDL_DIR}/${package}/msg/*.idl)
   set(out_dir ${HOPNAV_GENERATED_DIR}/${package}/msg)
   set(outputs "")

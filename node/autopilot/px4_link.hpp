@@ -8,6 +8,7 @@
 #include "autopilot/px4_options.hpp"
 #include "dds/dds_participant.hpp"
 #include "dds/px4_endpoints.hpp"
+#include "messages/input_messages.hpp"
 #include "hopnav/pipeline/pipeline_inputs.hpp"
 #include "hopnav/localizer/localizer.hpp"
 
@@ -33,6 +34,7 @@ class Px4Link {
   const Px4Topics& topics() const { return topics_; }
 
  private:
+  void take_height(const messages::Decoded<AltitudeInput>& d);
   AutopilotOptions options_;
   Px4Topics topics_;
   Push push_;
@@ -41,11 +43,15 @@ class Px4Link {
   Eigen::Vector3d gyro_ = Eigen::Vector3d::Zero();  // the last sensor_combined rates
 
   // Writers before readers: the readers' callbacks go first when destroyed.
+  // One of the three, by version.
   std::unique_ptr<dds::Px4GlobalPositionWriter> global_writer_;
+  std::unique_ptr<dds::Px4GlobalPosition115Writer> global_1_15_writer_;
   std::unique_ptr<dds::Px4AuxGlobalPositionWriter> aux_writer_;
   std::unique_ptr<dds::Px4SensorReader> sensor_reader_;
   std::unique_ptr<dds::Px4AttitudeReader> attitude_reader_;
+  // One of the two, by version.
   std::unique_ptr<dds::Px4LocalPositionReader> local_position_reader_;
+  std::unique_ptr<dds::Px4LocalPosition115Reader> local_position_1_15_reader_;
 };
 
 }  // namespace hopnav

@@ -12,7 +12,7 @@ class JsonReader;
 // outputs stay as they are.
 struct AutopilotOptions {
   std::string kind = "none";       // "none" or "px4"
-  std::string version = "1.16";    // PX4 release: "1.16", "1.17" or "1.18" (its message layouts)
+  std::string version = "1.16";    // PX4 release: "1.15" to "1.18" (its message layouts)
   // PX4's own namespace (uXRCE-DDS agent -n): topics rt/<namespace>/fmu/...;
   // empty: rt/fmu/... (one vehicle). Not the node's vehicle namespace.
   std::string px4_namespace;
@@ -27,7 +27,10 @@ struct AutopilotOptions {
 struct Px4Topics {
   std::string attitude, sensor_combined, local_position;  // PX4's outputs, read
   std::string aux_global_position;                         // written
-  bool aux_is_v1 = false;  // AuxGlobalPosition (1.18+); else VehicleGlobalPosition (1.16, 1.17)
+  bool aux_is_v1 = false;  // AuxGlobalPosition (1.18+); else VehicleGlobalPosition (1.15-1.17)
+  // VehicleLocalPosition and VehicleGlobalPosition in 1.15's layout
+  // (idl/px4_msgs_1_15), under the same type names.
+  bool layout_1_15 = false;
 };
 Px4Topics px4_topics(const AutopilotOptions& options);
 

@@ -2,6 +2,7 @@
 // The typed readers and writers of PX4's uXRCE-DDS topics (idl/px4_msgs).
 #include "dds/dds_reader.hpp"
 #include "dds/dds_writer.hpp"
+#include "dds/px4_1_15_types.hpp"
 #include "px4_msgs/msg/AuxGlobalPositionPubSubTypes.h"
 #include "px4_msgs/msg/SensorCombinedPubSubTypes.h"
 #include "px4_msgs/msg/VehicleAttitudePubSubTypes.h"
@@ -20,6 +21,10 @@ using Px4GlobalPositionReader =
     Reader<px4_msgs::msg::VehicleGlobalPosition, px4_msgs::msg::VehicleGlobalPositionPubSubType>;
 using Px4GlobalPositionWriter =
     Writer<px4_msgs::msg::VehicleGlobalPosition, px4_msgs::msg::VehicleGlobalPositionPubSubType>;
+using Px4LocalPosition115Reader = Reader<px4_msgs_1_15::msg::VehicleLocalPosition, Px4LocalPosition115Type>;
+using Px4LocalPosition115Writer = Writer<px4_msgs_1_15::msg::VehicleLocalPosition, Px4LocalPosition115Type>;
+using Px4GlobalPosition115Reader = Reader<px4_msgs_1_15::msg::VehicleGlobalPosition, Px4GlobalPosition115Type>;
+using Px4GlobalPosition115Writer = Writer<px4_msgs_1_15::msg::VehicleGlobalPosition, Px4GlobalPosition115Type>;
 using Px4AuxGlobalPositionReader = Reader<px4_msgs::msg::AuxGlobalPosition, px4_msgs::msg::AuxGlobalPositionPubSubType>;
 using Px4AuxGlobalPositionWriter = Writer<px4_msgs::msg::AuxGlobalPosition, px4_msgs::msg::AuxGlobalPositionPubSubType>;
 

@@ -12,6 +12,8 @@
 #include "px4_msgs/msg/VehicleAttitude.h"
 #include "px4_msgs/msg/VehicleGlobalPosition.h"
 #include "px4_msgs/msg/VehicleLocalPosition.h"
+#include "px4_msgs_1_15/msg/VehicleGlobalPosition.h"
+#include "px4_msgs_1_15/msg/VehicleLocalPosition.h"
 
 namespace hopnav::messages {
 
@@ -34,11 +36,13 @@ Decoded<AttitudeInput> decode_px4_attitude(const px4_msgs::msg::VehicleAttitude&
 // take-off point: right over flat ground). Dropped: neither valid, or not
 // above the ground.
 Decoded<AltitudeInput> decode_px4_height(const px4_msgs::msg::VehicleLocalPosition& msg);
+Decoded<AltitudeInput> decode_px4_height(const px4_msgs_1_15::msg::VehicleLocalPosition& msg);  // PX4 1.15
 
-// A fix as PX4 1.16-1.17's VehicleGlobalPosition and 1.18's
+// A fix as PX4 1.16-1.17's VehicleGlobalPosition, 1.15's and 1.18's
 // AuxGlobalPosition: timestamp 0 (PX4 stamps it on arrival), timestamp_sample
 // the frame's capture time, eph the horizontal 1-sigma, no altitude.
 px4_msgs::msg::VehicleGlobalPosition to_px4_global_position(const Estimate& e);
+px4_msgs_1_15::msg::VehicleGlobalPosition to_px4_1_15_global_position(const Estimate& e);
 px4_msgs::msg::AuxGlobalPosition to_px4_aux_global_position(const Estimate& e, int source_id);
 // Whether a frame's estimate goes to the autopilot: registered fixes only
 // (a position carried by the flow is the autopilot's own IMU over again).

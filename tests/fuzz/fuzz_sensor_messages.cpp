@@ -3,6 +3,7 @@
 // first byte chooses which): CDR deserialisation and the node's validation
 // (NaN, infinities, quaternion norm, unknown orientation, invalid heights).
 #include "dds/guarded_type.hpp"
+#include "dds/px4_1_15_types.hpp"
 #include "fuzz_support.hpp"
 #include "mavros_msgs/msg/AltitudePubSubTypes.h"
 #include "messages/input_messages.hpp"
@@ -49,10 +50,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       break;
     }
     case 5: {
-      hopnav::dds::GuardedType<px4_msgs::msg::VehicleLocalPositionPubSubType> type;
-      px4_msgs::msg::VehicleLocalPosition msg;
-      if (!type.deserialize(&payload, &msg)) return 0;
-      (void)hopnav::messages::decode_px4_height(msg);
+      // The next choice bit picks the layout: 1.16's or 1.15's.
+      if ((data[0] / 6) % 2 == 0) {
+        hopnav::dds::GuardedType<px4_msgs::msg::VehicleLocalPositionPubSubType> type;
+        px4_msgs::msg::VehicleLocalPosition msg;
+        if (!type.deserialize(&payload, &msg)) return 0;
+        (void)hopnav::messages::decode_px4_height(msg);
+      } else {
+        hopnav::dds::GuardedType<hopnav::dds::Px4LocalPosition115Type> type;
+        px4_msgs_1_15::msg::VehicleLocalPosition msg;
+        if (!type.deserialize(&payload, &msg)) return 0;
+        (void)hopnav::messages::decode_px4_height(msg);
+      }
       break;
     }
     default: {

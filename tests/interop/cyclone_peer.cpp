@@ -38,6 +38,8 @@
 #include "px4_msgs/msg/VehicleAttitude.h"
 #include "px4_msgs/msg/VehicleGlobalPosition.h"
 #include "px4_msgs/msg/VehicleLocalPosition.h"
+#include "px4_msgs_1_15/msg/VehicleGlobalPosition.h"
+#include "px4_msgs_1_15/msg/VehicleLocalPosition.h"
 #include "messages/ros_frames.hpp"  // header-only, Eigen: no Fast DDS in this program
 #include "sensor_msgs/msg/Image.h"
 #include "sensor_msgs/msg/Imu.h"
@@ -59,8 +61,11 @@ struct Topic {
   dds_topic_descriptor_t descriptor;
   std::string type_name;
   dds_entity_t topic = 0;
-  Topic(dds_entity_t participant, const dds_topic_descriptor_t& idl, const std::string& name)
-      : descriptor(idl), type_name(ros_type_name(idl.m_typename)) {
+  // `wire_type`: the type's name on the wire when it is not the IDL's own
+  // (PX4 1.15's layouts, idl/px4_msgs_1_15, carry PX4's one name).
+  Topic(dds_entity_t participant, const dds_topic_descriptor_t& idl, const std::string& name,
+        const std::string& wire_type = "")
+      : descriptor(idl), type_name(wire_type.empty() ? ros_type_name(idl.m_typename) : wire_type) {
     descriptor.m_typename = type_name.c_str();
     topic = dds_create_topic(participant, &descriptor, name.c_str(), nullptr, nullptr);
     if (topic < 0) throw std::runtime_error("cyclone: cannot create topic " + name);
@@ -223,18 +228,27 @@ dds_qos_t* px4_qos(bool writer) {
 std::uint64_t micros(std::int64_t t_ns) { return static_cast<std::uint64_t>(t_ns / 1000); }
 
 // Takes what arrived on the aux position reader into `out`; returns how many.
-int take_aux(dds_entity_t reader, bool v1, std::ofstream& out) {
+// The PX4 version's layouts: 1.18's AuxGlobalPosition, 1.15's own
+// VehicleGlobalPosition and VehicleLocalPosition, or 1.16-1.17's.
+enum class Px4Layout { v1_15, v1_16, v1_18 };
+
+int take_aux(dds_entity_t reader, Px4Layout layout, std::ofstream& out) {
   int n = 0;
   void* sample = nullptr;
   dds_sample_info_t info;
   while (dds_take(reader, &sample, &info, 1, 1) > 0) {
     if (info.valid_data) {
       char line[256];
-      if (v1) {
+      if (layout == Px4Layout::v1_18) {
         const auto* m = static_cast<px4_msgs_msg_AuxGlobalPosition*>(sample);
         std::snprintf(line, sizeof line, "aux %llu %.12f %.12f %.6f %u %u %u %llu\n",
                       static_cast<unsigned long long>(m->timestamp_sample), m->lat, m->lon, m->eph,
                       m->lat_lon_reset_counter, m->id, m->source, static_cast<unsigned long long>(m->timestamp));
+      } else if (layout == Px4Layout::v1_15) {
+        const auto* m = static_cast<px4_msgs_1_15_msg_VehicleGlobalPosition*>(sample);
+        std::snprintf(line, sizeof line, "aux %llu %.12f %.12f %.6f %u - - %llu\n",
+                      static_cast<unsigned long long>(m->timestamp_sample), m->lat, m->lon, m->eph,
+                      m->lat_lon_reset_counter, static_cast<unsigned long long>(m->timestamp));
       } else {
         const auto* m = static_cast<px4_msgs_msg_VehicleGlobalPosition*>(sample);
         std::snprintf(line, sizeof line, "aux %llu %.12f %.12f %.6f %u - - %llu\n",
@@ -250,6 +264,19 @@ int take_aux(dds_entity_t reader, bool v1, std::ofstream& out) {
   return n;
 }
 
+// A height sample as PX4 sends it: EKF2's z and its distance to the ground
+// (the fields both layouts share).
+template <typename LocalPosition>
+LocalPosition local_position(std::int64_t t_ns, float height_m) {
+  LocalPosition m{};
+  m.timestamp = m.timestamp_sample = micros(t_ns);
+  m.z_valid = true;
+  m.z = -height_m;
+  m.dist_bottom_valid = true;
+  m.dist_bottom = height_m;
+  return m;
+}
+
 struct Px4Play {
   std::string ns, version, folder, out_file;
   size_t frames = 0, skip_from = 0, skip_to = 0;
@@ -260,15 +287,22 @@ struct Px4Play {
 int play_px4(dds_entity_t participant, const Px4Play& p) {
   hopnav::Dataset d = hopnav::read_dataset(p.folder);
   hopnav::keep_first_frames(d, p.frames);
-  const bool local_v1 = p.version != "1.16", aux_v1 = p.version == "1.18";
+  const bool local_v1 = p.version == "1.17" || p.version == "1.18", aux_v1 = p.version == "1.18";
+  const Px4Layout layout = aux_v1 ? Px4Layout::v1_18 : p.version == "1.15" ? Px4Layout::v1_15 : Px4Layout::v1_16;
   const std::string fmu = "rt/fmu/";
   Topic images(participant, sensor_msgs_msg_Image_desc, topic(p.ns, "camera/image_raw"));
   Topic attitudes(participant, px4_msgs_msg_VehicleAttitude_desc, fmu + "out/vehicle_attitude");
   Topic sensors(participant, px4_msgs_msg_SensorCombined_desc, fmu + "out/sensor_combined");
-  Topic positions(participant, px4_msgs_msg_VehicleLocalPosition_desc,
-                  fmu + "out/vehicle_local_position" + (local_v1 ? "_v1" : ""));
-  Topic aux(participant, aux_v1 ? px4_msgs_msg_AuxGlobalPosition_desc : px4_msgs_msg_VehicleGlobalPosition_desc,
-            fmu + "in/aux_global_position" + (aux_v1 ? "_v1" : ""));
+  const std::string positions_topic = fmu + "out/vehicle_local_position" + (local_v1 ? "_v1" : "");
+  const std::string aux_topic = fmu + "in/aux_global_position" + (aux_v1 ? "_v1" : "");
+  const bool old = layout == Px4Layout::v1_15;
+  Topic positions = old ? Topic(participant, px4_msgs_1_15_msg_VehicleLocalPosition_desc, positions_topic,
+                                "px4_msgs::msg::dds_::VehicleLocalPosition_")
+                        : Topic(participant, px4_msgs_msg_VehicleLocalPosition_desc, positions_topic);
+  Topic aux = old ? Topic(participant, px4_msgs_1_15_msg_VehicleGlobalPosition_desc, aux_topic,
+                          "px4_msgs::msg::dds_::VehicleGlobalPosition_")
+                  : Topic(participant, aux_v1 ? px4_msgs_msg_AuxGlobalPosition_desc : px4_msgs_msg_VehicleGlobalPosition_desc,
+                          aux_topic);
   dds_qos_t* image_qos = dds_create_qos();  // ROS 2 sensor data
   dds_qset_reliability(image_qos, DDS_RELIABILITY_BEST_EFFORT, 0);
   dds_qset_history(image_qos, DDS_HISTORY_KEEP_LAST, 5);
@@ -299,7 +333,7 @@ int play_px4(dds_entity_t participant, const Px4Play& p) {
   const std::int64_t t0 = timeline.front().t_ns;
   for (const hopnav::TimelineEvent& e : timeline) {
     std::this_thread::sleep_until(start + std::chrono::nanoseconds(static_cast<std::int64_t>((e.t_ns - t0) / p.rate)));
-    heard += take_aux(aux_reader, aux_v1, out);
+    heard += take_aux(aux_reader, layout, out);
     if (e.kind == hopnav::TimelineEvent::Kind::attitude) {
       const hopnav::ImuSample& s = d.imu[e.index];
       // The gyro first: the node pairs each attitude with the last rates.
@@ -316,21 +350,22 @@ int play_px4(dds_entity_t participant, const Px4Play& p) {
       a.q[3] = static_cast<float>(q.z());
       dds_write(attitude_writer, &a);
     } else if (e.kind == hopnav::TimelineEvent::Kind::altitude) {
-      px4_msgs_msg_VehicleLocalPosition m{};
-      m.timestamp = m.timestamp_sample = micros(d.altitude[e.index].t_ns);
       const auto h = static_cast<float>(d.altitude[e.index].altitude_m);
-      m.z_valid = true;
-      m.z = -h;
-      m.dist_bottom_valid = true;
-      m.dist_bottom = h;
-      dds_write(position_writer, &m);
+      const std::int64_t t_ns = d.altitude[e.index].t_ns;
+      if (old) {
+        const auto m = local_position<px4_msgs_1_15_msg_VehicleLocalPosition>(t_ns, h);
+        dds_write(position_writer, &m);
+      } else {
+        const auto m = local_position<px4_msgs_msg_VehicleLocalPosition>(t_ns, h);
+        dds_write(position_writer, &m);
+      }
     } else if (e.index < p.skip_from || e.index >= p.skip_to) {
       if (!write_frame(image_writer, d, d.frames[e.index])) return 4;
     }
   }
   while (heard < p.count) {
     if (std::chrono::steady_clock::now() > until) return 3;
-    heard += take_aux(aux_reader, aux_v1, out);
+    heard += take_aux(aux_reader, layout, out);
     std::this_thread::sleep_for(std::chrono::milliseconds(5));  // polling interval
   }
   return 0;

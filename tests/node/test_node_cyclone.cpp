@@ -170,6 +170,10 @@ void expect_px4_fixes(const std::string& version) {
   EXPECT_GE(counters.size(), 2u) << "the reset counter never stepped";
 }
 
+// 1.15's VehicleGlobalPosition and VehicleLocalPosition have fewer fields
+// under the same type names: the peer reads and writes 1.15's layout, so a
+// 1.16 sample would put eph where 1.15 has other bytes.
+TEST(NodePx4, Px4_1_15ReceivesEveryFixInItsOwnVehicleGlobalPosition) { expect_px4_fixes("1.15"); }
 TEST(NodePx4, Px4_1_16ReceivesEveryFixAsVehicleGlobalPosition) { expect_px4_fixes("1.16"); }
 TEST(NodePx4, Px4_1_18ReceivesEveryFixAsAuxGlobalPosition) { expect_px4_fixes("1.18"); }
 

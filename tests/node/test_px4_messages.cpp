@@ -8,9 +8,11 @@
 #include <vector>
 
 #include "autopilot/px4_options.hpp"
+#include "dds/px4_1_15_types.hpp"
 #include "messages/px4_messages.hpp"
 #include "px4_msgs/msg/AuxGlobalPositionPubSubTypes.h"
 #include "px4_msgs/msg/VehicleGlobalPositionPubSubTypes.h"
+#include "px4_msgs/msg/VehicleLocalPositionPubSubTypes.h"
 
 namespace {
 
@@ -109,6 +111,74 @@ TEST(Px4Messages, VehicleGlobalPositionBytesAreTheFieldList) {
   for (size_t k = want.bytes().size(); k < got.size(); ++k) EXPECT_EQ(got[k], 0) << k;
 }
 
+// VehicleGlobalPosition as PX4 1.15 has it, on the same topic and under the
+// same type name: 62 bytes.
+TEST(Px4Messages, VehicleGlobalPosition115BytesAreItsFieldList) {
+  HandCdr want;
+  want.put<std::uint64_t>(0)          // timestamp
+      .put<std::uint64_t>(123456789)  // timestamp_sample
+      .put<double>(47.397742)         // lat
+      .put<double>(8.545594)          // lon
+      .put<float>(kNaN)               // alt
+      .put<float>(kNaN)               // alt_ellipsoid
+      .put<float>(0.0F)               // delta_alt
+      .put<std::uint8_t>(2)           // lat_lon_reset_counter
+      .put<std::uint8_t>(0)           // alt_reset_counter
+      .put<float>(3.5F)               // eph
+      .put<float>(kNaN)               // epv
+      .put<float>(kNaN)               // terrain_alt
+      .put<std::uint8_t>(0)           // terrain_alt_valid
+      .put<std::uint8_t>(0);          // dead_reckoning
+  EXPECT_EQ(want.body_size(), 62u);
+  const auto got = serialised<hopnav::dds::Px4GlobalPosition115Type>(hopnav::messages::to_px4_1_15_global_position(a_fix()));
+  ASSERT_GE(got.size(), want.bytes().size());
+  EXPECT_EQ(std::vector<unsigned char>(got.begin(), got.begin() + static_cast<long>(want.bytes().size())), want.bytes());
+  for (size_t k = want.bytes().size(); k < got.size(); ++k) EXPECT_EQ(got[k], 0) << k;
+}
+
+// Both 1.15 types go on the wire under PX4's one name for every version.
+TEST(Px4Messages, Px4_1_15TypesCarryPx4sTypeNames) {
+  EXPECT_EQ(hopnav::dds::Px4GlobalPosition115Type().getName(),
+            std::string(px4_msgs::msg::VehicleGlobalPositionPubSubType().getName()));
+  EXPECT_EQ(hopnav::dds::Px4LocalPosition115Type().getName(),
+            std::string(px4_msgs::msg::VehicleLocalPositionPubSubType().getName()));
+  EXPECT_EQ(std::string(hopnav::dds::Px4GlobalPosition115Type().getName()),
+            "px4_msgs::msg::dds_::VehicleGlobalPosition_");
+}
+
+// 1.15's VehicleLocalPosition, parsed from bytes laid out as its field list
+// (dist_bottom before dist_bottom_valid): its distance to the ground.
+TEST(Px4Messages, HeightFromAPx4_1_15VehicleLocalPosition) {
+  HandCdr in;
+  in.put<std::uint64_t>(5000).put<std::uint64_t>(4000);     // timestamp, timestamp_sample
+  for (int k = 0; k < 4; ++k) in.put<std::uint8_t>(1);      // xy_valid, z_valid, v_xy_valid, v_z_valid
+  in.put<float>(1.0F).put<float>(2.0F).put<float>(-80.0F);  // x, y, z
+  in.put<float>(0.0F).put<float>(0.0F).put<std::uint8_t>(0).put<float>(0.0F).put<std::uint8_t>(0);  // delta_xy, ..., z_reset_counter
+  for (int k = 0; k < 4; ++k) in.put<float>(0.0F);          // vx, vy, vz, z_deriv
+  in.put<float>(0.0F).put<float>(0.0F).put<std::uint8_t>(0).put<float>(0.0F).put<std::uint8_t>(0);  // delta_vxy, ..., vz_reset_counter
+  for (int k = 0; k < 7; ++k) in.put<float>(0.0F);          // ax, ay, az, heading, heading_var, unaided_heading, delta_heading
+  in.put<std::uint8_t>(0).put<std::uint8_t>(1).put<float>(0.0F);  // heading_reset_counter, heading_good_for_control, tilt_var
+  in.put<std::uint8_t>(0).put<std::uint8_t>(0).put<std::uint64_t>(0);  // xy_global, z_global, ref_timestamp
+  in.put<double>(0.0).put<double>(0.0).put<float>(0.0F);    // ref_lat, ref_lon, ref_alt
+  in.put<float>(72.5F).put<std::uint8_t>(1).put<std::uint8_t>(1);  // dist_bottom, dist_bottom_valid, sensor bitfield
+  for (int k = 0; k < 4; ++k) in.put<float>(0.0F);          // eph, epv, evh, evv
+  in.put<std::uint8_t>(0);                                  // dead_reckoning
+  for (int k = 0; k < 4; ++k) in.put<float>(0.0F);          // vxy_max, vz_max, hagl_min, hagl_max
+  std::vector<unsigned char> bytes = in.bytes();
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  hopnav::dds::Px4LocalPosition115Type type;
+  px4_msgs_1_15::msg::VehicleLocalPosition m;
+  ASSERT_TRUE(type.deserialize(&payload, &m));
+  const auto d = hopnav::messages::decode_px4_height(m);
+  ASSERT_TRUE(d.value) << d.reason;
+  EXPECT_DOUBLE_EQ(d.value->altitude_m, 72.5);
+  EXPECT_EQ(d.value->t_ns, 4000000);
+  m.dist_bottom_valid(false);
+  EXPECT_DOUBLE_EQ(hopnav::messages::decode_px4_height(m).value->altitude_m, 80.0);
+}
+
 // Only registered fixes go to EKF2: a position the flow carried is its own IMU again.
 TEST(Px4Messages, OnlyRegisteredFixesAreSent) {
   hopnav::Estimate e = a_fix();
@@ -179,6 +249,13 @@ TEST(Px4Messages, TopicNamesFollowTheReleaseAndNamespace) {
   EXPECT_EQ(t.sensor_combined, "rt/fmu/out/sensor_combined");
   EXPECT_EQ(t.local_position, "rt/fmu/out/vehicle_local_position");
   EXPECT_EQ(t.aux_global_position, "rt/fmu/in/aux_global_position");
+  EXPECT_FALSE(t.aux_is_v1);
+  EXPECT_FALSE(t.layout_1_15);
+  o.version = "1.15";  // the same names as 1.16's, in 1.15's own layouts
+  t = hopnav::px4_topics(o);
+  EXPECT_EQ(t.local_position, "rt/fmu/out/vehicle_local_position");
+  EXPECT_EQ(t.aux_global_position, "rt/fmu/in/aux_global_position");
+  EXPECT_TRUE(t.layout_1_15);
   EXPECT_FALSE(t.aux_is_v1);
   o.version = "1.17";
   EXPECT_EQ(hopnav::px4_topics(o).local_position, "rt/fmu/out/vehicle_local_position_v1");
