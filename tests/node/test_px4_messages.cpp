@@ -58,6 +58,13 @@ hopnav::Estimate a_fix() {
 
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
 
+// The serialised sample is the hand-built body, then alignment padding only.
+void expect_body(const std::vector<unsigned char>& got, const HandCdr& want) {
+  ASSERT_GE(got.size(), want.bytes().size());
+  EXPECT_EQ(std::vector<unsigned char>(got.begin(), got.begin() + static_cast<long>(want.bytes().size())), want.bytes());
+  for (size_t k = want.bytes().size(); k < got.size(); ++k) EXPECT_EQ(got[k], 0) << k;
+}
+
 }  // namespace
 
 // AuxGlobalPosition (PX4 1.18, MESSAGE_VERSION 1): 53 bytes.
@@ -76,10 +83,7 @@ TEST(Px4Messages, AuxGlobalPositionBytesAreTheFieldList) {
   EXPECT_EQ(want.body_size(), 53u);
   const auto got = serialised<px4_msgs::msg::AuxGlobalPositionPubSubType>(
       hopnav::messages::to_px4_aux_global_position(a_fix(), 3));
-  ASSERT_GE(got.size(), want.bytes().size());
-  EXPECT_EQ(std::vector<unsigned char>(got.begin(), got.begin() + static_cast<long>(want.bytes().size())), want.bytes());
-  // What follows the body is alignment padding only.
-  for (size_t k = want.bytes().size(); k < got.size(); ++k) EXPECT_EQ(got[k], 0) << k;
+  expect_body(got, want);
 }
 
 // VehicleGlobalPosition (PX4 1.16-1.17) on aux_global_position: 70 bytes.
@@ -106,9 +110,7 @@ TEST(Px4Messages, VehicleGlobalPositionBytesAreTheFieldList) {
   EXPECT_EQ(want.body_size(), 70u);
   const auto got = serialised<px4_msgs::msg::VehicleGlobalPositionPubSubType>(
       hopnav::messages::to_px4_global_position(a_fix()));
-  ASSERT_GE(got.size(), want.bytes().size());
-  EXPECT_EQ(std::vector<unsigned char>(got.begin(), got.begin() + static_cast<long>(want.bytes().size())), want.bytes());
-  for (size_t k = want.bytes().size(); k < got.size(); ++k) EXPECT_EQ(got[k], 0) << k;
+  expect_body(got, want);
 }
 
 // VehicleGlobalPosition as PX4 1.15 has it, on the same topic and under the
@@ -131,9 +133,7 @@ TEST(Px4Messages, VehicleGlobalPosition115BytesAreItsFieldList) {
       .put<std::uint8_t>(0);          // dead_reckoning
   EXPECT_EQ(want.body_size(), 62u);
   const auto got = serialised<hopnav::dds::Px4GlobalPosition115Type>(hopnav::messages::to_px4_1_15_global_position(a_fix()));
-  ASSERT_GE(got.size(), want.bytes().size());
-  EXPECT_EQ(std::vector<unsigned char>(got.begin(), got.begin() + static_cast<long>(want.bytes().size())), want.bytes());
-  for (size_t k = want.bytes().size(); k < got.size(); ++k) EXPECT_EQ(got[k], 0) << k;
+  expect_body(got, want);
 }
 
 // Both 1.15 types go on the wire under PX4's one name for every version.
