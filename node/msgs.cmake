@@ -8,6 +8,13 @@ set(HOPNAV_IDL_DIR ${PROJECT_SOURCE_DIR}/idl)
 set(HOPNAV_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
 file(GLOB_RECURSE HOPNAV_ALL_IDL CONFIGURE_DEPENDS ${HOPNAV_IDL_DIR}/*.idl)
 
+# One fastddsgen at a time: it preprocesses each IDL file into
+# /tmp/<file name>.cc, so two runs at once on files of the same name
+# (px4_msgs' and px4_msgs_1_15's VehicleGlobalPosition.idl) read each other's
+# and one wrote no PubSubTypes (a clean two-core build). Two builds of the
+# same IDL in different folders at the same moment can still collide there.
+set_property(GLOBAL APPEND PROPERTY JOB_POOLS hopnav_fastddsgen=1)
+
 set(HOPNAV_MSG_SOURCES "")
 foreach(package builtin_interfaces std_msgs geometry_msgs sensor_msgs geographic_msgs mavros_msgs hopnav_msgs px4_msgs px4_msgs_1_15)
   file(GLOB package_idl CONFIGURE_DEPENDS ${HOPNAV_IDL_DIR}/${package}/msg/*.idl)
@@ -25,6 +32,7 @@ foreach(package builtin_interfaces std_msgs geometry_msgs sensor_msgs geographic
     COMMAND ${FASTDDSGEN} -typeros2 -replace -I ${HOPNAV_IDL_DIR} -d ${out_dir} ${package_idl}
     DEPENDS ${HOPNAV_ALL_IDL}
     COMMENT "fastddsgen: ${package}"
+    JOB_POOL hopnav_fastddsgen
     VERBATIM)
 endforeach()
 
