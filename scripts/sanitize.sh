@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The test suite under sanitizers, in its own build folder:
 #   bash scripts/sanitize.sh address [CTEST ARGS]   # ASan + UBSan, the whole suite (build-asan/)
-#   bash scripts/sanitize.sh thread  [CTEST ARGS]   # TSan, the threaded parts: pipeline, node, HTTP (build-tsan/)
+#   bash scripts/sanitize.sh thread  [CTEST ARGS]   # TSan, the threaded parts: pipeline, search workers, map-cube maker, node, HTTP (build-tsan/)
 # Extra arguments go to ctest (e.g. -R Localizer). Exit code: ctest's.
 # Fast DDS, GDAL and OpenCV come from Debian uninstrumented: ASan still sees
 # every access hopnav makes; TSan cannot see their internal locking, so
@@ -12,7 +12,7 @@ KIND="${1:-}"
 shift || true
 case "$KIND" in
   address) FLAGS=address,undefined; OUT=build-asan; SUBSET=(); SCALE=3 ;;
-  thread) FLAGS=thread; OUT=build-tsan; SUBSET=(-R "LocalizerPipeline|SearchWorker|InputQueue|Node|Dashboard|FlightLog"); SCALE=10 ;;
+  thread) FLAGS=thread; OUT=build-tsan; SUBSET=(-R "LocalizerPipeline|SearchWorker|CfogMapCache|InputQueue|Node|Dashboard|FlightLog"); SCALE=10 ;;
   *) echo "usage: sanitize.sh address|thread [ctest args]" >&2; exit 2 ;;
 esac
 export HOPNAV_TEST_TIME_SCALE="${HOPNAV_TEST_TIME_SCALE:-$SCALE}"
