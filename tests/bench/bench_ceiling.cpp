@@ -19,6 +19,7 @@
 
 #include "hopnav/cli/args.hpp"
 #include "hopnav/config/hop_config.hpp"
+#include "hopnav/core/statistics.hpp"
 #include "hopnav/core/units.hpp"
 #include "hopnav/eval/evaluator.hpp"
 #include "hopnav/features/cfog_map_cache.hpp"
@@ -52,12 +53,6 @@ struct FrameResult {
   double distance_px = -1.0;  // the match from the truth; -1: no window or no peak
   std::string skipped;        // why no match ran
 };
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return -1.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))];
-}
 
 int run(int argc, char** argv) {
   if (argc < 2 || std::string(argv[1]) == "--help") {
@@ -153,8 +148,8 @@ int run(int argc, char** argv) {
   std::printf("fixed at the truth %.1f %% (of them > %.0f px off: %d); best place within 3 px %.1f %%, within %.0f px "
               "%.1f %%\n",
               share(fixed), kWrongPx, wrong, share(within3), kWrongPx, share(within6));
-  std::printf("score (1 - md) p25 / median / p75: %.3f / %.3f / %.3f\n", quantile(scores, 0.25),
-              quantile(scores, 0.5), quantile(scores, 0.75));
+  std::printf("score (1 - md) p25 / median / p75: %.3f / %.3f / %.3f\n", hopnav::percentile(scores, 25.0),
+              hopnav::percentile(scores, 50.0), hopnav::percentile(scores, 75.0));
   for (const auto& [reason, n] : refused) std::printf("refused %d (%s)\n", n, reason.c_str());
   for (const auto& [reason, n] : skipped) std::printf("not matched %d (%s)\n", n, reason.c_str());
 
