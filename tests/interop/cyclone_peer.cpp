@@ -295,11 +295,12 @@ int play_px4(dds_entity_t participant, const Px4Play& p) {
   Topic sensors(participant, px4_msgs_msg_SensorCombined_desc, fmu + "out/sensor_combined");
   const std::string positions_topic = fmu + "out/vehicle_local_position" + (local_v1 ? "_v1" : "");
   const std::string aux_topic = fmu + "in/aux_global_position" + (aux_v1 ? "_v1" : "");
-  const bool old = layout == Px4Layout::v1_15;
-  Topic positions = old ? Topic(participant, px4_msgs_1_15_msg_VehicleLocalPosition_desc, positions_topic,
-                                "px4_msgs::msg::dds_::VehicleLocalPosition_")
-                        : Topic(participant, px4_msgs_msg_VehicleLocalPosition_desc, positions_topic);
-  Topic aux = old ? Topic(participant, px4_msgs_1_15_msg_VehicleGlobalPosition_desc, aux_topic,
+  const bool layout_1_15 = layout == Px4Layout::v1_15;
+  Topic positions = layout_1_15 ? Topic(participant, px4_msgs_1_15_msg_VehicleLocalPosition_desc, positions_topic,
+                                        "px4_msgs::msg::dds_::VehicleLocalPosition_")
+                                : Topic(participant, px4_msgs_msg_VehicleLocalPosition_desc, positions_topic);
+  Topic aux = layout_1_15
+                  ? Topic(participant, px4_msgs_1_15_msg_VehicleGlobalPosition_desc, aux_topic,
                           "px4_msgs::msg::dds_::VehicleGlobalPosition_")
                   : Topic(participant, aux_v1 ? px4_msgs_msg_AuxGlobalPosition_desc : px4_msgs_msg_VehicleGlobalPosition_desc,
                           aux_topic);
@@ -352,7 +353,7 @@ int play_px4(dds_entity_t participant, const Px4Play& p) {
     } else if (e.kind == hopnav::TimelineEvent::Kind::altitude) {
       const auto h = static_cast<float>(d.altitude[e.index].altitude_m);
       const std::int64_t t_ns = d.altitude[e.index].t_ns;
-      if (old) {
+      if (layout_1_15) {
         const auto m = local_position<px4_msgs_1_15_msg_VehicleLocalPosition>(t_ns, h);
         dds_write(position_writer, &m);
       } else {
