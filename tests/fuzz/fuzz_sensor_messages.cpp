@@ -14,6 +14,16 @@
 #include "sensor_msgs/msg/ImuPubSubTypes.h"
 #include "sensor_msgs/msg/NavSatFixPubSubTypes.h"
 
+namespace {
+// A VehicleLocalPosition of either layout, parsed and, when it parses, decoded.
+template <typename PubSubType, typename Message>
+void decode_height(eprosima::fastrtps::rtps::SerializedPayload_t& payload) {
+  hopnav::dds::GuardedType<PubSubType> type;
+  Message msg;
+  if (type.deserialize(&payload, &msg)) (void)hopnav::messages::decode_px4_height(msg);
+}
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
   auto payload = hopnav::fuzz::payload_of(data + 1, size - 1);
@@ -52,15 +62,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     case 5: {
       // The next choice bit picks the layout: 1.16's or 1.15's.
       if ((data[0] / 6) % 2 == 0) {
-        hopnav::dds::GuardedType<px4_msgs::msg::VehicleLocalPositionPubSubType> type;
-        px4_msgs::msg::VehicleLocalPosition msg;
-        if (!type.deserialize(&payload, &msg)) return 0;
-        (void)hopnav::messages::decode_px4_height(msg);
+        decode_height<px4_msgs::msg::VehicleLocalPositionPubSubType, px4_msgs::msg::VehicleLocalPosition>(payload);
       } else {
-        hopnav::dds::GuardedType<hopnav::dds::Px4LocalPosition115Type> type;
-        px4_msgs_1_15::msg::VehicleLocalPosition msg;
-        if (!type.deserialize(&payload, &msg)) return 0;
-        (void)hopnav::messages::decode_px4_height(msg);
+        decode_height<hopnav::dds::Px4LocalPosition115Type, px4_msgs_1_15::msg::VehicleLocalPosition>(payload);
       }
       break;
     }
