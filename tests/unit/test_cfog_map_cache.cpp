@@ -140,6 +140,38 @@ TEST(CfogMapCache, BesideTheTrackingTheMakerThreadMakesTheTilesAroundTheSquare) 
   EXPECT_EQ(cache.tiles_made(), kAround + 1);
 }
 
+// A global answer's ground, asked for before any search goes there: the
+// maker makes its tiles, so the search that confirms the answer cubes no
+// cut-out of its own; without the maker nothing is made.
+TEST(CfogMapCache, APrefetchedAreaIsMadeBeforeAnySearchAsksForIt) {
+  const hopnav::Map& map = hopnav::test::demo_map();
+  const hopnav::CfogOptions o;
+  const cv::Rect square(400, 300, 232, 232);
+  hopnav::CfogMapCache without(map.grey(), map.valid(), o, 64u << 20, 128);
+  without.prefetch(square);
+  EXPECT_EQ(without.tiles_made(), 0u);
+  EXPECT_FALSE(without.holds(square));
+
+  hopnav::CfogMapCache cache(map.grey(), map.valid(), o, 64u << 20, 128);
+  cache.start_maker(19);
+  cache.prefetch(square);
+  for (int waited_ms = 0; !cache.holds(square) && waited_ms < 10000; waited_ms += 10) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(cache.holds(square));
+  const std::vector<cv::Mat> warm = cache.cube(square);
+  EXPECT_EQ(cache.areas_cubed(), 0u) << "no search cubed a cut-out of its own";
+  EXPECT_LT(worst_difference(warm, map.grey(), map.valid(), o, square), 1e-6);
+  // An area reaching past the map's edge asks for the part inside it.
+  cache.prefetch(cv::Rect(-100, -100, 232, 232));
+  const cv::Rect corner(0, 0, 132, 132);
+  for (int waited_ms = 0; !cache.holds(corner) && waited_ms < 10000; waited_ms += 10) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(cache.holds(corner));
+  cache.stop_maker();
+}
+
 TEST(CfogMapCache, StaysWithinItsBudgetAndGivesTheSameCubeAfterEvicting) {
   const MapWithAHole m = map_with_a_hole();
   const hopnav::CfogOptions o;

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 #include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/localizer/localizer.hpp"
@@ -188,6 +191,51 @@ TEST(SearchWorker, ResultsComeAtTheirFrameWhicheverThreadSearched) {
   EXPECT_EQ(b->result.position_px, a->result.position_px);
   EXPECT_EQ(b->result.md, a->result.md);
   threaded.stop_thread();
+}
+
+// The hook the localiser warms the map cache with: on the worker's thread,
+// once per threaded search, with the result its frame then collects; never in
+// the deterministic mode, where nothing runs beside the frames.
+TEST(SearchWorker, TheFoundHookSeesEachThreadedResultOnTheWorkersThread) {
+  const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  const Flight f = straight_flight(1, 100, 0.0);
+  hopnav::SearchWorkerOptions options;
+  options.apply_after_s = 1.0;
+  struct Seen {
+    std::mutex mutex;
+    std::vector<std::uint64_t> ids;
+    std::vector<std::thread::id> threads;
+  };
+  const auto hooked = [&](Seen& seen) {
+    auto worker = std::make_unique<hopnav::SearchWorker>(
+        std::make_unique<hopnav::GlobalSearcher>(demo_map(), config, std::vector<hopnav::HogOptions>{config.hog}),
+        options);
+    worker->on_found([&seen](const hopnav::GlobalSearchResult& r) {
+      const std::lock_guard<std::mutex> lock(seen.mutex);
+      seen.ids.push_back(r.id);
+      seen.threads.push_back(std::this_thread::get_id());
+    });
+    return worker;
+  };
+
+  Seen inline_seen;
+  auto deterministic = hooked(inline_seen);
+  deterministic->submit(first_frame_request(f, 1));
+  ASSERT_TRUE(deterministic->collect(frame_time(0) + kSecond).has_value());
+  EXPECT_TRUE(inline_seen.ids.empty());
+
+  Seen threaded_seen;
+  auto threaded = hooked(threaded_seen);
+  threaded->start_thread();
+  threaded->submit(first_frame_request(f, 7));
+  const auto collected = threaded->collect(frame_time(0) + kSecond);
+  threaded->stop_thread();
+  ASSERT_TRUE(collected.has_value());
+  const std::lock_guard<std::mutex> lock(threaded_seen.mutex);
+  ASSERT_EQ(threaded_seen.ids.size(), 1u);
+  EXPECT_EQ(threaded_seen.ids[0], 7u);
+  EXPECT_EQ(collected->result.id, 7u);
+  EXPECT_NE(threaded_seen.threads[0], std::this_thread::get_id());
 }
 
 // A barometer zeroed on a hilltop says 1600 m where the ground below is 2000 m

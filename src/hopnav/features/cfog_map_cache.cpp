@@ -63,6 +63,11 @@ void CfogMapCache::run_maker(int nice) {
   }
 }
 
+void CfogMapCache::prefetch(cv::Rect area) {
+  const cv::Rect inside = area & cv::Rect(0, 0, grey_.cols, grey_.rows);
+  if (!inside.empty()) queue_missing_around(inside);
+}
+
 bool CfogMapCache::queue_missing_around(cv::Rect area) {
   // The ground a track flies onto next: half a tile around the area.
   const int around = tile_px_ / 2;

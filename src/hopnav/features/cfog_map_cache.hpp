@@ -61,6 +61,11 @@ class CfogMapCache {
   // of area's size, equal to the planes cfog_cube gives for a cut-out of the
   // map holding `area` and cfog_reach_px around it.
   std::vector<cv::Mat> cube(cv::Rect area);
+  // Asks the maker for the missing tiles of `area` (clipped to the map) and
+  // the ground around it, before any search asks for them there: a global
+  // search's answer is confirmed on ground no track has flown. Nothing
+  // without the maker (deterministic mode), where cube() is the same anyway.
+  void prefetch(cv::Rect area);
   // A new frame: the next miss may make a tile again.
   void start_frame();
   // Every tile `area` touches is resident: cube(area) copies from them.

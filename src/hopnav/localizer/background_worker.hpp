@@ -3,6 +3,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -52,6 +53,11 @@ class BackgroundWorker {
     const std::lock_guard<std::mutex> lock(mutex_);
     started_ = 0;  // a request the thread had not taken is searched in collect()
   }
+
+  // Called on the worker's thread with each result as its search ends (the
+  // threaded mode only: what it does must not change any result, e.g. warm a
+  // cache the result's frame will read). Set before start_thread.
+  void on_found(std::function<void(const Result&)> hook) { on_found_ = std::move(hook); }
 
   // The inline schedule's: the search on the caller's thread, now (no thread
   // running; nothing pending).
@@ -121,6 +127,7 @@ class BackgroundWorker {
       started_ = request.id;
       lock.unlock();
       Result result = searcher_->search(request);
+      if (on_found_) on_found_(result);
       lock.lock();
       if (pending_ && pending_->id == result.id) result_ = std::move(result);
       changed_.notify_all();
@@ -129,6 +136,7 @@ class BackgroundWorker {
 
   std::unique_ptr<Searcher> searcher_;
   const SearchWorkerOptions options_;
+  std::function<void(const Result&)> on_found_;
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::optional<Request> pending_;

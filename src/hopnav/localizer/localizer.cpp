@@ -95,6 +95,17 @@ Localizer::Localizer(const Map& map, const HopConfig& config, std::shared_ptr<co
     static_cast<MatcherLayout&>(*layout) = std::move(*make_matcher_layout(map, config, hog, map_cubes_));
     layouts_.push_back(std::move(layout));
   }
+  if (map_cubes_) {
+    // Threaded: the frame due to apply an answer confirms it by a local match there,
+    // on ground whose map tiles no track has made: the maker makes them
+    // while the answer waits for its frame (apply_after_s).
+    const int side = hog_layouts_.front().window + config_.search.coarse_side + 2 * options_.frame_margin_px;
+    searches_.on_found([cubes = map_cubes_, side](const GlobalSearchResult& r) {
+      if (!r.fixed) return;
+      cubes->prefetch(cv::Rect(static_cast<int>(std::lround(r.position_px.x)) - side / 2,
+                               static_cast<int>(std::lround(r.position_px.y)) - side / 2, side, side));
+    });
+  }
 }
 
 bool Localizer::feed_attitude(std::int64_t t_ns, const Eigen::Quaterniond& q, const Eigen::Vector3d& rates) {
@@ -490,7 +501,7 @@ void Localizer::start_search_thread() {
   if (!background()) return;
   searches_.start_thread();
   heights_.start_thread();
-  if (map_cubes_) map_cubes_->start_maker(options_.search_worker.nice);
+  if (map_cubes_) map_cubes_->start_maker(options_.search_worker.maker_nice);
 }
 
 void Localizer::stop_search_thread() {
@@ -630,7 +641,13 @@ void Localizer::first_fix(FrameView& view, const FrameMotion& m, Estimate& e) {
   // The first fix comes from global search for every method, so that all
   // start from the same place (optical flow alone needs one too).
   if (background()) {
-    if (pending_ && pending_->result && apply_first_fix(view, e)) return;
+    if (pending_ && pending_->result) {
+      // The confirming local match is this frame's search.
+      const auto t = Clock::now();
+      const bool fixed = apply_first_fix(view, e);
+      e.times.search_ms += ms_since(t);
+      if (fixed) return;
+    }
     if (!pending_) request_global(view, m, track_.position_px, 0.0);
     return;
   }
@@ -692,7 +709,12 @@ void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimat
   }
   ++track_.failures;
   if (background()) {
-    if (pending_ && pending_->result && apply_reinit(view, near, e)) return;
+    if (pending_ && pending_->result) {
+      const auto t = Clock::now();
+      const bool fixed = apply_reinit(view, near, e);
+      e.times.search_ms += ms_since(t);
+      if (fixed) return;
+    }
     if (!pending_ && needs_reinit(near)) request_global(view, m, track_.position_px, reinit_radius_m(track_));
   } else if (needs_reinit(near) && reinitialise(view, m, near, e)) {
     return;

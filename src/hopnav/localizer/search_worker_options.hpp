@@ -26,6 +26,12 @@ struct SearchWorkerOptions {
   // running beside the node: 7 of 20 frames dropped). 0 shares the cores
   // fairly; a dedicated companion computer can afford more.
   int nice = 0;
+  // The CFOG map cache's tile maker's niceness (Linux, 0-19). No frame waits
+  // for a tile (a search on ground without its tiles cubes its own cut-out,
+  // equal values), so the maker can yield to everything: at the search
+  // thread's 0 it took a core from the frame that confirms a global answer,
+  // the moment it is handed that answer's ground (docs/node.md, latency).
+  int maker_nice = 19;
 
   void read(JsonReader& in);
   nlohmann::json to_json() const;
