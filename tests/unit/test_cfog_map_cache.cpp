@@ -154,21 +154,21 @@ TEST(CfogMapCache, APrefetchedAreaIsMadeBeforeAnySearchAsksForIt) {
 
   hopnav::CfogMapCache cache(map.grey(), map.valid(), o, 64u << 20, 128);
   cache.start_maker(19);
+  // Whether the maker has made every tile of `area` within 10 s.
+  const auto held_soon = [&cache](cv::Rect area) {
+    for (int waited_ms = 0; !cache.holds(area) && waited_ms < 10000; waited_ms += 10) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return cache.holds(area);
+  };
   cache.prefetch(square);
-  for (int waited_ms = 0; !cache.holds(square) && waited_ms < 10000; waited_ms += 10) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ASSERT_TRUE(cache.holds(square));
+  ASSERT_TRUE(held_soon(square));
   const std::vector<cv::Mat> warm = cache.cube(square);
   EXPECT_EQ(cache.areas_cubed(), 0u) << "no search cubed a cut-out of its own";
   EXPECT_LT(worst_difference(warm, map.grey(), map.valid(), o, square), 1e-6);
   // An area reaching past the map's edge asks for the part inside it.
   cache.prefetch(cv::Rect(-100, -100, 232, 232));
-  const cv::Rect corner(0, 0, 132, 132);
-  for (int waited_ms = 0; !cache.holds(corner) && waited_ms < 10000; waited_ms += 10) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  EXPECT_TRUE(cache.holds(corner));
+  EXPECT_TRUE(held_soon(cv::Rect(0, 0, 132, 132)));
   cache.stop_maker();
 }
 

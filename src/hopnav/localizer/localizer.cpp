@@ -550,11 +550,15 @@ std::optional<Localizer::Fix> Localizer::confirm_global(FrameView& view, const G
   candidate.position_px += r.position_px;
   candidate.covariance_m2 += fix_covariance(view, r.match);
   Fix fix;
+  // The confirming match is this frame's search (timed with its own).
+  const auto t = Clock::now();
   // Confirmed on this frame turned or scaled as the search's frame was (the
   // scales are tried unturned).
   const RectifiedFrame frame = r.scale != 1.0 ? scaled(view.frame, r.scale) : turned(view.frame, r.turn_deg);
   FrameView confirming{frame, view.layout, view.offset_px * r.scale, view.altitude_m * r.scale};
-  if (!match_near(confirming, candidate, e, &fix)) return std::nullopt;
+  const bool confirmed = match_near(confirming, candidate, e, &fix);
+  e.times.search_ms += ms_since(t);
+  if (!confirmed) return std::nullopt;
   fix.turn_deg = r.turn_deg;
   fix.ground_rise_m = ground_rise_found_m(view, r);
   // The frame reports the search that found the place (the local match
@@ -641,13 +645,7 @@ void Localizer::first_fix(FrameView& view, const FrameMotion& m, Estimate& e) {
   // The first fix comes from global search for every method, so that all
   // start from the same place (optical flow alone needs one too).
   if (background()) {
-    if (pending_ && pending_->result) {
-      // The confirming local match is this frame's search.
-      const auto t = Clock::now();
-      const bool fixed = apply_first_fix(view, e);
-      e.times.search_ms += ms_since(t);
-      if (fixed) return;
-    }
+    if (pending_ && pending_->result && apply_first_fix(view, e)) return;
     if (!pending_) request_global(view, m, track_.position_px, 0.0);
     return;
   }
@@ -709,12 +707,7 @@ void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimat
   }
   ++track_.failures;
   if (background()) {
-    if (pending_ && pending_->result) {
-      const auto t = Clock::now();
-      const bool fixed = apply_reinit(view, near, e);
-      e.times.search_ms += ms_since(t);
-      if (fixed) return;
-    }
+    if (pending_ && pending_->result && apply_reinit(view, near, e)) return;
     if (!pending_ && needs_reinit(near)) request_global(view, m, track_.position_px, reinit_radius_m(track_));
   } else if (needs_reinit(near) && reinitialise(view, m, near, e)) {
     return;
