@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "hopnav/config/hop_config.hpp"
 #include "hopnav/localizer/reinit_policy.hpp"
 
@@ -89,9 +91,49 @@ TEST(ReinitPolicy, NothingToFallBackToIsAcceptedAtOnce) {
   EXPECT_EQ(judge_reinit(c, LocalizerOptions{}), ReinitVerdict::accepted);
 }
 
+// CFOG's jumps (its score is no MD to hold against the track's), in figures
+// of the standard flights: levir-low frame 88, a wrong peak 217 px away at
+// PSR 4.04; levir-2date seed 3 frame 677, the right place 957 px from a wrong
+// track at PSR 9.97.
+ReinitCandidate cfog_jump(double psr) {
+  ReinitCandidate c = peak(957.0, 0.911, 1.0);
+  c.track_md_known = false;
+  c.track_lost = true;
+  c.psr = psr;
+  return c;
+}
+
+TEST(ReinitPolicy, AJumpMustStandOutOfItsSearchAreaMoreThanALocalFix) {
+  EXPECT_EQ(judge_reinit(cfog_jump(4.04), LocalizerOptions{}), ReinitVerdict::indistinct);
+  EXPECT_EQ(judge_reinit(cfog_jump(9.97), LocalizerOptions{}), ReinitVerdict::tentative);
+  LocalizerOptions off;
+  off.reinit_jump_min_psr = 0.0;
+  EXPECT_EQ(judge_reinit(cfog_jump(4.04), off), ReinitVerdict::tentative);
+}
+
+TEST(ReinitPolicy, ANearFixOrOneWithoutAPsrIsNotHeldToTheJumpsPsr) {
+  ReinitCandidate near = cfog_jump(4.04);
+  near.distance_px = 3.0;  // re-finds the lost track's own place
+  EXPECT_EQ(judge_reinit(near, LocalizerOptions{}), ReinitVerdict::accepted);
+  ReinitCandidate unknown = cfog_jump(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(judge_reinit(unknown, LocalizerOptions{}), ReinitVerdict::tentative);
+}
+
+TEST(ReinitPolicy, BothTestsHoldAJumpOnHogsScale) {
+  // Distinct enough, but no better than the track's place by the MD margin.
+  ReinitCandidate c = wrong_far_peak();
+  c.psr = 9.0;
+  EXPECT_EQ(judge_reinit(c, LocalizerOptions{}), ReinitVerdict::refused);
+  // Better by the margin, but not distinct.
+  c = peak(56.0, 0.282, 0.722);
+  c.psr = 4.5;
+  EXPECT_EQ(judge_reinit(c, LocalizerOptions{}), ReinitVerdict::indistinct);
+}
+
 TEST(ReinitPolicy, ThePapersPresetAcceptsEveryGlobalFix) {
   const LocalizerOptions paper = hopnav::HopConfig::from_preset("paper").localizer;
   EXPECT_EQ(judge_reinit(wrong_far_peak(), paper), ReinitVerdict::accepted);
+  EXPECT_EQ(judge_reinit(cfog_jump(3.0), paper), ReinitVerdict::accepted);
 }
 
 }  // namespace

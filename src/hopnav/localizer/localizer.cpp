@@ -592,9 +592,7 @@ bool Localizer::apply_reinit(FrameView& view, const NearTrack& near, Estimate& e
   }
   // The policy of the inline schedule, on the answer moved to this frame;
   // its confirmation is this frame's local match there.
-  if (judge_reinit(reinit_candidate(r.position_px + search.flown.position_px, r.md, near), options_) ==
-      ReinitVerdict::refused) {
-    count(Reason::reinit_not_better_than_track);
+  if (refuses(judge_reinit(reinit_candidate(r.position_px + search.flown.position_px, r.md, r.psr, near), options_))) {
     return false;
   }
   const std::optional<Fix> fix = confirm_global(view, r, search.flown, e);
@@ -607,17 +605,24 @@ bool Localizer::apply_reinit(FrameView& view, const NearTrack& near, Estimate& e
   return true;
 }
 
-ReinitCandidate Localizer::reinit_candidate(cv::Point2d fix_px, double md, const NearTrack& near) const {
+ReinitCandidate Localizer::reinit_candidate(cv::Point2d fix_px, double md, double psr, const NearTrack& near) const {
   // Held against the track as this frame's local search left it.
   ReinitCandidate c;
   c.distance_px = cv::norm(fix_px - near.track_px);
   c.reach_px = std::max(config_.search.coarse_side / 2.0, kRadiusSigmas * track_.sigma_m() * map_.px_per_m());
   c.md = md;
+  c.psr = psr;
   c.track_md_known = near.md_comparable;
   c.track_md = near.md;
   c.can_fall_back = held_by_flow_;
   c.track_lost = near.lost;
   return c;
+}
+
+bool Localizer::refuses(ReinitVerdict verdict) {
+  if (verdict == ReinitVerdict::refused) count(Reason::reinit_not_better_than_track);
+  if (verdict == ReinitVerdict::indistinct) count(Reason::reinit_jump_not_distinct);
+  return verdict == ReinitVerdict::refused || verdict == ReinitVerdict::indistinct;
 }
 
 double Localizer::reinit_radius_m(const Track& track) const {
@@ -717,10 +722,16 @@ void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimat
 
 Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMotion& m, Estimate& e) {
   // The local search's distance can be held against a re-initialisation's
-  // when both are the same matcher's: HOG MD for HOP, or the matcher's own
-  // for one that verifies the global peaks itself.
-  const bool comparable_with_reinit =
-      view.layout.matcher->on_global_md_scale() || view.layout.matcher->verifies_global_peaks();
+  // when both are HOG MDs (HOP's matcher). Not CFOG's, though it verifies the
+  // global peaks itself: across dates the right place scores no better than
+  // a wrong track's (levir-2date seed 3: 52 right jumps, 0.81-0.94 against
+  // the wrong track's 0.87-0.98, all refused by the margin); its jumps are
+  // held to reinit_jump_min_psr instead.
+  const bool comparable_with_reinit = view.layout.matcher->on_global_md_scale();
+  // A square off the map scored nothing: its MD of 1 is no measure of the
+  // track's place (the wrong track of levir-2date seed 3 flew off the map
+  // and refused the right place by it for 430 frames).
+  const auto scored = [&e] { return e.match_refused != Reason::registration_search_off_map; };
   NearTrack near;
   near.track_px = track_.position_px;
   near.lost = track_.state == TrackState::lost;
@@ -732,7 +743,7 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
   // The best MD the local search found near the track (its fix's, or the
   // rejected one's).
   near.md = e.md;
-  near.md_comparable = searched && comparable_with_reinit;
+  near.md_comparable = searched && comparable_with_reinit && scored();
   // A jump published only now that it is confirmed; a re-initialisation
   // published at once and not confirmed is gone back from.
   // (A confirmed lost fix is no reset; register_on_track cancels the
@@ -755,7 +766,7 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
     if (searched) {
       near.fixed = match_near(view, track_, e, &near.fix);
       near.md = e.md;
-      near.md_comparable = comparable_with_reinit;
+      near.md_comparable = comparable_with_reinit && scored();
     }
   }
   fallback_.reset();
@@ -832,13 +843,10 @@ bool Localizer::reinitialise(FrameView& view, const FrameMotion& m, const NearTr
     track_.state = TrackState::lost;
     return false;
   }
-  const ReinitCandidate c = reinit_candidate(fix.position_px, e.md, near);
+  const ReinitCandidate c = reinit_candidate(fix.position_px, e.md, e.psr, near);
   const ReinitVerdict verdict = judge_reinit(c, options_);
-  if (verdict == ReinitVerdict::refused) {
-    // Not lost: the track stands and the next frame tries again.
-    count(Reason::reinit_not_better_than_track);
-    return false;
-  }
+  // Refused, the track is not lost: it stands and the next frame tries again.
+  if (refuses(verdict)) return false;
   remember_md(view.layout, e.md);
   if (verdict == ReinitVerdict::tentative) {
     // The track as it stood (register_on_track put it where its local search looked).

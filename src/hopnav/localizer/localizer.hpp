@@ -260,8 +260,10 @@ class Localizer {
   std::optional<Fix> confirm_global(FrameView& view, const GlobalSearchResult& r, const Track& flown, Estimate& e);
   bool background() const { return options_.search_worker.schedule == "background"; }
   double reinit_radius_m(const Track& track) const;
-  // A global fix at fix_px (MD md) as the re-initialisation policy judges it.
-  ReinitCandidate reinit_candidate(cv::Point2d fix_px, double md, const NearTrack& near) const;
+  // A global fix at fix_px (MD md, PSR psr) as the re-initialisation policy judges it.
+  ReinitCandidate reinit_candidate(cv::Point2d fix_px, double md, double psr, const NearTrack& near) const;
+  // Counts a refused verdict by its reason; true when refused.
+  bool refuses(ReinitVerdict verdict);
 
   // One local match with the localiser's own tests on top (MD rise, gate).
   bool match_near(FrameView& view, const Track& track, Estimate& e, Fix* fix);

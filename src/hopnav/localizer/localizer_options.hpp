@@ -102,6 +102,17 @@ struct LocalizerOptions {
   // below the track's place in a two-date patch (0.54-0.70 vs 0.62-0.71);
   // the right place after the demo's 500 m kidnapping 0.44 below (0.28 vs 0.72).
   double reinit_jump_md_margin = 0.2;
+  // A re-initialisation beyond the local search's reach of the track must
+  // have a peak-to-sidelobe ratio of at least this (0: no such test). A jump
+  // is the best of ~10^6 places (a kilometre's radius at the global search's
+  // resolution) where a local fix is the best of ~10^3: the highest of N
+  // sidelobes of unit spread lies near sqrt(2 ln N) above their mean, 5.3
+  // against 3.7, so the local test's PSR 4 (cfog.min_psr) scales to ~6. On
+  // the six standard flights and five seeds more, every wrong jump candidate
+  // scored 3.0-5.1, every right one 5.8-18.8 (the CFOG scale, where the MD
+  // margin below refused them all: right places across dates score no
+  // better than the wrong track's).
+  double reinit_jump_min_psr = 6.0;
   // Re-initialisation searches within this radius of the track, or three
   // 1-sigmas if wider (0: the whole map). A global peak kilometres away from a
   // track the flow still holds is far likelier wrong than a kidnapping.

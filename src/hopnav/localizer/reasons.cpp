@@ -22,6 +22,7 @@ const char* name_of(Reason reason) {
     case Reason::global_fix_weak_psr: return "global_fix_weak_psr";
     case Reason::reinit_not_confirmed: return "reinit_not_confirmed";
     case Reason::reinit_not_better_than_track: return "reinit_not_better_than_track";
+    case Reason::reinit_jump_not_distinct: return "reinit_jump_not_distinct";
     case Reason::global_peak_not_verified: return "global_peak_not_verified";
     case Reason::first_fix_not_confirmed: return "first_fix_not_confirmed";
     case Reason::global_search_late: return "global_search_late";

@@ -30,6 +30,9 @@ enum class Reason {
   global_fix_weak_psr,
   reinit_not_confirmed,
   reinit_not_better_than_track,
+  // A re-initialisation's jump whose peak did not stand out of its search
+  // area enough (localizer.reinit_jump_min_psr): the track stands.
+  reinit_jump_not_distinct,
   global_peak_not_verified,
   first_fix_not_confirmed,
   global_search_late,
