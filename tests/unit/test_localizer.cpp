@@ -206,6 +206,57 @@ TEST(Localizer, KidnappedUavIsFoundAgainWithinFiveFrames) {
   EXPECT_LE(frames_to_recover("hop", 100.0), 5);
 }
 
+namespace {
+struct Kidnapping {
+  std::vector<hopnav::Estimate> estimates;
+  std::map<std::string, int> counts;
+  // The first frame registered within 50 m of the truth after the jump (0: none).
+  size_t recovered = 0;
+};
+
+// The straight demo flight kidnapped 500 m north at frame 6.
+Kidnapping fly_kidnapped(const hopnav::HopConfig& config) {
+  hopnav::Localizer loc(demo().map, config);
+  constexpr int kJumpAt = 6;
+  const Flight f = straight_flight(16, kJumpAt, 500.0);
+  Kidnapping out;
+  for (int k = 0; k < 16; ++k) {
+    feed_sensors(loc, k);
+    out.estimates.push_back(loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]));
+    const hopnav::Estimate& e = out.estimates.back();
+    const double error_m = cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
+    if (!out.recovered && k > kJumpAt && e.state == hopnav::TrackState::registered && error_m < 50.0) {
+      out.recovered = static_cast<size_t>(k);
+    }
+  }
+  out.counts = loc.rejected();
+  return out;
+}
+}  // namespace
+
+// A jump to the kidnapped UAV's place must stand out of its search area by
+// reinit_jump_min_psr: taken at a threshold just below its PSR, refused (and
+// counted) just above it, the track then kept as the flow carries it.
+TEST(LocalizerIntegrity, AJumpIsTakenOnlyWhenItsPeakStandsOutByTheJumpPsr) {
+  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  const Kidnapping taken = fly_kidnapped(config);
+  ASSERT_GT(taken.recovered, 0u);
+  const hopnav::Estimate& jump = taken.estimates[taken.recovered];
+  ASSERT_EQ(jump.level, hopnav::SearchLevel::global) << "the re-initialisation's place, confirmed";
+  EXPECT_GE(jump.psr, config.localizer.reinit_jump_min_psr);
+  EXPECT_EQ(taken.counts.count("reinit_jump_not_distinct"), 0u);
+
+  config.localizer.reinit_jump_min_psr = jump.psr + 0.1;
+  const Kidnapping refused = fly_kidnapped(config);
+  EXPECT_GE(refused.counts.at("reinit_jump_not_distinct"), 1);
+  EXPECT_EQ(refused.estimates[taken.recovered].resets, 0) << "no jump published";
+  EXPECT_NE(refused.estimates[taken.recovered].level, hopnav::SearchLevel::global);
+
+  config.localizer.reinit_jump_min_psr = jump.psr - 0.1;
+  const Kidnapping again = fly_kidnapped(config);
+  EXPECT_EQ(again.recovered, taken.recovered);
+}
+
 TEST(Localizer, AfterThirtySecondsWithoutFramesTheTrackIsFoundAgainByGlobalSearch) {
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   hopnav::Localizer loc(demo().map, config);
