@@ -724,14 +724,11 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
   // The local search's distance can be held against a re-initialisation's
   // when both are HOG MDs (HOP's matcher). Not CFOG's, though it verifies the
   // global peaks itself: across dates the right place scores no better than
-  // a wrong track's (levir-2date seed 3: 52 right jumps, 0.81-0.94 against
-  // the wrong track's 0.87-0.98, all refused by the margin); its jumps are
-  // held to reinit_jump_min_psr instead.
+  // a wrong track's (levir-2date seed 3: 67 right jumps at 0.81-0.94, all
+  // refused by the margin against the wrong track's 0.87-0.98, or its 1 where
+  // its square lay off the map and nothing was scored); its jumps are held
+  // to reinit_jump_min_psr instead.
   const bool comparable_with_reinit = view.layout.matcher->on_global_md_scale();
-  // A square off the map scored nothing: its MD of 1 is no measure of the
-  // track's place (the wrong track of levir-2date seed 3 flew off the map
-  // and refused the right place by it for 430 frames).
-  const auto scored = [&e] { return e.match_refused != Reason::registration_search_off_map; };
   NearTrack near;
   near.track_px = track_.position_px;
   near.lost = track_.state == TrackState::lost;
@@ -743,7 +740,7 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
   // The best MD the local search found near the track (its fix's, or the
   // rejected one's).
   near.md = e.md;
-  near.md_comparable = searched && comparable_with_reinit && scored();
+  near.md_comparable = searched && comparable_with_reinit;
   // A jump published only now that it is confirmed; a re-initialisation
   // published at once and not confirmed is gone back from.
   // (A confirmed lost fix is no reset; register_on_track cancels the
@@ -766,7 +763,7 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
     if (searched) {
       near.fixed = match_near(view, track_, e, &near.fix);
       near.md = e.md;
-      near.md_comparable = comparable_with_reinit && scored();
+      near.md_comparable = comparable_with_reinit;
     }
   }
   fallback_.reset();
