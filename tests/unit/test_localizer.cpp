@@ -257,6 +257,28 @@ TEST(LocalizerIntegrity, AJumpIsTakenOnlyWhenItsPeakStandsOutByTheJumpPsr) {
   EXPECT_EQ(again.recovered, taken.recovered);
 }
 
+// Only HOG's MD is held against a jump's (reinit_jump_md_margin): with a
+// margin no MD can meet, HOG's track refuses the kidnapped UAV's place, while
+// CFOG's, whose right places across dates score no better than a wrong
+// track's, takes it as before.
+TEST(LocalizerIntegrity, OnlyHogsMdIsHeldAgainstAJump) {
+  hopnav::HopConfig hog = hopnav::HopConfig::from_preset("hopnav");
+  hog.localizer.matcher = "hop";
+  ASSERT_GT(fly_kidnapped(hog).recovered, 0u) << "HOG finds the kidnapped UAV with the default margin";
+  hog.localizer.reinit_jump_md_margin = 1.0;
+  const Kidnapping held = fly_kidnapped(hog);
+  EXPECT_EQ(held.recovered, 0u);
+  EXPECT_GE(held.counts.at("reinit_not_better_than_track"), 1);
+
+  hopnav::HopConfig cfog = hopnav::HopConfig::from_preset("hopnav");
+  ASSERT_EQ(cfog.localizer.matcher, "cfog");
+  const size_t recovered = fly_kidnapped(cfog).recovered;
+  cfog.localizer.reinit_jump_md_margin = 1.0;
+  const Kidnapping taken = fly_kidnapped(cfog);
+  EXPECT_EQ(taken.recovered, recovered);
+  EXPECT_EQ(taken.counts.count("reinit_not_better_than_track"), 0u);
+}
+
 TEST(Localizer, AfterThirtySecondsWithoutFramesTheTrackIsFoundAgainByGlobalSearch) {
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   hopnav::Localizer loc(demo().map, config);
