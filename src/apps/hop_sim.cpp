@@ -1,4 +1,5 @@
 // hop-sim: renders a flight over real imagery into a dataset folder.
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 
@@ -7,11 +8,13 @@
 
 namespace {
 
-const char* kUsage = R"(usage: hop-sim SCENARIO.json OUT_DIR
+const char* kUsage = R"(usage: hop-sim SCENARIO.json OUT_DIR [--seed N]
 
 Renders the scenario's flight (../shared/docs/evaluation.md) into OUT_DIR:
 meta.json, cam0/ (frames), imu0/, alt0/, groundtruth/. Standard scenarios are
-in config/scenarios/. Same scenario and seed, same dataset.
+in config/scenarios/. Same scenario and seed, same dataset. --seed draws the
+same flight's noise anew (another draw of every random error source) instead
+of the scenario's own seed.
 )";
 
 int run(int argc, char** argv) {
@@ -19,11 +22,13 @@ int run(int argc, char** argv) {
     std::cout << kUsage;
     return 0;
   }
-  if (argc != 3) {
+  if (argc < 3) {
     std::cerr << kUsage;
     return 1;
   }
-  const hopnav::Scenario scenario = hopnav::Scenario::load(argv[1]);
+  const hopnav::cli::Args args(argc - 2, argv + 2, {"seed"});
+  hopnav::Scenario scenario = hopnav::Scenario::load(argv[1]);
+  if (args.has("seed")) scenario.seed = static_cast<unsigned>(args.integer("seed", scenario.seed, 0, UINT32_MAX));
   std::fprintf(stderr, "hop-sim: scenario '%s', seed %u -> %s\n", scenario.name.c_str(), scenario.seed, argv[2]);
   int last_percent = -1;
   const auto summary = hopnav::simulate(scenario, argv[2], [&](int done, int total) {

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Renders one standard scenario with several seeds (other draws of every
+# random error source and of the synthetic relief) and evaluates each:
+#   scripts/evaluate-draws.sh levir-2date 1,2,3 [hop-eval options...]
+#   scripts/evaluate-draws.sh levir-low 2,3 --methods of_only,hop,hop_dem
+# writes build/eval/<scenario>/draws/seed-<N>/{dataset/,report.json,eval.txt}
+# and prints, per seed, hop-eval's table, its first fixes and its rejections:
+# where most frames fail, one seed's figures are one draw (evaluation.md,
+# "How much one run says").
+set -euo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+if [ $# -lt 2 ]; then
+  echo "usage: $0 SCENARIO SEED[,SEED...] [hop-eval options]   (scenarios: $(cd "$here/config/scenarios" && ls *.json | sed 's/.json//' | tr '\n' ' '))" >&2
+  exit 1
+fi
+name="$1"; seeds="$2"; shift 2
+scenario="$here/config/scenarios/$name.json"
+[ -f "$scenario" ] || { echo "no scenario $scenario" >&2; exit 1; }
+[[ "$seeds" =~ ^[0-9]+(,[0-9]+)*$ ]] || { echo "seeds must be numbers separated by commas, not '$seeds'" >&2; exit 1; }
+[ -x "$here/build/bin/hop-eval" ] || bash "$here/scripts/build.sh"
+
+IFS=',' read -r -a seed_list <<< "$seeds"
+for seed in "${seed_list[@]}"; do
+  out="$here/build/eval/$name/draws/seed-$seed"
+  rm -rf "$out/dataset"
+  mkdir -p "$out"
+  echo "== $name, seed $seed: rendering" >&2
+  "$here/build/bin/hop-sim" "$scenario" "$out/dataset" --seed "$seed" > "$out/render.txt"
+  echo "== $name, seed $seed: evaluating" >&2
+  "$here/build/bin/hop-eval" "$out/dataset" --json "$out/report.json" "$@" > "$out/eval.txt"
+done
+
+for seed in "${seed_list[@]}"; do
+  out="$here/build/eval/$name/draws/seed-$seed"
+  echo
+  echo "## $name, seed $seed ($out)"
+  # The table (from its header to the blank line after it), the first fixes
+  # and the counted rejections.
+  sed -n '/^method /,/^$/p' "$out/eval.txt"
+  grep -E '^first fix|rejected' "$out/eval.txt" || true
+done
