@@ -1,7 +1,5 @@
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,29 +8,16 @@
 #include <unistd.h>
 
 #include "hopnav/geo/map_builder.hpp"
+#include "support/command_run.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-};
+using CliRun = hopnav::test::CommandRun;
 
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(HOP_LOCATE_BIN) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+CliRun run(const std::string& args) { return hopnav::test::run_command(std::string(HOP_LOCATE_BIN) + " " + args); }
 
 class HopLocate : public ::testing::Test {
  protected:

@@ -1,37 +1,22 @@
 // hop-sim as a user runs it: the scenario's seed, or another draw of the same
 // flight with --seed (scripts/evaluate-draws.sh renders its seeds so).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "support/command_run.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-};
+using CliRun = hopnav::test::CommandRun;
 
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(HOP_SIM_BIN) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+CliRun run(const std::string& args) { return hopnav::test::run_command(std::string(HOP_SIM_BIN) + " " + args); }
 
 class HopSimCli : public ::testing::Test {
  protected:
