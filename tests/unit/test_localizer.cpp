@@ -68,31 +68,53 @@ void feed_sensors(hopnav::Localizer& loc, int k, double altitude_m = 2000.0,
   }
 }
 
+// The straight demo flight kidnapped `jump_m` north at frame kKidnapAt.
+constexpr int kKidnapAt = 6;
+struct Kidnapping {
+  std::vector<hopnav::Estimate> estimates;
+  std::vector<double> error_m;  // each estimate's, from the truth
+  std::map<std::string, int> counts;
+  // The first frame from the kidnapping on registered within 50 m of the truth (-1: none).
+  int recovered = -1;
+};
+
+Kidnapping fly_kidnapped(const hopnav::HopConfig& config, double jump_m = 500.0) {
+  hopnav::Localizer loc(demo().map, config);
+  const Flight f = straight_flight(16, kKidnapAt, jump_m);
+  Kidnapping out;
+  for (int k = 0; k < 16; ++k) {
+    feed_sensors(loc, k);
+    out.estimates.push_back(loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]));
+    const hopnav::Estimate& e = out.estimates.back();
+    out.error_m.push_back(cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m());
+    if (out.recovered < 0 && k >= kKidnapAt && e.state == hopnav::TrackState::registered && out.error_m.back() < 50.0) {
+      out.recovered = k;
+    }
+  }
+  out.counts = loc.rejected();
+  return out;
+}
+
 int frames_to_recover(const std::string& method, double jump_m) {
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   hopnav::HopConfig method_config = config;
   method_config.localizer = hopnav::method_options(method, config.localizer);
-  hopnav::Localizer loc(demo().map, method_config);
-  const int jump_at = 6;
-  const Flight f = straight_flight(16, jump_at, jump_m);
-  for (int k = 0; k < 16; ++k) {
-    feed_sensors(loc, k);
-    const hopnav::Estimate e = loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]);
+  const Kidnapping f = fly_kidnapped(method_config, jump_m);
+  const int last = f.recovered >= 0 ? f.recovered : static_cast<int>(f.estimates.size()) - 1;
+  for (int k = 0; k <= last; ++k) {
+    const hopnav::Estimate& e = f.estimates[static_cast<size_t>(k)];
     EXPECT_TRUE(e.accepted) << hopnav::name_of(e.reason);
-    const double error_m = cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
     if (k == 0) {
       // The first fix's global search runs beside the tracking; the next
       // frame applies it.
       EXPECT_EQ(e.state, hopnav::TrackState::initialising);
       EXPECT_TRUE(e.global_search_running);
-    } else if (k < jump_at) {
+    } else if (k < kKidnapAt) {
       EXPECT_EQ(e.state, hopnav::TrackState::registered) << k;
-      EXPECT_LT(error_m, 50.0) << k;
-    } else if (e.state == hopnav::TrackState::registered && error_m < 50.0) {
-      return k - jump_at;
+      EXPECT_LT(f.error_m[static_cast<size_t>(k)], 50.0) << k;
     }
   }
-  return 1000;
+  return f.recovered >= 0 ? f.recovered - kKidnapAt : 1000;
 }
 
 }  // namespace
@@ -206,33 +228,6 @@ TEST(Localizer, KidnappedUavIsFoundAgainWithinFiveFrames) {
   EXPECT_LE(frames_to_recover("hop", 100.0), 5);
 }
 
-namespace {
-struct Kidnapping {
-  std::vector<hopnav::Estimate> estimates;
-  std::map<std::string, int> counts;
-  // The first frame registered within 50 m of the truth after the jump (0: none).
-  size_t recovered = 0;
-};
-
-// The straight demo flight kidnapped 500 m north at frame 6.
-Kidnapping fly_kidnapped(const hopnav::HopConfig& config) {
-  hopnav::Localizer loc(demo().map, config);
-  constexpr int kJumpAt = 6;
-  const Flight f = straight_flight(16, kJumpAt, 500.0);
-  Kidnapping out;
-  for (int k = 0; k < 16; ++k) {
-    feed_sensors(loc, k);
-    out.estimates.push_back(loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]));
-    const hopnav::Estimate& e = out.estimates.back();
-    const double error_m = cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
-    if (!out.recovered && k > kJumpAt && e.state == hopnav::TrackState::registered && error_m < 50.0) {
-      out.recovered = static_cast<size_t>(k);
-    }
-  }
-  out.counts = loc.rejected();
-  return out;
-}
-}  // namespace
 
 // A jump to the kidnapped UAV's place must stand out of its search area by
 // reinit_jump_min_psr: taken at a threshold just below its PSR, refused (and
@@ -240,8 +235,8 @@ Kidnapping fly_kidnapped(const hopnav::HopConfig& config) {
 TEST(LocalizerIntegrity, AJumpIsTakenOnlyWhenItsPeakStandsOutByTheJumpPsr) {
   hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   const Kidnapping taken = fly_kidnapped(config);
-  ASSERT_GT(taken.recovered, 0u);
-  const hopnav::Estimate& jump = taken.estimates[taken.recovered];
+  ASSERT_GE(taken.recovered, 0);
+  const hopnav::Estimate& jump = taken.estimates[static_cast<size_t>(taken.recovered)];
   ASSERT_EQ(jump.level, hopnav::SearchLevel::global) << "the re-initialisation's place, confirmed";
   EXPECT_GE(jump.psr, config.localizer.reinit_jump_min_psr);
   EXPECT_EQ(taken.counts.count("reinit_jump_not_distinct"), 0u);
@@ -249,8 +244,8 @@ TEST(LocalizerIntegrity, AJumpIsTakenOnlyWhenItsPeakStandsOutByTheJumpPsr) {
   config.localizer.reinit_jump_min_psr = jump.psr + 0.1;
   const Kidnapping refused = fly_kidnapped(config);
   EXPECT_GE(refused.counts.at("reinit_jump_not_distinct"), 1);
-  EXPECT_EQ(refused.estimates[taken.recovered].resets, 0) << "no jump published";
-  EXPECT_NE(refused.estimates[taken.recovered].level, hopnav::SearchLevel::global);
+  EXPECT_EQ(refused.estimates[static_cast<size_t>(taken.recovered)].resets, 0) << "no jump published";
+  EXPECT_NE(refused.estimates[static_cast<size_t>(taken.recovered)].level, hopnav::SearchLevel::global);
 
   config.localizer.reinit_jump_min_psr = jump.psr - 0.1;
   const Kidnapping again = fly_kidnapped(config);
@@ -264,15 +259,15 @@ TEST(LocalizerIntegrity, AJumpIsTakenOnlyWhenItsPeakStandsOutByTheJumpPsr) {
 TEST(LocalizerIntegrity, OnlyHogsMdIsHeldAgainstAJump) {
   hopnav::HopConfig hog = hopnav::HopConfig::from_preset("hopnav");
   hog.localizer.matcher = "hop";
-  ASSERT_GT(fly_kidnapped(hog).recovered, 0u) << "HOG finds the kidnapped UAV with the default margin";
+  ASSERT_GE(fly_kidnapped(hog).recovered, 0) << "HOG finds the kidnapped UAV with the default margin";
   hog.localizer.reinit_jump_md_margin = 1.0;
   const Kidnapping held = fly_kidnapped(hog);
-  EXPECT_EQ(held.recovered, 0u);
+  EXPECT_EQ(held.recovered, -1);
   EXPECT_GE(held.counts.at("reinit_not_better_than_track"), 1);
 
   hopnav::HopConfig cfog = hopnav::HopConfig::from_preset("hopnav");
   ASSERT_EQ(cfog.localizer.matcher, "cfog");
-  const size_t recovered = fly_kidnapped(cfog).recovered;
+  const int recovered = fly_kidnapped(cfog).recovered;
   cfog.localizer.reinit_jump_md_margin = 1.0;
   const Kidnapping taken = fly_kidnapped(cfog);
   EXPECT_EQ(taken.recovered, recovered);
