@@ -21,6 +21,7 @@
 #include "hopnav/geo/strip_warper.hpp"
 #include "hopnav/geo/terrain_io.hpp"
 #include "hopnav/search/map_pyramid.hpp"
+#include "support/command_run.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -350,43 +351,31 @@ TEST_F(MapIngest, AnAreaCutsTheMapToIt) {
 
 namespace {
 
-struct ToolRun {
-  int status = -1;
-  std::string output;
-};
+using ToolRun = hopnav::test::CommandRun;
 
-ToolRun run(const std::string& command) {
-  ToolRun r;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[512];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) r.output += buffer;
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+ToolRun run(const std::string& command) { return hopnav::test::run_command(command); }
 
 TEST_F(MapIngest, TheMapToolIngestsReusesDescribesAndRefuses) {
   const std::string tool = HOPNAV_MAP_BIN;
   const std::string out = at("demo.hopmap");
   const ToolRun first = run(tool + " ingest " + hopnav::test::demo_map_raster() + " --px-per-m 0.1 --out " + out);
-  ASSERT_EQ(first.status, 0) << first.output;
-  EXPECT_NE(first.output.find("resampling 100 %"), std::string::npos) << first.output;  // progress in a log
-  EXPECT_NE(first.output.find("wrote " + out + ": 785 x 785 px at 0.1 px/m, coverage 93.8 %"), std::string::npos)
-      << first.output;
+  ASSERT_EQ(first.exit_code, 0) << first.out;
+  EXPECT_NE(first.out.find("resampling 100 %"), std::string::npos) << first.out;  // progress in a log
+  EXPECT_NE(first.out.find("wrote " + out + ": 785 x 785 px at 0.1 px/m, coverage 93.8 %"), std::string::npos)
+      << first.out;
   const ToolRun again = run(tool + " ingest " + hopnav::test::demo_map_raster() + " --px-per-m 0.1 --out " + out);
-  EXPECT_NE(again.output.find("reused (same inputs)"), std::string::npos) << again.output;
+  EXPECT_NE(again.out.find("reused (same inputs)"), std::string::npos) << again.out;
   const ToolRun info = run(tool + " info " + out);
-  ASSERT_EQ(info.status, 0) << info.output;
-  EXPECT_NE(info.output.find("785 x 785 px (0.6 Mpx)"), std::string::npos) << info.output;
-  EXPECT_NE(info.output.find("resolution   0.1 px/m"), std::string::npos) << info.output;
-  EXPECT_NE(info.output.find(hopnav::test::demo_map_raster()), std::string::npos) << info.output;
-  EXPECT_NE(info.output.find("\"stretch\""), std::string::npos) << info.output;
+  ASSERT_EQ(info.exit_code, 0) << info.out;
+  EXPECT_NE(info.out.find("785 x 785 px (0.6 Mpx)"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("resolution   0.1 px/m"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find(hopnav::test::demo_map_raster()), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("\"stretch\""), std::string::npos) << info.out;
   const ToolRun bad = run(tool + " ingest " + at("missing.tif") + " --px-per-m 1 --out " + at("x.hopmap"));
-  EXPECT_EQ(bad.status, 1);
-  EXPECT_NE(bad.output.find("missing.tif' does not exist"), std::string::npos) << bad.output;
-  EXPECT_EQ(run(tool + " ingest --out " + at("x.hopmap")).status, 1);
-  EXPECT_EQ(run(tool + " info " + hopnav::test::demo_map_raster()).status, 1);
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.out.find("missing.tif' does not exist"), std::string::npos) << bad.out;
+  EXPECT_EQ(run(tool + " ingest --out " + at("x.hopmap")).exit_code, 1);
+  EXPECT_EQ(run(tool + " info " + hopnav::test::demo_map_raster()).exit_code, 1);
 }
 
 }  // namespace
@@ -475,16 +464,16 @@ TEST_F(MapIngest, AMapFileMadeWithADemHoldsItAndTheLocaliserTakesIt) {
   const std::string tool = HOPNAV_MAP_BIN;
   const ToolRun made = run(tool + " ingest " + hopnav::test::demo_map_raster() + " --px-per-m 0.1 --dem " +
                            at("dem.tif") + " --out " + at("t.hopmap"));
-  ASSERT_EQ(made.status, 0) << made.output;
+  ASSERT_EQ(made.exit_code, 0) << made.out;
   const ToolRun info = run(tool + " info " + at("t.hopmap"));
-  EXPECT_NE(info.output.find("terrain      " + std::to_string(dem_grid.width) + " x " +
+  EXPECT_NE(info.out.find("terrain      " + std::to_string(dem_grid.width) + " x " +
                              std::to_string(dem_grid.height) + " posts every 10 m from " + at("dem.tif")),
             std::string::npos)
-      << info.output;
+      << info.out;
   const ToolRun missing = run(tool + " ingest " + hopnav::test::demo_map_raster() + " --px-per-m 0.1 --dem " +
                               at("none.tif") + " --out " + at("u.hopmap"));
-  EXPECT_EQ(missing.status, 1);
-  EXPECT_NE(missing.output.find("none.tif' does not exist"), std::string::npos) << missing.output;
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.out.find("none.tif' does not exist"), std::string::npos) << missing.out;
 }
 
 }  // namespace
