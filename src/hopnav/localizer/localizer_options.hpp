@@ -109,9 +109,10 @@ struct LocalizerOptions {
   // sidelobes of unit spread lies near sqrt(2 ln N) above their mean, 5.3
   // against 3.7, so the local test's PSR 4 (cfog.min_psr) scales to ~6. On
   // the six standard flights and five seeds more, every wrong jump candidate
-  // (100-570 m off) scored 3.0-5.1, the right ones 5.4-18.8 (levir-2date
-  // seed 3's, which the MD margin above had all refused: across dates a
-  // right place's CFOG score is no better than a wrong track's).
+  // (one 10 m off, the rest 100-570 m) scored 3.0-5.1, the right ones
+  // 5.4-18.8 (levir-2date seed 3's, which the MD margin above had all
+  // refused: across dates a right place's CFOG score is no better than a
+  // wrong track's).
   double reinit_jump_min_psr = 6.0;
   // Re-initialisation searches within this radius of the track, or three
   // 1-sigmas if wider (0: the whole map). A global peak kilometres away from a
