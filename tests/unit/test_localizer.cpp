@@ -558,9 +558,11 @@ struct BaroFlight {
 // `schedule`: localizer.search_worker's ("inline": the height search runs on
 // the frame whose local search failed); `threaded`: the searches on their
 // own threads.
+// `relief_drift`: localizer.flow_drift_from_heights (the preset's true).
 BaroFlight fly_baro_high(const Flight& f, double search_percent, bool ahead, const std::string& schedule = "inline",
-                         bool threaded = false) {
+                         bool threaded = false, bool relief_drift = true) {
   hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  config.localizer.flow_drift_from_heights = relief_drift;
   config.localizer.search_worker.schedule = schedule;
   config.localizer.height_search_percent = search_percent;
   hopnav::Localizer loc(demo().map, config);
@@ -638,6 +640,44 @@ TEST(LocalizerHeight, FailedLocalSearchFindsTheHeightAboveTheGroundAndCorrectsTh
   // Each failed local search is counted with the matcher's reason.
   EXPECT_GE(unsearched.counted("registration_match_weak") + unsearched.counted("registration_match_not_distinct"),
             kBaroFrames - kBaroRiseAt - 2);
+}
+
+// A height found 20 % off says the flow's steps had been scaled as far off:
+// from then on a track the flow carries grows its sigma by that share of its
+// distance from the fix too (in quadrature with the rest), and nothing else
+// changes. Before the first height found the two runs are the same. The UAV
+// is kidnapped 500 m at frame 8, after the heights were found, so that the
+// flow carries the track over the frames after it.
+TEST(LocalizerHeight, AHeightFoundGrowsThePredictionsSigmaByTheReliefsShareOfTheDistanceFromTheFix) {
+  const Flight f = straight_flight(kBaroFrames, kBaroFrames - 4, 500.0);
+  const BaroFlight with = fly_baro_high(f, 20.0, false, "inline", false, true);
+  const BaroFlight without = fly_baro_high(f, 20.0, false, "inline", false, false);
+  const int corrected = first_corrected_frame(with);
+  ASSERT_GE(corrected, kBaroRiseAt);
+  ASSERT_EQ(with.estimates.size(), without.estimates.size());
+  int grown = 0;  // predicted frames whose sigma grew more with the relief's drift
+  for (size_t k = 0; k < with.estimates.size(); ++k) {
+    const hopnav::Estimate& a = with.estimates[k];
+    const hopnav::Estimate& b = without.estimates[k];
+    EXPECT_EQ(a.state, b.state) << k;
+    EXPECT_EQ(a.map_px, b.map_px) << k;
+    const double sigma_with = hopnav::horizontal_sigma_m(a.covariance_en_m2);
+    const double sigma_without = hopnav::horizontal_sigma_m(b.covariance_en_m2);
+    std::printf("frame %zu %s: sigma %.2f m with the relief's drift, %.2f m without\n", k,
+                a.state == hopnav::TrackState::registered ? "registered" : "predicted", sigma_with, sigma_without);
+    if (static_cast<int>(k) < corrected || a.state == hopnav::TrackState::registered) {
+      EXPECT_DOUBLE_EQ(sigma_with, sigma_without) << k;
+    } else {
+      // The kidnapped frame itself has no flow step, so no distance flown.
+      EXPECT_GE(sigma_with, sigma_without) << k;
+      if (sigma_with > sigma_without) ++grown;
+    }
+  }
+  EXPECT_GE(grown, 2);
+  // Three flow steps of ~115 m: the 3 % alone adds ~10 m, the heights found
+  // (10-20 % off) several times that.
+  EXPECT_GT(hopnav::horizontal_sigma_m(with.estimates.back().covariance_en_m2),
+            1.5 * hopnav::horizontal_sigma_m(without.estimates.back().covariance_en_m2));
 }
 
 // With the stages pipelined, a frame's motion stage runs before the previous

@@ -7,6 +7,7 @@
 
 #include "hopnav/eval/evaluator.hpp"
 #include "hopnav/features/cfog.hpp"
+#include "hopnav/localizer/relief_drift.hpp"
 #include "hopnav/localizer/uncertainty.hpp"
 #include "hopnav/search/peak_covariance.hpp"
 #include "support/demo_maps.hpp"
@@ -120,6 +121,23 @@ TEST(Uncertainty, FixScatterMeasuresTheFixesSigma) {
 // A window of vertical stripes is found across them but not along them: its
 // covariance is open along the stripes; a window of real imagery (the demo's
 // Sentinel-2 map) is held in both directions.
+// The relief's drift is the RMS of the heights found over the heights the
+// frames were rectified at; none found, none; a height it cannot use is
+// not counted.
+TEST(Uncertainty, ReliefDriftIsTheRmsOfTheHeightsFoundOverTheHeights) {
+  hopnav::ReliefDrift relief;
+  EXPECT_EQ(relief.fraction(), 0.0);
+  relief.add(8.0, 80.0);    // the ground 8 m above what the frames assumed: 10 %
+  EXPECT_NEAR(relief.fraction(), 0.10, 1e-12);
+  relief.add(-24.0, 60.0);  // 24 m below: 40 %
+  EXPECT_NEAR(relief.fraction(), std::sqrt((0.1 * 0.1 + 0.4 * 0.4) / 2.0), 1e-12);
+  relief.add(std::nan(""), 80.0);
+  relief.add(5.0, 0.0);
+  relief.add(5.0, -10.0);
+  EXPECT_EQ(relief.found(), 2);
+  EXPECT_NEAR(relief.fraction(), std::sqrt((0.1 * 0.1 + 0.4 * 0.4) / 2.0), 1e-12);
+}
+
 TEST(Uncertainty, CfogCovarianceIsWideAlongAnEdge) {
   const hopnav::CfogOptions o;
   const cv::Mat textured = hopnav::test::demo_map().grey()(cv::Rect(360, 340, 136, 136)).clone();

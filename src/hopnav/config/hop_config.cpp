@@ -54,6 +54,10 @@ HopConfig HopConfig::from_preset(const std::string& name) {
     // Before a first fix the ground under the vehicle is unknown, DEM or
     // not: 30 % is 30 m of relief since take-off under 100 m.
     c.localizer.first_fix_height_percent = 30.0;
+    // A height found off by 10-30 % says the flow's steps were scaled as far
+    // off: a track the flow carries over such ground drifts by that share
+    // (levir-hills seed 2: 45 m off with a 6 m sigma from the 3 % alone).
+    c.localizer.flow_drift_from_heights = true;
     // A lost track's drifted prediction makes its local fix a draw as much
     // as a find (levir-low: one wrong fix 47 m off held the track there).
     c.localizer.confirm_lost_fixes = true;

@@ -173,6 +173,9 @@ void Localizer::grow(Track& track, double step_sigma_m, double step_m) const {
 void Localizer::carry(Track& track, const FrameMotion& m) const {
   track.position_px += m.step_px;
   grow(track, m.step_sigma_m, cv::norm(m.step_px) / map_.px_per_m());
+  if (options_.flow_drift_from_heights) {
+    track.relief_drift_m = relief_drift_.fraction() * cv::norm(track.position_px - track.fixed_px) / map_.px_per_m();
+  }
 }
 
 cv::Matx22d Localizer::fix_covariance(const FrameView& view, const LocalMatch& match) const {
@@ -186,12 +189,15 @@ cv::Matx22d Localizer::fix_covariance(const FrameView& view, const LocalMatch& m
 }
 
 void Localizer::mark_fixed(const Fix& fix) {
-  track_ = Track{TrackState::registered, fix.position_px, fix.covariance_m2, 0.0, 0};
+  track_ = Track{TrackState::registered, fix.position_px, fix.covariance_m2, 0.0, 0, fix.position_px, 0.0};
   heights_.cancel();  // a height search of the track before it no longer applies
   // The frames after it are rectified with the heading the fix found.
   if (fix.turn_deg != 0.0) heading_turn_deg_ = heading_turn_deg_ + fix.turn_deg;
   // ... and the height above the ground it found.
-  if (fix.ground_rise_m != 0.0) ground_rise_m_ = ground_rise_m_ + fix.ground_rise_m;
+  if (fix.ground_rise_m != 0.0) {
+    relief_drift_.add(fix.ground_rise_m, fix.rectified_height_m);
+    ground_rise_m_ = ground_rise_m_ + fix.ground_rise_m;
+  }
   held_by_flow_ = true;
 }
 
@@ -303,7 +309,7 @@ bool Localizer::global_fix(FrameView& view, const FrameMotion& m, cv::Point2d ne
   e.psr = r.psr;
   if (r.reason != Reason::none) count(r.reason);
   if (!r.fixed) return false;
-  *fix = Fix{r.position_px, fix_covariance(view, r.match), r.turn_deg, ground_rise_found_m(view, r)};
+  *fix = Fix{r.position_px, fix_covariance(view, r.match), r.turn_deg, ground_rise_found_m(view, r), view.altitude_m};
   return true;
 }
 
@@ -548,6 +554,7 @@ std::optional<Localizer::Fix> Localizer::confirm_global(FrameView& view, const G
   // Where the search's answer is now, as uncertain as the fix and the flow since.
   Track candidate = flown;
   candidate.position_px += r.position_px;
+  candidate.fixed_px += r.position_px;
   candidate.covariance_m2 += fix_covariance(view, r.match);
   Fix fix;
   // The confirming match is this frame's search (timed with its own).
@@ -561,6 +568,7 @@ std::optional<Localizer::Fix> Localizer::confirm_global(FrameView& view, const G
   if (!confirmed) return std::nullopt;
   fix.turn_deg = r.turn_deg;
   fix.ground_rise_m = ground_rise_found_m(view, r);
+  fix.rectified_height_m = view.altitude_m;
   // The frame reports the search that found the place (the local match
   // only confirmed it), as a frame of the inline schedule does.
   e.level = SearchLevel::global;
@@ -817,6 +825,9 @@ HeightSearchRequest Localizer::height_request(const FrameView& view, const Frame
 
 std::optional<Localizer::Fix> Localizer::take_height(const HeightSearchResult& r) {
   if (!r.fixed) return std::nullopt;
+  // The whole height found is what the frames' scale had been off by; the
+  // frames after it take only a share of the way (one search scatters).
+  relief_drift_.add(r.altitude_m * (1.0 - r.scale), r.altitude_m);
   ground_rise_m_ = ground_rise_m_ + options_.height_search_gain * r.altitude_m * (1.0 - r.scale);
   count(Reason::registration_height_corrected);
   return Fix{r.vehicle_px, r.covariance_m2};

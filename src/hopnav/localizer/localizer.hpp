@@ -26,6 +26,7 @@
 #include "hopnav/localizer/reinit_policy.hpp"
 #include "hopnav/localizer/search_worker.hpp"
 #include "hopnav/localizer/sensor_buffer.hpp"
+#include "hopnav/localizer/relief_drift.hpp"
 #include "hopnav/localizer/uncertainty.hpp"
 #include "hopnav/motion/feature_tracker.hpp"
 #include "hopnav/search/registrar.hpp"
@@ -47,7 +48,15 @@ struct Track {
   // grows with the distance flown, not with its square root.
   double drift_m = 0.0;
   int failures = 0;         // local searches failed since the last fix
-  cv::Matx22d total_covariance_m2() const { return covariance_m2 + isotropic_covariance(drift_m); }
+  // Where the fix was, and the relief's part of the drift (relief_drift.hpp):
+  // a scale error of the ground under the track moves it by its share of
+  // the distance from the fix, not of the path flown (a strip flown out and
+  // back over the same ground comes back).
+  cv::Point2d fixed_px;
+  double relief_drift_m = 0.0;
+  cv::Matx22d total_covariance_m2() const {
+    return covariance_m2 + isotropic_covariance(std::hypot(drift_m, relief_drift_m));
+  }
   double sigma_m() const { return horizontal_sigma_m(total_covariance_m2()); }
 };
 
@@ -197,6 +206,7 @@ class Localizer {
     cv::Matx22d covariance_m2;
     double turn_deg = 0.0;  // the heading turn a global search found it with (heading_search_deg)
     double ground_rise_m = 0.0;  // ... and the ground's rise its height scale found (first_fix_height_percent)
+    double rectified_height_m = 0.0;  // ... over the height the frame had been rectified at
   };
   // What the local search of one frame found near the track.
   struct NearTrack {
@@ -338,6 +348,7 @@ class Localizer {
   std::optional<PendingSearch> pending_;  // background schedule
   std::uint64_t next_search_id_ = 1;
   FixScatter scatter_;  // of the fixes, from their innovations
+  ReliefDrift relief_drift_;  // the relief's share of the height, from the heights found
   int resets_ = 0;      // Estimate::resets
   // Since the last fix every frame's flow carried the track (no frame gap),
   // so even a lost track is a place to fall back to.

@@ -135,6 +135,10 @@ struct LocalizerOptions {
   // error of a barometer (1 m in 50-100 m: 1-2 %) scale and turn every step
   // alike. The paper's own flight drifted 10 % by flow alone.
   double flow_drift_fraction = 0.03;
+  // ... and, without map.dem, by the relief's share of the height as the
+  // heights found from the frames measure it (relief_drift.hpp), times the
+  // distance from the fix, in quadrature with the rest.
+  bool flow_drift_from_heights = false;
   // A flow translation faster than this is an outlier (e.g. the homography
   // across a 180-degree turn between frames) and is not used.
   double max_speed_mps = 150.0;
