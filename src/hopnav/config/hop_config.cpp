@@ -56,7 +56,7 @@ HopConfig HopConfig::from_preset(const std::string& name) {
     c.localizer.first_fix_height_percent = 30.0;
     // A height found off by 10-30 % says the flow's steps were scaled as far
     // off: a track the flow carries over such ground drifts by that share
-    // (levir-hills seed 2: 45 m off with a 6 m sigma from the 3 % alone).
+    // (levir-hills seed 2: 34 m off at a 6 m sigma from the 3 % alone).
     c.localizer.flow_drift_from_heights = true;
     // A lost track's drifted prediction makes its local fix a draw as much
     // as a find (levir-low: one wrong fix 47 m off held the track there).

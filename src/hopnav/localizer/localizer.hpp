@@ -24,9 +24,9 @@
 #include "hopnav/localizer/matcher.hpp"
 #include "hopnav/localizer/reasons.hpp"
 #include "hopnav/localizer/reinit_policy.hpp"
+#include "hopnav/localizer/relief_drift.hpp"
 #include "hopnav/localizer/search_worker.hpp"
 #include "hopnav/localizer/sensor_buffer.hpp"
-#include "hopnav/localizer/relief_drift.hpp"
 #include "hopnav/localizer/uncertainty.hpp"
 #include "hopnav/motion/feature_tracker.hpp"
 #include "hopnav/search/registrar.hpp"
@@ -206,7 +206,7 @@ class Localizer {
     cv::Matx22d covariance_m2;
     double turn_deg = 0.0;  // the heading turn a global search found it with (heading_search_deg)
     double ground_rise_m = 0.0;  // ... and the ground's rise its height scale found (first_fix_height_percent)
-    double rectified_height_m = 0.0;  // ... over the height the frame had been rectified at
+    double rectified_height_m = 0.0;  // the height the frame was rectified at when ground_rise_m was found
   };
   // What the local search of one frame found near the track.
   struct NearTrack {
