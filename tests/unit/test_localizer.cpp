@@ -680,6 +680,18 @@ TEST(LocalizerHeight, AHeightFoundGrowsThePredictionsSigmaByTheReliefsShareOfThe
             1.5 * hopnav::horizontal_sigma_m(without.estimates.back().covariance_en_m2));
 }
 
+// The relief's drift is told to the consumer, not to the localiser's own
+// gates: it comes from the heights found, and widening the gate that admits
+// the next height with it let false heights on flat ground feed each other.
+TEST(LocalizerHeight, TheReliefsDriftIsPublishedButWidensNoGate) {
+  hopnav::Track track;
+  track.covariance_m2 = hopnav::isotropic_covariance(2.0);
+  track.drift_m = 3.0;
+  track.relief_drift_m = 12.0;
+  EXPECT_NEAR(track.sigma_m(), std::hypot(2.0, 3.0), 1e-9);
+  EXPECT_NEAR(hopnav::horizontal_sigma_m(track.published_covariance_m2()), std::sqrt(4.0 + 9.0 + 144.0), 1e-9);
+}
+
 // With the stages pipelined, a frame's motion stage runs before the previous
 // frame is registered, so it may rectify with a height the registration has
 // just corrected: the registration stage rectifies it again, and the

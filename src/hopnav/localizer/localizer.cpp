@@ -162,7 +162,7 @@ void Localizer::describe(Estimate& e, const Track& track) const {
     e.map_px = track.position_px;
     e.position = map_.pixel_to_latlon(track.position_px);
   }
-  e.covariance_en_m2 = east_north(track.total_covariance_m2());
+  e.covariance_en_m2 = east_north(track.published_covariance_m2());
 }
 
 void Localizer::grow(Track& track, double step_sigma_m, double step_m) const {

@@ -54,10 +54,17 @@ struct Track {
   // back over the same ground comes back).
   cv::Point2d fixed_px;
   double relief_drift_m = 0.0;
-  cv::Matx22d total_covariance_m2() const {
+  // What the localiser's own tests hold a place to (a height's match within
+  // 3 sigma, a jump's reach, the re-initialisation's radius). The relief's
+  // drift is not in it: it comes from the heights found, and widening the
+  // gate that admits the next height with it let each false height in flat
+  // ground admit the next (clean levir-low: 5.3 -> 36.6 m).
+  cv::Matx22d total_covariance_m2() const { return covariance_m2 + isotropic_covariance(drift_m); }
+  double sigma_m() const { return horizontal_sigma_m(total_covariance_m2()); }
+  // What is published: the consumer's gate is told the relief's drift too.
+  cv::Matx22d published_covariance_m2() const {
     return covariance_m2 + isotropic_covariance(std::hypot(drift_m, relief_drift_m));
   }
-  double sigma_m() const { return horizontal_sigma_m(total_covariance_m2()); }
 };
 
 struct StageTimes {
