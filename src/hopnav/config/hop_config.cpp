@@ -37,9 +37,9 @@ HopConfig HopConfig::from_preset(const std::string& name) {
     c.hog.stride = 16;
     c.search.refine = "subpixel";
     // Across dates the CFOG channels register where HOG's MD refuses or
-    // misleads (docs/evaluation.md: levir-2date 2.8 m against 137 m with
-    // HOG on the same per-frame windows; sentinel-2date 26.3 m at 0.5 %
-    // failures against 28.1 m at 9.1 %).
+    // misleads (docs/evaluation.md, clean flights: levir-2date 2.26 m at
+    // 50 % failures against 4.49 m at 73 % with HOG on the same per-frame
+    // windows; sentinel-2date 26.3 m at 0.7 % against 45.8 m at 12.6 %).
     c.localizer.matcher = "cfog";
     // A MEMS AHRS's heading is off by 1-3 degrees (docs/simulator.md): a
     // first fix across dates fails verification or lands off without the
