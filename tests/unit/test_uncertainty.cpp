@@ -118,9 +118,6 @@ TEST(Uncertainty, FixScatterMeasuresTheFixesSigma) {
   EXPECT_NEAR(*scatter.sigma_m(), std::sqrt(1.5 * 1.5 + 0.2 * 0.2 / 2.0), 0.1);
 }
 
-// A window of vertical stripes is found across them but not along them: its
-// covariance is open along the stripes; a window of real imagery (the demo's
-// Sentinel-2 map) is held in both directions.
 // The relief's drift is the RMS of the heights found over the heights the
 // frames were rectified at; none found, none; a height it cannot use is
 // not counted.
@@ -138,6 +135,9 @@ TEST(Uncertainty, ReliefDriftIsTheRmsOfTheHeightsFoundOverTheHeights) {
   EXPECT_NEAR(relief.fraction(), std::sqrt((0.1 * 0.1 + 0.4 * 0.4) / 2.0), 1e-12);
 }
 
+// A window of vertical stripes is found across them but not along them: its
+// covariance is open along the stripes; a window of real imagery (the demo's
+// Sentinel-2 map) is held in both directions.
 TEST(Uncertainty, CfogCovarianceIsWideAlongAnEdge) {
   const hopnav::CfogOptions o;
   const cv::Mat textured = hopnav::test::demo_map().grey()(cv::Rect(360, 340, 136, 136)).clone();
