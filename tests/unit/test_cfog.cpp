@@ -55,25 +55,70 @@ hopnav::HopConfig config_with_window() {
 }
 }  // namespace
 
-// Every pixel with gradient is a unit vector of non-negative entries; the
-// planes are the same for the image and its negative (contrast that reverses
-// between seasons or sensors).
+// Every pixel with gradient is a unit vector, of non-negative entries in the
+// per-orientation planes; the planes are the same for the image and its
+// negative (contrast that reverses between seasons or sensors).
 TEST(Cfog, CubeIsUnitLengthAndBlindToContrastReversal) {
   const cv::Mat grey = demo_map().grey()(cv::Rect(300, 300, 128, 128)).clone();
-  const hopnav::CfogOptions o;
-  const auto cube = hopnav::cfog_cube(grey, o);
-  ASSERT_EQ(cube.size(), 9u);
-  cv::Mat energy = cv::Mat::zeros(grey.size(), CV_32F);
-  for (const cv::Mat& p : cube) {
+  hopnav::CfogOptions per_orientation;
+  per_orientation.max_harmonic = -1;
+  for (const hopnav::CfogOptions& o : {per_orientation, hopnav::CfogOptions{}}) {
+    const auto cube = hopnav::cfog_cube(grey, o);
+    ASSERT_EQ(cube.size(), static_cast<size_t>(hopnav::cfog_planes(o)));
+    cv::Mat energy = cv::Mat::zeros(grey.size(), CV_32F);
+    for (const cv::Mat& p : cube) cv::accumulateSquare(p, energy);
+    cv::Mat unit = cv::abs(energy - 1.0F) < 1e-4F;
+    EXPECT_GT(cv::countNonZero(unit), 0.95 * static_cast<double>(grey.total()));
+    const auto negative = hopnav::cfog_cube(255 - grey, o);
+    for (size_t k = 0; k < cube.size(); ++k) EXPECT_LT(cv::norm(cube[k], negative[k], cv::NORM_INF), 1e-5);
+  }
+  ASSERT_EQ(hopnav::cfog_planes(per_orientation), 9);
+  for (const cv::Mat& p : hopnav::cfog_cube(grey, per_orientation)) {
     double lo = 0.0;
     cv::minMaxLoc(p, &lo);
     EXPECT_GE(lo, 0.0);
-    cv::accumulateSquare(p, energy);
   }
-  cv::Mat unit = cv::abs(energy - 1.0F) < 1e-4F;
-  EXPECT_GT(cv::countNonZero(unit), 0.95 * static_cast<double>(grey.total()));
-  const auto negative = hopnav::cfog_cube(255 - grey, o);
-  for (size_t k = 0; k < cube.size(); ++k) EXPECT_LT(cv::norm(cube[k], negative[k], cv::NORM_INF), 1e-5);
+}
+
+// The cube in the orientation cycle's harmonics is an orthonormal change of
+// the per-orientation planes' basis, which no score sees: with every
+// harmonic the match is the per-orientation one to float rounding, and up
+// to the second (5 planes of 9, the default) the same place and nearly the
+// same score, on both dates' squares around predictions up to 15 px off.
+TEST(Cfog, TheHarmonicPlanesScoreAsThePerOrientationPlanes) {
+  hopnav::CfogOptions per_orientation, every_harmonic, up_to_second, up_to_first;
+  per_orientation.max_harmonic = -1;
+  every_harmonic.max_harmonic = 4;
+  up_to_second.max_harmonic = 2;
+  up_to_first.max_harmonic = 1;
+  ASSERT_EQ(hopnav::cfog_planes(every_harmonic), 9);
+  ASSERT_EQ(hopnav::cfog_planes(up_to_second), 5);
+  ASSERT_EQ(hopnav::cfog_planes(up_to_first), 3);
+  double worst_all = 0.0, worst_second = 0.0, worst_first = 0.0, worst_place_second = 0.0, worst_place_first = 0.0;
+  for (const cv::Point off : {cv::Point(-7, 5), cv::Point(0, 0), cv::Point(12, -9), cv::Point(-15, -15), cv::Point(4, 14)}) {
+    const auto match = [&](const hopnav::CfogOptions& o) {
+      const SearchedSquare square = square_around(off, o);
+      return hopnav::cfog_match(square.search, square.window, o);
+    };
+    const hopnav::CfogMatch reference = match(per_orientation);
+    const hopnav::CfogMatch all = match(every_harmonic), second = match(up_to_second), first = match(up_to_first);
+    ASSERT_TRUE(reference.found && all.found && second.found && first.found);
+    std::printf("off (%d, %d): score %.4f / %.4f / %.4f / %.4f, PSR %.3f / %.3f / %.3f / %.3f (per orientation / all / <= 2 / <= 1)\n",
+                off.x, off.y, reference.score, all.score, second.score, first.score, reference.psr, all.psr, second.psr,
+                first.psr);
+    EXPECT_LT(cv::norm(all.top_left - reference.top_left), 1e-3);
+    EXPECT_NEAR(all.psr, reference.psr, 1e-3);
+    worst_all = std::max(worst_all, std::abs(all.score - reference.score));
+    worst_second = std::max(worst_second, std::abs(second.score - reference.score));
+    worst_first = std::max(worst_first, std::abs(first.score - reference.score));
+    worst_place_second = std::max(worst_place_second, cv::norm(second.top_left - reference.top_left));
+    worst_place_first = std::max(worst_place_first, cv::norm(first.top_left - reference.top_left));
+  }
+  std::printf("worst score difference: all %.2g, <= 2 %.2g, <= 1 %.2g; worst place difference <= 2 %.3f px, <= 1 %.3f px\n",
+              worst_all, worst_second, worst_first, worst_place_second, worst_place_first);
+  EXPECT_LT(worst_all, 1e-4);
+  EXPECT_LT(worst_second, 1e-3);
+  EXPECT_LT(worst_place_second, 0.01);
 }
 
 // Pixels next to invalid ones are zero: a frame's edge is not an edge of the ground.

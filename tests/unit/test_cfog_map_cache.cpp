@@ -175,7 +175,7 @@ TEST(CfogMapCache, APrefetchedAreaIsMadeBeforeAnySearchAsksForIt) {
 TEST(CfogMapCache, StaysWithinItsBudgetAndGivesTheSameCubeAfterEvicting) {
   const MapWithAHole m = map_with_a_hole();
   const hopnav::CfogOptions o;
-  const size_t tile_bytes = static_cast<size_t>(o.orientations) * 128 * 128 * sizeof(float);
+  const size_t tile_bytes = static_cast<size_t>(hopnav::cfog_planes(o)) * 128 * 128 * sizeof(float);
   hopnav::CfogMapCache cache(m.grey, m.valid, o, 12 * tile_bytes, 128);  // a square touches up to 9
   // A track across the map and back: more tiles than the budget holds.
   for (int x = 20; x + 200 < m.grey.cols; x += 37) {

@@ -21,8 +21,9 @@ constexpr double kGaussianSigmas = 3.0;
 }  // namespace
 
 void CfogOptions::read(JsonReader& in) {
-  orientations = in.integer("orientations", orientations, 3, 36, "unsigned gradient directions, one plane each");
+  orientations = in.integer("orientations", orientations, 3, 36, "unsigned gradient directions the gradient is projected on");
   sigma_px = in.number("sigma_px", sigma_px, 0.0, 10.0, "Gaussian smoothing of each plane in space, px");
+  max_harmonic = in.integer("max_harmonic", max_harmonic, -1, 18, "planes kept: the cube's harmonics over the orientation cycle up to this one (1 + 2 per harmonic); -1: one plane per orientation");
   min_score = in.number("min_score", min_score, -1.0, 1.0, "similarity a match's peak needs (1: identical)");
   min_psr = in.number("min_psr", min_psr, 0.0, 1000.0, "peak-to-sidelobe ratio a match needs");
   agree_px = in.number("agree_px", agree_px, 0.0, 100.0, "a peak short of min_psr is a fix when the NCC of gradient orientation over the same square peaks within this distance of it, px; 0 = off");
@@ -34,7 +35,7 @@ void CfogOptions::read(JsonReader& in) {
 }
 
 nlohmann::json CfogOptions::to_json() const {
-  return {{"orientations", orientations}, {"sigma_px", sigma_px}, {"min_score", min_score},
+  return {{"orientations", orientations}, {"sigma_px", sigma_px}, {"max_harmonic", max_harmonic}, {"min_score", min_score},
            {"min_psr", min_psr}, {"agree_px", agree_px}, {"agree_min_score", agree_min_score}, {"agree_min_psr", agree_min_psr}, {"psr_exclusion_px", psr_exclusion_px}, {"coarse_to_fine", coarse_to_fine}, {"map_cache_mb", map_cache_mb}};
 }
 
@@ -49,6 +50,51 @@ std::vector<cv::Mat> cfog_cube_within(const cv::Mat& grey, const cv::Mat& valid,
   return planes;
 }
 
+namespace {
+
+// One plane of the cube as weights over the orientations' raw projections
+// (only the non-zero ones: a per-orientation plane has three).
+struct PlaneWeights {
+  std::vector<int> orientation;
+  std::vector<float> weight;
+};
+
+// The planes of the options' basis. Per orientation: [1, 2, 1] across them
+// (cyclic: 0 and 180 degrees are one direction). Harmonics: the orthonormal
+// real Fourier basis over the cycle of the [1, 2, 1]-smoothed projections,
+// which that smoothing scales harmonic m by 0.5 + 0.5 cos(2 pi m / N).
+std::vector<PlaneWeights> plane_basis(const CfogOptions& o) {
+  const int n = o.orientations;
+  std::vector<PlaneWeights> planes;
+  if (o.max_harmonic < 0) {
+    for (int k = 0; k < n; ++k) {
+      planes.push_back({{(k + n - 1) % n, k, (k + 1) % n}, {0.25F, 0.5F, 0.25F}});
+    }
+    return planes;
+  }
+  const auto full_row = [n](auto weight_of) {
+    PlaneWeights p;
+    for (int k = 0; k < n; ++k) {
+      p.orientation.push_back(k);
+      p.weight.push_back(static_cast<float>(weight_of(k)));
+    }
+    return p;
+  };
+  planes.push_back(full_row([n](int) { return 1.0 / std::sqrt(n); }));
+  // Harmonic N/2 (N even) is what [1, 2, 1] removes entirely: no plane.
+  for (int m = 1; m <= o.max_harmonic && 2 * m < n; ++m) {
+    const double smoothing = 0.5 + 0.5 * std::cos(2.0 * CV_PI * m / n);
+    const double norm = std::sqrt(2.0 / n) * smoothing;
+    planes.push_back(full_row([&](int k) { return norm * std::cos(2.0 * CV_PI * m * k / n); }));
+    planes.push_back(full_row([&](int k) { return norm * std::sin(2.0 * CV_PI * m * k / n); }));
+  }
+  return planes;
+}
+
+}  // namespace
+
+int cfog_planes(const CfogOptions& o) { return static_cast<int>(plane_basis(o).size()); }
+
 std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& o, const cv::Mat& valid) {
   if (grey.type() != CV_8UC1) throw Error("cfog: the image must be 8-bit grey");
   cv::Mat gx, gy;
@@ -60,12 +106,13 @@ std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& o, const 
     cosines[static_cast<size_t>(k)] = static_cast<float>(std::cos(CV_PI * k / n));
     sines[static_cast<size_t>(k)] = static_cast<float>(std::sin(CV_PI * k / n));
   }
-  std::vector<cv::Mat> planes(static_cast<size_t>(n));
+  const std::vector<PlaneWeights> basis = plane_basis(o);
+  std::vector<cv::Mat> planes(basis.size());
   for (cv::Mat& p : planes) p.create(grey.size(), CV_32F);
-  // The projections and the [1, 2, 1] across orientations (cyclic: 0 and 180
-  // degrees are one direction) row by row, then the Gaussian in space: both
-  // are linear, so this order gives the same cube as blurring first, with one
-  // pass over the planes instead of several whole-plane temporaries.
+  // The projections and their weights across orientations row by row, then
+  // the Gaussian in space: both are linear, so this order gives the same
+  // cube as blurring first, with one pass over the planes instead of
+  // several whole-plane temporaries.
   std::vector<float> raw(static_cast<size_t>(n) * static_cast<size_t>(cols));
   for (int y = 0; y < grey.rows; ++y) {
     const float* row_x = gx.ptr<float>(y);
@@ -75,12 +122,14 @@ std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& o, const 
       const float c = cosines[static_cast<size_t>(k)], s = sines[static_cast<size_t>(k)];
       for (int x = 0; x < cols; ++x) r[x] = std::fabs(c * row_x[x] + s * row_y[x]);
     }
-    for (int k = 0; k < n; ++k) {
-      const float* before = raw.data() + static_cast<size_t>((k + n - 1) % n) * static_cast<size_t>(cols);
-      const float* here = raw.data() + static_cast<size_t>(k) * static_cast<size_t>(cols);
-      const float* after = raw.data() + static_cast<size_t>((k + 1) % n) * static_cast<size_t>(cols);
-      float* out = planes[static_cast<size_t>(k)].ptr<float>(y);
-      for (int x = 0; x < cols; ++x) out[x] = 0.25F * before[x] + 0.5F * here[x] + 0.25F * after[x];
+    for (size_t p = 0; p < basis.size(); ++p) {
+      float* out = planes[p].ptr<float>(y);
+      std::fill(out, out + cols, 0.0F);
+      for (size_t j = 0; j < basis[p].orientation.size(); ++j) {
+        const float* in = raw.data() + static_cast<size_t>(basis[p].orientation[j]) * static_cast<size_t>(cols);
+        const float w = basis[p].weight[j];
+        for (int x = 0; x < cols; ++x) out[x] += w * in[x];
+      }
     }
   }
   if (o.sigma_px > 0.0) {

@@ -17,6 +17,17 @@ class JsonReader;
 struct CfogOptions {
   int orientations = 9;
   double sigma_px = 0.8;    // Gaussian in space
+  // The planes the cube is kept and matched in. -1: one per orientation, as
+  // made. m >= 0: the cube's harmonics over the orientation cycle up to m
+  // (its discrete Fourier series across the planes, orthonormal: 1 plane for
+  // the mean, 2 for each harmonic). Every score is a sum over the planes
+  // that an orthonormal change of basis leaves as it is, and the cube holds
+  // almost nothing above its second harmonic: |cos| has harmonics 2/(4n^2-1)
+  // of its mean and [1, 2, 1] keeps 0.5 + 0.5 cos(2 pi n / N) of each, so with
+  // 9 orientations harmonics 3 and 4 hold 0.02 % of a pixel's energy and 2
+  // holds 0.7 %. Dropping them is what makes a match cheap: 5 planes
+  // instead of 9 to blur, correlate and keep in the map's cache.
+  int max_harmonic = 2;
   // A match needs a correlation peak at least this high (1: identical cubes)
   // and this many standard deviations above the rest of the search square.
   // Measured on second-date crops (hop-bench-accuracy --matcher cfog, 200
@@ -50,14 +61,17 @@ struct CfogOptions {
   // The localiser keeps the map's cube in tiles of this much memory at most
   // (features/cfog_map_cache.hpp) instead of cubing each searched square
   // anew; 0: cube each square. A search square touches up to nine 128-px
-  // tiles (0.6 MB each with 9 orientations), so less than ~6 MB thrashes.
+  // tiles (0.3 MB each in 5 planes), so less than ~3 MB thrashes.
   double map_cache_mb = 128.0;
 
   void read(JsonReader& in);
   nlohmann::json to_json() const;
 };
 
-// The descriptor cube of an 8-bit grey image: `orientations` CV_32F planes of
+// How many planes a cube of these options has (see max_harmonic).
+int cfog_planes(const CfogOptions& options);
+
+// The descriptor cube of an 8-bit grey image: cfog_planes() CV_32F planes of
 // its size. Pixels where `valid` (8-bit, optional) is 0, or next to one, are
 // zero in every plane: a frame's or map's edge is not an edge of the ground.
 std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& options, const cv::Mat& valid = cv::Mat());

@@ -17,7 +17,7 @@ CfogMapCache::CfogMapCache(const cv::Mat& grey, const cv::Mat& valid, const Cfog
       budget_bytes_(budget_bytes),
       tile_px_(tile_px),
       tiles_x_((grey.cols + tile_px - 1) / std::max(1, tile_px)),
-      tile_bytes_(static_cast<std::size_t>(options.orientations) * static_cast<std::size_t>(tile_px) *
+      tile_bytes_(static_cast<std::size_t>(cfog_planes(options)) * static_cast<std::size_t>(tile_px) *
                   static_cast<std::size_t>(tile_px) * sizeof(float)) {
   if (grey.type() != CV_8UC1) throw Error("cfog cache: the map must be 8-bit grey");
   if (!valid.empty() && (valid.size() != grey.size() || valid.type() != CV_8UC1)) {
@@ -174,7 +174,7 @@ std::vector<cv::Mat> CfogMapCache::cube(cv::Rect area) {
     if (make) make_and_keep(missing->x, missing->y);
     return out;
   }
-  std::vector<cv::Mat> out(static_cast<std::size_t>(options_.orientations));
+  std::vector<cv::Mat> out(static_cast<std::size_t>(cfog_planes(options_)));
   for (cv::Mat& p : out) p.create(area.size(), CV_32F);
   for (std::size_t n = 0; n < tiles.size(); ++n) {
     const cv::Rect own = tile_rect(tiles[n].x, tiles[n].y);

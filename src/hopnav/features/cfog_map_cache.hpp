@@ -57,8 +57,8 @@ class CfogMapCache {
   void start_maker(int nice);
   void stop_maker();
 
-  // The cube over `area` (which must lie inside the map): orientations planes
-  // of area's size, equal to the planes cfog_cube gives for a cut-out of the
+  // The cube over `area` (which must lie inside the map): cfog_planes()
+  // planes of area's size, equal to the planes cfog_cube gives for a cut-out of the
   // map holding `area` and cfog_reach_px around it.
   std::vector<cv::Mat> cube(cv::Rect area);
   // Asks the maker for the missing tiles of `area` (clipped to the map) and
