@@ -252,6 +252,56 @@ TEST(LocalizerIntegrity, AJumpIsTakenOnlyWhenItsPeakStandsOutByTheJumpPsr) {
   EXPECT_EQ(again.recovered, taken.recovered);
 }
 
+// A first fix is a jump from nowhere and must stand out as much
+// (first_fix_min_psr) to be published at once. On the demo flight, with the
+// threshold just above its PSR, the track it starts runs unpublished (the
+// frame reports no position) until a local fix half a window or more away
+// confirms it, and from then on is the same track; flow alone, which
+// registers nothing after it, and a threshold just below publish it at once.
+TEST(LocalizerIntegrity, AFirstFixThatDoesNotStandOutIsPublishedOnlyOnceOtherGroundConfirmsIt) {
+  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  const Kidnapping taken = fly_kidnapped(config);
+  int first = -1;
+  for (size_t k = 0; k < taken.estimates.size() && first < 0; ++k) {
+    if (taken.estimates[k].has_position) first = static_cast<int>(k);
+  }
+  ASSERT_GE(first, 0);
+  const hopnav::Estimate& fix = taken.estimates[static_cast<size_t>(first)];
+  ASSERT_EQ(fix.level, hopnav::SearchLevel::global);
+  EXPECT_GE(fix.psr, config.localizer.first_fix_min_psr);
+  EXPECT_EQ(taken.counts.count("first_fix_not_distinct"), 0u);
+
+  config.localizer.first_fix_min_psr = fix.psr + 0.1;
+  const Kidnapping held = fly_kidnapped(config);
+  EXPECT_EQ(held.counts.at("first_fix_not_distinct"), 1);
+  const hopnav::Estimate& unpublished = held.estimates[static_cast<size_t>(first)];
+  EXPECT_FALSE(unpublished.has_position);
+  EXPECT_EQ(unpublished.state, hopnav::TrackState::initialising);
+  int published = -1;
+  for (size_t k = static_cast<size_t>(first); k < held.estimates.size() && published < 0; ++k) {
+    if (held.estimates[k].has_position) published = static_cast<int>(k);
+  }
+  std::printf("first fix at frame %d (PSR %.2f); held, published from frame %d\n", first, fix.psr, published);
+  ASSERT_GT(published, first);
+  EXPECT_EQ(held.estimates[static_cast<size_t>(published)].state, hopnav::TrackState::registered);
+  EXPECT_EQ(held.estimates[static_cast<size_t>(published)].level, hopnav::SearchLevel::fine) << "a local fix confirmed it";
+  for (size_t k = static_cast<size_t>(published); k < held.estimates.size(); ++k) {
+    EXPECT_EQ(held.estimates[k].map_px, taken.estimates[k].map_px) << "the same track, frame " << k;
+  }
+
+  // Flow alone registers nothing that could confirm it: it starts there.
+  hopnav::HopConfig flow_alone = config;
+  flow_alone.localizer.register_frames = false;
+  const Kidnapping flown = fly_kidnapped(flow_alone);
+  EXPECT_TRUE(flown.estimates[static_cast<size_t>(first)].has_position);
+  EXPECT_EQ(flown.counts.count("first_fix_not_distinct"), 0u);
+
+  config.localizer.first_fix_min_psr = fix.psr - 0.1;
+  const Kidnapping again = fly_kidnapped(config);
+  EXPECT_TRUE(again.estimates[static_cast<size_t>(first)].has_position);
+  EXPECT_EQ(again.counts.count("first_fix_not_distinct"), 0u);
+}
+
 // Only HOG's MD is held against a jump's (reinit_jump_md_margin): with a
 // margin no MD can meet, HOG's track refuses the kidnapped UAV's place, while
 // CFOG's, whose right places across dates score no better than a wrong

@@ -18,6 +18,7 @@ HopConfig HopConfig::from_preset(const std::string& name) {
     c.localizer.confirm_reinit = false;
     c.localizer.reinit_jump_md_margin = -1.0;  // off
     c.localizer.reinit_jump_min_psr = 0.0;     // off
+    c.localizer.first_fix_min_psr = 0.0;       // off
     c.localizer.reinit_radius_m = 0.0;  // the paper: global search over the whole map
     // The paper's one fixed window, centred below the camera.
     c.localizer.geometry.windows.clear();

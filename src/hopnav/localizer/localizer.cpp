@@ -156,8 +156,10 @@ Estimate Localizer::reject(Estimate e, Reason reason) {
 }
 
 void Localizer::describe(Estimate& e, const Track& track) const {
-  e.state = track.state;
-  e.has_position = track.state != TrackState::initialising;
+  // A held first fix's track is not published: as far as anyone reading
+  // the estimates knows, the first fix has not come yet.
+  e.state = held_first_fix_px_ ? TrackState::initialising : track.state;
+  e.has_position = e.state != TrackState::initialising;
   if (e.has_position) {
     e.map_px = track.position_px;
     e.position = map_.pixel_to_latlon(track.position_px);
@@ -577,6 +579,24 @@ std::optional<Localizer::Fix> Localizer::confirm_global(FrameView& view, const G
   return fix;
 }
 
+void Localizer::take_first_fix(const Fix& fix, double psr) {
+  mark_fixed(fix);
+  // Flow alone (register_frames off) registers nothing after it that could
+  // confirm it: its first fix is its starting point, published as it comes.
+  if (options_.register_frames && options_.first_fix_min_psr > 0.0 && std::isfinite(psr) &&
+      psr < options_.first_fix_min_psr) {
+    count(Reason::first_fix_not_distinct);
+    held_first_fix_px_ = fix.position_px;
+  }
+}
+
+void Localizer::confirm_held_first_fix(cv::Point2d fix_px, int window_px, double psr) {
+  if (!held_first_fix_px_) return;
+  const bool distinct_global = psr >= 0.0 && (!std::isfinite(psr) || psr >= options_.first_fix_min_psr);
+  const bool other_ground = cv::norm(fix_px - *held_first_fix_px_) >= window_px / 2.0;
+  if (distinct_global || other_ground) held_first_fix_px_.reset();
+}
+
 bool Localizer::apply_first_fix(FrameView& view, Estimate& e) {
   const PendingSearch search = std::move(*pending_);
   pending_.reset();
@@ -586,7 +606,7 @@ bool Localizer::apply_first_fix(FrameView& view, Estimate& e) {
     count(Reason::first_fix_not_confirmed);
     return false;
   }
-  mark_fixed(*fix);
+  take_first_fix(*fix, search.result->psr);
   return true;
 }
 
@@ -610,6 +630,7 @@ bool Localizer::apply_reinit(FrameView& view, const NearTrack& near, Estimate& e
   }
   ++resets_;
   mark_fixed(*fix);
+  confirm_held_first_fix(fix->position_px, view.layout.config.hog.window, r.psr);
   return true;
 }
 
@@ -665,7 +686,7 @@ void Localizer::first_fix(FrameView& view, const FrameMotion& m, Estimate& e) {
   Fix fix;
   if (global_fix(view, m, track_.position_px, 0.0, e, &fix)) {
     remember_md(view.layout, e.md);
-    mark_fixed(fix);
+    take_first_fix(fix, e.psr);
   }
 }
 
@@ -694,6 +715,7 @@ void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimat
       return;
     }
     mark_fixed(near.fix);
+    confirm_held_first_fix(near.fix.position_px, view.layout.config.hog.window, -1.0);
     cancel_global();  // the track found itself
     return;
   }
@@ -865,6 +887,7 @@ bool Localizer::reinitialise(FrameView& view, const FrameMotion& m, const NearTr
   // Published now unless it is a jump waiting for its confirmation.
   if (!(fallback_ && fallback_->jump)) ++resets_;
   mark_fixed(fix);
+  confirm_held_first_fix(fix.position_px, view.layout.config.hog.window, e.psr);
   return true;
 }
 

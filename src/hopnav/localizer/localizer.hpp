@@ -273,6 +273,14 @@ class Localizer {
   // local match here confirms it (and, while tracking, the reinit policy
   // takes it).
   bool apply_first_fix(FrameView& view, Estimate& e);
+  // Takes a first fix; one whose peak does not stand out by
+  // first_fix_min_psr is held unpublished (first_fix_not_distinct) until
+  // the track registers again on other ground.
+  void take_first_fix(const Fix& fix, double psr);
+  // Publishes a held first fix's track once a fix confirms it: any fix at
+  // `fix_px` half a window or more from it (other ground), or a global one
+  // of `psr` at least first_fix_min_psr (negative: a local fix).
+  void confirm_held_first_fix(cv::Point2d fix_px, int window_px, double psr);
   bool apply_reinit(FrameView& view, const NearTrack& near, Estimate& e);
   std::optional<Fix> confirm_global(FrameView& view, const GlobalSearchResult& r, const Track& flown, Estimate& e);
   bool background() const { return options_.search_worker.schedule == "background"; }
@@ -360,6 +368,11 @@ class Localizer {
   // Since the last fix every frame's flow carried the track (no frame gap),
   // so even a lost track is a place to fall back to.
   bool held_by_flow_ = false;
+  // A first fix whose peak did not stand out of the map (first_fix_min_psr),
+  // where the track started: the track runs but is not published until it
+  // registers again on other ground. The frames of a hover see the ground
+  // the fix was found on and confirm nothing.
+  std::optional<cv::Point2d> held_first_fix_px_;
 };
 
 }  // namespace hopnav

@@ -114,6 +114,18 @@ struct LocalizerOptions {
   // refused: across dates a right place's CFOG score is no better than a
   // wrong track's).
   double reinit_jump_min_psr = 6.0;
+  // A first fix is a jump from nowhere: the best of the whole map, with no
+  // track to hold it against and, in a hover before take-off, no next frame
+  // that sees other ground to confirm it. One whose peak-to-sidelobe ratio
+  // is below this (the jump's, for the same reason) starts the track but is
+  // not published until the track registers again half a window or more
+  // from it, or a global fix that stands out comes (0: published at once).
+  // levir-2date seed 3 with its DEM published a first fix 467 m off at
+  // PSR 4.1 (score 0.066, a 96-px window) that the next frames of the
+  // take-off hover, seeing the same ground, confirmed, and flew on it for
+  // 95 s; refusing such fixes instead delayed levir-low's and levir-hills'
+  // right first fixes (PSR 4-6) by 25-137 s.
+  double first_fix_min_psr = 6.0;
   // Re-initialisation searches within this radius of the track, or three
   // 1-sigmas if wider (0: the whole map). A global peak kilometres away from a
   // track the flow still holds is far likelier wrong than a kidnapping.

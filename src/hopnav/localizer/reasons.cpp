@@ -32,6 +32,7 @@ const char* name_of(Reason reason) {
     case Reason::registration_height_corrected: return "registration_height_corrected";
     case Reason::registration_lost_fix_not_confirmed: return "registration_lost_fix_not_confirmed";
     case Reason::registration_match_on_search_edge: return "registration_match_on_search_edge";
+    case Reason::first_fix_not_distinct: return "first_fix_not_distinct";
   }
   return "";
 }

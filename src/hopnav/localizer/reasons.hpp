@@ -53,9 +53,13 @@ enum class Reason {
   // The local search's best place lies on the border of the square it
   // searched (CFOG): the best may lie beyond, outside the square or the map.
   registration_match_on_search_edge,
+  // A first fix whose peak did not stand out of the map enough
+  // (localizer.first_fix_min_psr): the track it starts is not published
+  // until it registers again on other ground.
+  first_fix_not_distinct,
 };
 
-constexpr int kReasonCount = static_cast<int>(Reason::registration_match_on_search_edge) + 1;
+constexpr int kReasonCount = static_cast<int>(Reason::first_fix_not_distinct) + 1;
 
 // "frame_out_of_order" and so on; "" for Reason::none.
 const char* name_of(Reason reason);
