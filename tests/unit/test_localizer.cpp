@@ -737,9 +737,9 @@ TEST(LocalizerHeight, TheReliefsDriftIsPublishedButWidensNoGate) {
   hopnav::Track track;
   track.covariance_m2 = hopnav::isotropic_covariance(2.0);
   track.drift_m = 3.0;
-  track.relief_drift_m = 12.0;
+  const double relief_drift_m = 12.0;
   EXPECT_NEAR(track.sigma_m(), std::hypot(2.0, 3.0), 1e-9);
-  EXPECT_NEAR(hopnav::horizontal_sigma_m(track.published_covariance_m2()), std::sqrt(4.0 + 9.0 + 144.0), 1e-9);
+  EXPECT_NEAR(hopnav::horizontal_sigma_m(track.published_covariance_m2(relief_drift_m)), std::sqrt(4.0 + 9.0 + 144.0), 1e-9);
 }
 
 // With the stages pipelined, a frame's motion stage runs before the previous

@@ -164,7 +164,12 @@ void Localizer::describe(Estimate& e, const Track& track) const {
     e.map_px = track.position_px;
     e.position = map_.pixel_to_latlon(track.position_px);
   }
-  e.covariance_en_m2 = east_north(track.published_covariance_m2());
+  e.covariance_en_m2 = east_north(track.published_covariance_m2(relief_drift_m(track)));
+}
+
+double Localizer::relief_drift_m(const Track& track) const {
+  if (!options_.flow_drift_from_heights) return 0.0;
+  return relief_drift_.fraction() * cv::norm(track.position_px - track.fixed_px) / map_.px_per_m();
 }
 
 void Localizer::grow(Track& track, double step_sigma_m, double step_m) const {
@@ -175,9 +180,6 @@ void Localizer::grow(Track& track, double step_sigma_m, double step_m) const {
 void Localizer::carry(Track& track, const FrameMotion& m) const {
   track.position_px += m.step_px;
   grow(track, m.step_sigma_m, cv::norm(m.step_px) / map_.px_per_m());
-  if (options_.flow_drift_from_heights) {
-    track.relief_drift_m = relief_drift_.fraction() * cv::norm(track.position_px - track.fixed_px) / map_.px_per_m();
-  }
 }
 
 cv::Matx22d Localizer::fix_covariance(const FrameView& view, const LocalMatch& match) const {
@@ -191,7 +193,7 @@ cv::Matx22d Localizer::fix_covariance(const FrameView& view, const LocalMatch& m
 }
 
 void Localizer::mark_fixed(const Fix& fix) {
-  track_ = Track{TrackState::registered, fix.position_px, fix.covariance_m2, 0.0, 0, fix.position_px, 0.0};
+  track_ = Track{TrackState::registered, fix.position_px, fix.covariance_m2, 0.0, 0, fix.position_px};
   heights_.cancel();  // a height search of the track before it no longer applies
   // The frames after it are rectified with the heading the fix found.
   if (fix.turn_deg != 0.0) heading_turn_deg_ = heading_turn_deg_ + fix.turn_deg;

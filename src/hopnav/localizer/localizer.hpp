@@ -48,12 +48,11 @@ struct Track {
   // grows with the distance flown, not with its square root.
   double drift_m = 0.0;
   int failures = 0;         // local searches failed since the last fix
-  // Where the fix was, and the relief's part of the drift (relief_drift.hpp):
-  // a scale error of the ground under the track moves it by its share of
-  // the distance from the fix, not of the path flown (a strip flown out and
-  // back over the same ground comes back).
+  // Where the fix was: a scale error of the ground under the track moves it
+  // by its share of the distance from the fix, not of the path flown (a
+  // strip flown out and back over the same ground comes back), which is the
+  // relief's part of the drift (relief_drift.hpp).
   cv::Point2d fixed_px;
-  double relief_drift_m = 0.0;
   // What the localiser's own tests hold a place to (a height's match within
   // 3 sigma, a jump's reach, the re-initialisation's radius). The relief's
   // drift is not in it: it comes from the heights found, and widening the
@@ -62,7 +61,7 @@ struct Track {
   cv::Matx22d total_covariance_m2() const { return covariance_m2 + isotropic_covariance(drift_m); }
   double sigma_m() const { return horizontal_sigma_m(total_covariance_m2()); }
   // What is published: the consumer's gate is told the relief's drift too.
-  cv::Matx22d published_covariance_m2() const {
+  cv::Matx22d published_covariance_m2(double relief_drift_m) const {
     return covariance_m2 + isotropic_covariance(std::hypot(drift_m, relief_drift_m));
   }
 };
@@ -273,6 +272,9 @@ class Localizer {
   // local match here confirms it (and, while tracking, the reinit policy
   // takes it).
   bool apply_first_fix(FrameView& view, Estimate& e);
+  // The relief's part of a track's drift (flow_drift_from_heights): the
+  // relief's share found so far times the distance from the track's fix.
+  double relief_drift_m(const Track& track) const;
   // Takes a first fix; one whose peak does not stand out by
   // first_fix_min_psr is held unpublished (first_fix_not_distinct) until
   // the track registers again on other ground.
