@@ -70,7 +70,7 @@ ECHO_PID=""
 echo "demo: the node said:"
 grep -E "frames|stopped" "$OUT/node.log" | tail -2
 echo "demo: the first and last poses heard (all in $OUT/echo.log):"
-grep "^pose" "$OUT/echo.log" | head -3
+grep -m 3 "^pose" "$OUT/echo.log"  # -m, not | head: under pipefail head closing early fails grep with SIGPIPE
 echo "   ..."
 grep "^pose" "$OUT/echo.log" | tail -3
 tail -1 "$OUT/echo.log"
