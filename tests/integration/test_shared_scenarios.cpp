@@ -87,10 +87,17 @@ TEST(SharedScenarios, TurkuFlightIsPlacedOnTheMapAndRendered) {
 // share of the frames is registered, and no fix is far off. (Optical flow
 // alone from the same first fix barely drifts over 12 s of a rendered flight,
 // so it is no yardstick here; the whole flight's is in docs/evaluation.md.)
-// Measured: 40 % of the frames registered, largest error 4.7 m. The clean
-// profile's flight (the realistic one flies this stretch, the log's most
-// aggressive manoeuvre, with its flow breaking under the rolling shutter and
-// the AHRS errors: docs/evaluation.md has that whole flight).
+// The clean profile's flight (the realistic one flies this stretch, the log's
+// most aggressive manoeuvre, with its flow breaking under the rolling shutter
+// and the AHRS errors: docs/evaluation.md has that whole flight).
+//
+// Its first fix is right (1 m off) but does not stand out of the map (PSR
+// 4.9, localizer.first_fix_min_psr is 6), and the vehicle cruises slowly
+// here: the default holds the track unpublished until it registers half a
+// window from the first fix, 10 s later (frame 55 of 60, against 6), and
+// what it then publishes is right (1.1 m at most). The share registered is measured with the track
+// published from its first fix (the rule off), the same searches otherwise.
+// Measured: 15 of 53 frames registered, largest error 4.7 m.
 TEST(SharedScenarios, LowAltitudeTwoDateFlightRegistersWithTheDefaultConfig) {
   HOPNAV_REQUIRE_SHARED_DATA();
   nlohmann::json j = hopnav::read_json_file(hopnav::test::repo_path("config/scenarios/clean/levir-2date.json"));
@@ -103,13 +110,26 @@ TEST(SharedScenarios, LowAltitudeTwoDateFlightRegistersWithTheDefaultConfig) {
   EXPECT_LT(summary.mean_altitude_m, 95.0);
   const hopnav::Dataset d = hopnav::read_dataset(out.string());
   const hopnav::Map map = hopnav::dataset_map(d);
-  const hopnav::MethodReport hop = hopnav::run_method("hop", d, map, hopnav::HopConfig::from_preset("hopnav"), nullptr);
+  const hopnav::HopConfig defaults = hopnav::HopConfig::from_preset("hopnav");
+  const hopnav::MethodReport hop = hopnav::run_method("hop", d, map, defaults, nullptr);
+  hopnav::HopConfig published_at_once = defaults;
+  published_at_once.localizer.first_fix_min_psr = 0.0;
+  const hopnav::MethodReport at_once = hopnav::run_method("hop", d, map, published_at_once, nullptr);
   fs::remove_all(out);
-  std::printf("levir at %.0f m: %d of %d frames registered, RMSE %.2f m, largest %.2f m, wrong fixes %d\n",
-              summary.mean_altitude_m, hop.registered, hop.scored, hop.rmse_m, hop.max_m, hop.wrong_fixes);
-  EXPECT_EQ(hop.rejected.count("registration_frame_does_not_cover_the_window"), 0u);
-  EXPECT_EQ(hop.windows.count(0), 0u) << "a frame was not matched for its window";
-  EXPECT_GT(hop.scored, 40) << "the first fix came late";
-  EXPECT_GE(hop.registered, hop.scored / 4) << "registered " << hop.registered << " of " << hop.scored;
-  EXPECT_LT(hop.max_m, 8.0);
+  for (const auto* r : {&hop, &at_once}) {
+    std::printf("levir at %.0f m: first position at frame %d, %d of %d frames registered, RMSE %.2f m, "
+                "largest %.2f m, wrong fixes %d\n",
+                summary.mean_altitude_m, r->first_fix_frame, r->registered, r->scored, r->rmse_m, r->max_m,
+                r->wrong_fixes);
+    EXPECT_EQ(r->rejected.count("registration_frame_does_not_cover_the_window"), 0u);
+    EXPECT_EQ(r->windows.count(0), 0u) << "a frame was not matched for its window";
+    EXPECT_GT(r->scored, 0) << "nothing was published";
+    EXPECT_LT(r->max_m, 8.0);
+    EXPECT_EQ(r->wrong_fixes, 0);
+  }
+  EXPECT_GT(at_once.scored, 40) << "the first fix came late";
+  EXPECT_GE(at_once.registered, at_once.scored / 4) << "registered " << at_once.registered << " of " << at_once.scored;
+  // The rule changed when the track is published, not where it is.
+  EXPECT_LE(hop.scored, at_once.scored);
+  EXPECT_GE(hop.first_fix_frame, at_once.first_fix_frame);
 }
