@@ -95,6 +95,13 @@ Kidnapping fly_kidnapped(const hopnav::HopConfig& config, double jump_m = 500.0)
   return out;
 }
 
+int first_with_position(const Kidnapping& f) {
+  for (size_t k = 0; k < f.estimates.size(); ++k) {
+    if (f.estimates[k].has_position) return static_cast<int>(k);
+  }
+  return -1;
+}
+
 int frames_to_recover(const std::string& method, double jump_m) {
   const hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   hopnav::HopConfig method_config = config;
@@ -272,8 +279,10 @@ TEST(LocalizerIntegrity, AFirstFixThatDoesNotStandOutIsPublishedOnlyOnceOtherGro
   EXPECT_EQ(taken.counts.count("first_fix_not_distinct"), 0u);
 
   config.localizer.first_fix_min_psr = fix.psr + 0.1;
+  config.localizer.first_fix_look_again_s = 0.0;  // other ground only (the second look: the next test)
   const Kidnapping held = fly_kidnapped(config);
   EXPECT_EQ(held.counts.at("first_fix_not_distinct"), 1);
+  EXPECT_EQ(held.counts.count("first_fix_confirmed_by_second_look"), 0u);
   const hopnav::Estimate& unpublished = held.estimates[static_cast<size_t>(first)];
   EXPECT_FALSE(unpublished.has_position);
   EXPECT_EQ(unpublished.state, hopnav::TrackState::initialising);
@@ -300,6 +309,47 @@ TEST(LocalizerIntegrity, AFirstFixThatDoesNotStandOutIsPublishedOnlyOnceOtherGro
   const Kidnapping again = fly_kidnapped(config);
   EXPECT_TRUE(again.estimates[static_cast<size_t>(first)].has_position);
   EXPECT_EQ(again.counts.count("first_fix_not_distinct"), 0u);
+}
+
+// A held first fix gets a second look at the whole map on a frame
+// first_fix_look_again_s after it: the answer at the held track's place
+// publishes the track there and then, before any fix on other ground, on
+// both schedules (background: applied by the frame apply_after_s after the
+// look's; inline: the look's own frame), and it is the same track as with
+// the rule off. The demo flight's frames come 2 s apart.
+TEST(LocalizerIntegrity, ASecondLookAtTheWholeMapPublishesAHeldFirstFixItAgreesWith) {
+  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  const Kidnapping taken = fly_kidnapped(config);
+  const int first = first_with_position(taken);
+  ASSERT_GE(first, 0);
+  config.localizer.first_fix_min_psr = taken.estimates[static_cast<size_t>(first)].psr + 0.1;
+  for (const char* schedule : {"background", "inline"}) {
+    hopnav::HopConfig c = config;
+    c.localizer.search_worker.schedule = schedule;
+    const Kidnapping unheld = fly_kidnapped([&] {
+      hopnav::HopConfig off = c;
+      off.localizer.first_fix_min_psr = 0.0;
+      return off;
+    }());
+    c.localizer.first_fix_look_again_s = 0.0;
+    const int by_other_ground = first_with_position(fly_kidnapped(c));
+    c.localizer.first_fix_look_again_s = 1.5;  // the next frame looks
+    const Kidnapping looked = fly_kidnapped(c);
+    const int published = first_with_position(looked);
+    std::printf("%s: first fix at frame %d; published from frame %d by the second look, %d by other ground\n",
+                schedule, first_with_position(unheld), published, by_other_ground);
+    EXPECT_EQ(looked.counts.at("first_fix_not_distinct"), 1) << schedule;
+    EXPECT_EQ(looked.counts.at("first_fix_confirmed_by_second_look"), 1) << schedule;
+    EXPECT_EQ(looked.counts.count("first_fix_second_look_elsewhere"), 0u) << schedule;
+    // Background: looked for by the frame after the fix, applied by the next.
+    const int frames_to_look = std::string(schedule) == "background" ? 2 : 1;
+    EXPECT_EQ(published, first_with_position(unheld) + frames_to_look) << schedule;
+    EXPECT_LT(published, by_other_ground) << schedule;
+    ASSERT_GE(published, 0);
+    for (size_t k = static_cast<size_t>(published); k < looked.estimates.size(); ++k) {
+      EXPECT_EQ(looked.estimates[k].map_px, unheld.estimates[k].map_px) << schedule << ", frame " << k;
+    }
+  }
 }
 
 // Only HOG's MD is held against a jump's (reinit_jump_md_margin): with a

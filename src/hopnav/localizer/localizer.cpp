@@ -491,6 +491,7 @@ Estimate Localizer::register_motion(const FrameMotion& from_motion_stage) {
       first_fix(view, m, e);
     } else {
       register_on_track(view, m, e);
+      look_again(view, m, e);
     }
   }
   // An unconfirmed jump is not published: the track it may replace is,
@@ -581,15 +582,70 @@ std::optional<Localizer::Fix> Localizer::confirm_global(FrameView& view, const G
   return fix;
 }
 
-void Localizer::take_first_fix(const Fix& fix, double psr) {
+void Localizer::take_first_fix(const Fix& fix, double psr, std::int64_t t_ns) {
   mark_fixed(fix);
+  held_first_fix_px_.reset();
   // Flow alone (register_frames off) registers nothing after it that could
   // confirm it: its first fix is its starting point, published as it comes.
   if (options_.register_frames && options_.first_fix_min_psr > 0.0 && std::isfinite(psr) &&
       psr < options_.first_fix_min_psr) {
     count(Reason::first_fix_not_distinct);
     held_first_fix_px_ = fix.position_px;
+    next_second_look_ns_ = t_ns + static_cast<std::int64_t>(std::llround(options_.first_fix_look_again_s * 1e9));
   }
+}
+
+void Localizer::cancel_reinit() {
+  if (!(pending_ && pending_->second_look)) cancel_global();
+}
+
+bool Localizer::second_look_replaces(cv::Point2d answer_px, const cv::Matx22d& covariance_m2, double psr) {
+  // Two whole-map searches on frames seconds apart, each the best of the
+  // map, agreeing on the place: what one weak peak could not show.
+  if (within_sigmas(track_, answer_px, covariance_m2, kRadiusSigmas)) {
+    count(Reason::first_fix_confirmed_by_second_look);
+    held_first_fix_px_.reset();
+    return false;
+  }
+  if (std::isfinite(psr) && psr >= options_.first_fix_min_psr) return true;
+  count(Reason::first_fix_second_look_elsewhere);
+  return false;
+}
+
+void Localizer::look_again(FrameView& view, const FrameMotion& m, Estimate& e) {
+  const bool looking = pending_ && pending_->second_look;
+  if (!held_first_fix_px_ || options_.first_fix_look_again_s <= 0.0) {
+    if (looking) cancel_global();  // the track was confirmed meanwhile
+    return;
+  }
+  if (background()) {
+    if (looking && pending_->result) {
+      const PendingSearch look = std::move(*pending_);
+      pending_.reset();
+      const GlobalSearchResult& r = *look.result;
+      if (!r.fixed) return;
+      const cv::Matx22d covariance = look.flown.total_covariance_m2() + fix_covariance(view, r.match);
+      if (second_look_replaces(r.position_px + look.flown.position_px, covariance, r.psr)) {
+        // Confirmed by this frame's local match there, as a first fix is.
+        if (const std::optional<Fix> fix = confirm_global(view, r, look.flown, e)) take_first_fix(*fix, r.psr, e.t_ns);
+      }
+      return;
+    }
+    if (!pending_ && m.t_ns >= next_second_look_ns_) {
+      request_global(view, m, track_.position_px, 0.0);
+      pending_->second_look = true;
+      next_second_look_ns_ = m.t_ns + static_cast<std::int64_t>(std::llround(options_.first_fix_look_again_s * 1e9));
+    }
+    return;
+  }
+  if (m.t_ns < next_second_look_ns_) return;
+  next_second_look_ns_ = m.t_ns + static_cast<std::int64_t>(std::llround(options_.first_fix_look_again_s * 1e9));
+  // The frame reports its own local search; the look adds its time.
+  Estimate look = e;
+  Fix fix;
+  const bool found = global_fix(view, m, track_.position_px, 0.0, look, &fix);
+  e.times.global_ms += look.times.global_ms;
+  if (found && second_look_replaces(fix.position_px, fix.covariance_m2, look.psr)) take_first_fix(fix, look.psr, e.t_ns);
 }
 
 void Localizer::confirm_held_first_fix(cv::Point2d fix_px, int window_px, double psr) {
@@ -608,7 +664,7 @@ bool Localizer::apply_first_fix(FrameView& view, Estimate& e) {
     count(Reason::first_fix_not_confirmed);
     return false;
   }
-  take_first_fix(*fix, search.result->psr);
+  take_first_fix(*fix, search.result->psr, e.t_ns);
   return true;
 }
 
@@ -688,7 +744,7 @@ void Localizer::first_fix(FrameView& view, const FrameMotion& m, Estimate& e) {
   Fix fix;
   if (global_fix(view, m, track_.position_px, 0.0, e, &fix)) {
     remember_md(view.layout, e.md);
-    take_first_fix(fix, e.psr);
+    take_first_fix(fix, e.psr, e.t_ns);
   }
 }
 
@@ -718,7 +774,7 @@ void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimat
     }
     mark_fixed(near.fix);
     confirm_held_first_fix(near.fix.position_px, view.layout.config.hog.window, -1.0);
-    cancel_global();  // the track found itself
+    cancel_reinit();  // the track found itself
     return;
   }
   track_.position_px = near.track_px;
@@ -737,14 +793,16 @@ void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimat
         e.match_px = r.vehicle_px;
         e.match_refused = Reason::none;
         mark_fixed(*fix);
-        cancel_global();
+        cancel_reinit();
         return;
       }
     }
   }
   ++track_.failures;
   if (background()) {
-    if (pending_ && pending_->result && apply_reinit(view, near, e)) return;
+    // A held first fix's second look is look_again's, not a re-initialisation.
+    const bool reinit_pending = pending_ && !pending_->second_look;
+    if (reinit_pending && pending_->result && apply_reinit(view, near, e)) return;
     if (!pending_ && needs_reinit(near)) request_global(view, m, track_.position_px, reinit_radius_m(track_));
   } else if (needs_reinit(near) && reinitialise(view, m, near, e)) {
     return;
@@ -803,6 +861,11 @@ Localizer::NearTrack Localizer::search_near_track(FrameView& view, const FrameMo
 }
 
 bool Localizer::needs_reinit(const NearTrack& near) const {
+  // A held first fix's track is searched for by its second looks, over the
+  // whole map: around it, a global search would take the place it is not
+  // sure of as given (levir-2date seed 3 with its DEM: its re-initialisations
+  // kept the second looks from ever running).
+  if (held_first_fix_px_ && options_.first_fix_look_again_s > 0.0) return false;
   return near.lost || track_.failures >= options_.reinit_after_failures || track_.sigma_m() > options_.reinit_sigma_m;
 }
 
@@ -864,7 +927,7 @@ void Localizer::collect_height(const FrameMotion& m) {
   // its local search looks around it at the height found.
   if (const std::optional<Fix> fix = take_height(collected->result)) {
     mark_fixed(*fix);
-    cancel_global();
+    cancel_reinit();
   }
 }
 

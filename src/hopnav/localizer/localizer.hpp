@@ -236,6 +236,7 @@ class Localizer {
   struct PendingSearch {
     Track flown;
     std::optional<GlobalSearchResult> result;
+    bool second_look = false;  // a held first fix's (first_fix_look_again_s), not a re-initialisation
   };
 
   void count(Reason reason);
@@ -278,11 +279,21 @@ class Localizer {
   // Takes a first fix; one whose peak does not stand out by
   // first_fix_min_psr is held unpublished (first_fix_not_distinct) until
   // the track registers again on other ground.
-  void take_first_fix(const Fix& fix, double psr);
+  void take_first_fix(const Fix& fix, double psr, std::int64_t t_ns);
   // Publishes a held first fix's track once a fix confirms it: any fix at
   // `fix_px` half a window or more from it (other ground), or a global one
   // of `psr` at least first_fix_min_psr (negative: a local fix).
   void confirm_held_first_fix(cv::Point2d fix_px, int window_px, double psr);
+  // A held first fix's second look at the whole map (first_fix_look_again_s):
+  // requested, collected and judged after the frame's own searches.
+  void look_again(FrameView& view, const FrameMotion& m, Estimate& e);
+  // The second look's answer at answer_px (covariance with the flow since its
+  // frame) against the held track: the same place publishes the track; true
+  // when the answer lies elsewhere and stands out (replace the first fix).
+  bool second_look_replaces(cv::Point2d answer_px, const cv::Matx22d& covariance_m2, double psr);
+  // Cancels a pending re-initialisation (the track found itself), not a
+  // held first fix's second look.
+  void cancel_reinit();
   bool apply_reinit(FrameView& view, const NearTrack& near, Estimate& e);
   std::optional<Fix> confirm_global(FrameView& view, const GlobalSearchResult& r, const Track& flown, Estimate& e);
   bool background() const { return options_.search_worker.schedule == "background"; }
@@ -375,6 +386,7 @@ class Localizer {
   // registers again on other ground. The frames of a hover see the ground
   // the fix was found on and confirm nothing.
   std::optional<cv::Point2d> held_first_fix_px_;
+  std::int64_t next_second_look_ns_ = 0;  // sensor time from which a held first fix's second look is due
 };
 
 }  // namespace hopnav

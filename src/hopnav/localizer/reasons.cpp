@@ -33,6 +33,8 @@ const char* name_of(Reason reason) {
     case Reason::registration_lost_fix_not_confirmed: return "registration_lost_fix_not_confirmed";
     case Reason::registration_match_on_search_edge: return "registration_match_on_search_edge";
     case Reason::first_fix_not_distinct: return "first_fix_not_distinct";
+    case Reason::first_fix_confirmed_by_second_look: return "first_fix_confirmed_by_second_look";
+    case Reason::first_fix_second_look_elsewhere: return "first_fix_second_look_elsewhere";
   }
   return "";
 }

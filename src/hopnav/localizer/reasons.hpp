@@ -57,9 +57,14 @@ enum class Reason {
   // (localizer.first_fix_min_psr): the track it starts is not published
   // until it registers again on other ground.
   first_fix_not_distinct,
+  // A held first fix's second look (localizer.first_fix_look_again_s):
+  // the whole map's answer found the held track's place, which is then
+  // published, or found another place, not distinct enough to replace it.
+  first_fix_confirmed_by_second_look,
+  first_fix_second_look_elsewhere,
 };
 
-constexpr int kReasonCount = static_cast<int>(Reason::first_fix_not_distinct) + 1;
+constexpr int kReasonCount = static_cast<int>(Reason::first_fix_second_look_elsewhere) + 1;
 
 // "frame_out_of_order" and so on; "" for Reason::none.
 const char* name_of(Reason reason);
