@@ -93,10 +93,11 @@ TEST(SharedScenarios, TurkuFlightIsPlacedOnTheMapAndRendered) {
 //
 // Its first fix is right (1 m off) but does not stand out of the map (PSR
 // 4.9, localizer.first_fix_min_psr is 6), and the vehicle cruises slowly
-// here: the default holds the track unpublished until it registers half a
-// window from the first fix, 10 s later (frame 55 of 60, against 6), and
-// what it then publishes is right (1.1 m at most). The share registered is measured with the track
-// published from its first fix (the rule off), the same searches otherwise.
+// here: the default holds the track unpublished until a second look at the
+// whole map finds the same place, 4.2 s later (frame 27 of 60, against 6;
+// with other ground only it waited for frame 55), and what it then publishes
+// is right. The share registered is measured with the track published from
+// its first fix (the rule off), the same searches otherwise.
 // Measured: 15 of 53 frames registered, largest error 4.7 m.
 TEST(SharedScenarios, LowAltitudeTwoDateFlightRegistersWithTheDefaultConfig) {
   HOPNAV_REQUIRE_SHARED_DATA();

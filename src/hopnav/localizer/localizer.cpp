@@ -631,15 +631,14 @@ void Localizer::look_again(FrameView& view, const FrameMotion& m, Estimate& e) {
       }
       return;
     }
+    // From then on one look after the other, as the first fix was searched for.
     if (!pending_ && m.t_ns >= next_second_look_ns_) {
       request_global(view, m, track_.position_px, 0.0);
       pending_->second_look = true;
-      next_second_look_ns_ = m.t_ns + static_cast<std::int64_t>(std::llround(options_.first_fix_look_again_s * 1e9));
     }
     return;
   }
   if (m.t_ns < next_second_look_ns_) return;
-  next_second_look_ns_ = m.t_ns + static_cast<std::int64_t>(std::llround(options_.first_fix_look_again_s * 1e9));
   // The frame reports its own local search; the look adds its time.
   Estimate look = e;
   Fix fix;

@@ -45,7 +45,7 @@ void LocalizerOptions::read(JsonReader& in) {
   reinit_jump_md_margin = in.number("reinit_jump_md_margin", reinit_jump_md_margin, -1.0, 1.0, "a re-initialisation beyond the local search's reach must have an MD this much below the track's own place, where the local matcher scores on the global search's MD scale (hop); negative = off");
   reinit_jump_min_psr = in.number("reinit_jump_min_psr", reinit_jump_min_psr, 0.0, 1000.0, "a re-initialisation beyond the local search's reach must have at least this peak-to-sidelobe ratio; 0 = off");
   first_fix_min_psr = in.number("first_fix_min_psr", first_fix_min_psr, 0.0, 1000.0, "a first fix below this peak-to-sidelobe ratio (it is the best of the whole map) is published only once the track registers again half a window from it; 0 = at once");
-  first_fix_look_again_s = in.number("first_fix_look_again_s", first_fix_look_again_s, 0.0, 3600.0, "while a first fix is held (first_fix_min_psr), the whole map is searched again this many seconds after it and as often again: an answer at the held track publishes it, one elsewhere that stands out replaces it; 0 = off");
+  first_fix_look_again_s = in.number("first_fix_look_again_s", first_fix_look_again_s, 0.0, 3600.0, "while a first fix is held (first_fix_min_psr), the whole map is searched again from a frame this many seconds after it, one search after the other: an answer at the held track publishes it, one elsewhere that stands out replaces it; 0 = off");
   reinit_radius_m = in.number("reinit_radius_m", reinit_radius_m, 0.0, 1e7, "a re-initialisation searches within this radius or 3 σ of the track, whichever is wider; 0 = the whole map");
   JsonReader w = in.child("search_worker");
   search_worker.read(w);
