@@ -601,8 +601,11 @@ void Localizer::cancel_reinit() {
 
 bool Localizer::second_look_replaces(cv::Point2d answer_px, const cv::Matx22d& covariance_m2, double psr) {
   // Two whole-map searches on frames seconds apart, each the best of the
-  // map, agreeing on the place: what one weak peak could not show.
-  if (within_sigmas(track_, answer_px, covariance_m2, kRadiusSigmas)) {
+  // map, agreeing on the place: what one weak peak could not show. The same
+  // place, too, not only one a diffuse track allows (after a frame gap its
+  // sigma grows by the speed it could fly): within the local search's reach.
+  const bool same_place = cv::norm(answer_px - track_.position_px) <= config_.search.coarse_side / 2.0;
+  if (same_place && within_sigmas(track_, answer_px, covariance_m2, kRadiusSigmas)) {
     count(Reason::first_fix_confirmed_by_second_look);
     held_first_fix_px_.reset();
     return false;

@@ -276,9 +276,9 @@ class Localizer {
   // The relief's part of a track's drift (flow_drift_from_heights): the
   // relief's share found so far times the distance from the track's fix.
   double relief_drift_m(const Track& track) const;
-  // Takes a first fix; one whose peak does not stand out by
-  // first_fix_min_psr is held unpublished (first_fix_not_distinct) until
-  // the track registers again on other ground.
+  // Takes a first fix at frame time t_ns; one whose peak does not stand out
+  // by first_fix_min_psr is held unpublished (first_fix_not_distinct) until
+  // the track registers again on other ground or a second look agrees.
   void take_first_fix(const Fix& fix, double psr, std::int64_t t_ns);
   // Publishes a held first fix's track once a fix confirms it: any fix at
   // `fix_px` half a window or more from it (other ground), or a global one
@@ -288,7 +288,8 @@ class Localizer {
   // requested, collected and judged after the frame's own searches.
   void look_again(FrameView& view, const FrameMotion& m, Estimate& e);
   // The second look's answer at answer_px (covariance with the flow since its
-  // frame) against the held track: the same place publishes the track; true
+  // frame) against the held track: the same place (within the local search's
+  // reach and 3 combined 1-sigmas) publishes the track; true
   // when the answer lies elsewhere and stands out (replace the first fix).
   bool second_look_replaces(cv::Point2d answer_px, const cv::Matx22d& covariance_m2, double psr);
   // Cancels a pending re-initialisation (the track found itself), not a
@@ -383,8 +384,9 @@ class Localizer {
   bool held_by_flow_ = false;
   // A first fix whose peak did not stand out of the map (first_fix_min_psr),
   // where the track started: the track runs but is not published until it
-  // registers again on other ground. The frames of a hover see the ground
-  // the fix was found on and confirm nothing.
+  // registers again on other ground or a second look at the whole map finds
+  // it again. The frames of a hover see the ground the fix was found on and
+  // confirm nothing.
   std::optional<cv::Point2d> held_first_fix_px_;
   std::int64_t next_second_look_ns_ = 0;  // sensor time from which a held first fix's second look is due
 };

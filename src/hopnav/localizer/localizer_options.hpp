@@ -129,11 +129,12 @@ struct LocalizerOptions {
   // While such a first fix is held, the whole map is searched again from a
   // frame this many seconds after it (frames that differ from the fix's),
   // one search after the other as for the first fix: an answer at the held
-  // track's place (within 3 combined 1-sigmas) publishes it, one elsewhere
-  // that stands out (first_fix_min_psr) replaces it, and the held track is
-  // not re-initialised around itself. A slow flight takes long to reach
-  // other ground (the low-altitude shared-scenario test: 10 s) and one over
-  // woodland longer (levir-2date: 90 s). 0: no second look, other ground only.
+  // track's place (within the local search's reach and 3 combined 1-sigmas)
+  // publishes it, one elsewhere that stands out (first_fix_min_psr) replaces
+  // it, and the held track is not re-initialised around itself. A slow
+  // flight takes long to reach other ground (the low-altitude
+  // shared-scenario test: 10 s) and one over woodland longer (levir-2date:
+  // 90 s). 0: no second look, other ground only.
   double first_fix_look_again_s = 2.0;
   // Re-initialisation searches within this radius of the track, or three
   // 1-sigmas if wider (0: the whole map). A global peak kilometres away from a
