@@ -268,10 +268,7 @@ TEST(LocalizerIntegrity, AJumpIsTakenOnlyWhenItsPeakStandsOutByTheJumpPsr) {
 TEST(LocalizerIntegrity, AFirstFixThatDoesNotStandOutIsPublishedOnlyOnceOtherGroundConfirmsIt) {
   hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   const Kidnapping taken = fly_kidnapped(config);
-  int first = -1;
-  for (size_t k = 0; k < taken.estimates.size() && first < 0; ++k) {
-    if (taken.estimates[k].has_position) first = static_cast<int>(k);
-  }
+  const int first = first_with_position(taken);
   ASSERT_GE(first, 0);
   const hopnav::Estimate& fix = taken.estimates[static_cast<size_t>(first)];
   ASSERT_EQ(fix.level, hopnav::SearchLevel::global);
@@ -286,10 +283,7 @@ TEST(LocalizerIntegrity, AFirstFixThatDoesNotStandOutIsPublishedOnlyOnceOtherGro
   const hopnav::Estimate& unpublished = held.estimates[static_cast<size_t>(first)];
   EXPECT_FALSE(unpublished.has_position);
   EXPECT_EQ(unpublished.state, hopnav::TrackState::initialising);
-  int published = -1;
-  for (size_t k = static_cast<size_t>(first); k < held.estimates.size() && published < 0; ++k) {
-    if (held.estimates[k].has_position) published = static_cast<int>(k);
-  }
+  const int published = first_with_position(held);
   std::printf("first fix at frame %d (PSR %.2f); held, published from frame %d\n", first, fix.psr, published);
   ASSERT_GT(published, first);
   EXPECT_EQ(held.estimates[static_cast<size_t>(published)].state, hopnav::TrackState::registered);

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "hopnav/core/thread_niceness.hpp"
+#include "hopnav/core/units.hpp"
 #include "hopnav/localizer/search_worker_options.hpp"
 
 namespace hopnav {
@@ -93,7 +94,7 @@ class BackgroundWorker {
   std::optional<Collected> collect(std::int64_t t_ns) {
     std::unique_lock<std::mutex> lock(mutex_);
     if (!pending_) return std::nullopt;
-    const auto due = pending_->t_ns + static_cast<std::int64_t>(std::llround(options_.apply_after_s * 1e9));
+    const auto due = pending_->t_ns + to_ns(options_.apply_after_s);
     if (t_ns <= pending_->t_ns || t_ns < due) return std::nullopt;
     const auto start = std::chrono::steady_clock::now();
     Collected out;

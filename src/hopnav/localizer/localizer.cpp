@@ -587,12 +587,15 @@ void Localizer::take_first_fix(const Fix& fix, double psr, std::int64_t t_ns) {
   held_first_fix_px_.reset();
   // Flow alone (register_frames off) registers nothing after it that could
   // confirm it: its first fix is its starting point, published as it comes.
-  if (options_.register_frames && options_.first_fix_min_psr > 0.0 && std::isfinite(psr) &&
-      psr < options_.first_fix_min_psr) {
+  if (options_.register_frames && options_.first_fix_min_psr > 0.0 && !stands_out(psr)) {
     count(Reason::first_fix_not_distinct);
     held_first_fix_px_ = fix.position_px;
-    next_second_look_ns_ = t_ns + static_cast<std::int64_t>(std::llround(options_.first_fix_look_again_s * 1e9));
+    next_second_look_ns_ = t_ns + to_ns(options_.first_fix_look_again_s);
   }
+}
+
+bool Localizer::stands_out(double psr) const {
+  return !std::isfinite(psr) || psr >= options_.first_fix_min_psr;
 }
 
 void Localizer::cancel_reinit() {
@@ -610,7 +613,7 @@ bool Localizer::second_look_replaces(cv::Point2d answer_px, const cv::Matx22d& c
     held_first_fix_px_.reset();
     return false;
   }
-  if (std::isfinite(psr) && psr >= options_.first_fix_min_psr) return true;
+  if (std::isfinite(psr) && stands_out(psr)) return true;
   count(Reason::first_fix_second_look_elsewhere);
   return false;
 }
@@ -652,7 +655,7 @@ void Localizer::look_again(FrameView& view, const FrameMotion& m, Estimate& e) {
 
 void Localizer::confirm_held_first_fix(cv::Point2d fix_px, int window_px, double psr) {
   if (!held_first_fix_px_) return;
-  const bool distinct_global = psr >= 0.0 && (!std::isfinite(psr) || psr >= options_.first_fix_min_psr);
+  const bool distinct_global = psr >= 0.0 && stands_out(psr);
   const bool other_ground = cv::norm(fix_px - *held_first_fix_px_) >= window_px / 2.0;
   if (distinct_global || other_ground) held_first_fix_px_.reset();
 }

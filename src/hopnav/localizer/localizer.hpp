@@ -280,6 +280,9 @@ class Localizer {
   // by first_fix_min_psr is held unpublished (first_fix_not_distinct) until
   // the track registers again on other ground or a second look agrees.
   void take_first_fix(const Fix& fix, double psr, std::int64_t t_ns);
+  // A global peak's PSR that needs no confirmation to be published as a
+  // first fix (first_fix_min_psr), or none given (a matcher without a PSR).
+  bool stands_out(double psr) const;
   // Publishes a held first fix's track once a fix confirms it: any fix at
   // `fix_px` half a window or more from it (other ground), or a global one
   // of `psr` at least first_fix_min_psr (negative: a local fix).

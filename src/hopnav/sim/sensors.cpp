@@ -16,8 +16,6 @@ double draw(std::mt19937_64& rng, double sigma) {
   return std::normal_distribution<double>(0.0, sigma)(rng);
 }
 
-std::int64_t to_ns(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1e9)); }
-
 Eigen::Vector3d body_rates(const AttitudeAt& attitude, double t) {
   const Eigen::Quaterniond a = attitude(t - kRateHalfStepS), b = attitude(t + kRateHalfStepS);
   const Eigen::AngleAxisd delta(a.conjugate() * b);  // in body axes

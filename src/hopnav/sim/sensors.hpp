@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "hopnav/core/units.hpp"
 #include "hopnav/sim/scenario.hpp"
 
 namespace hopnav {
@@ -54,7 +55,5 @@ std::vector<ImuSample> simulate_imu(const AttitudeAt& attitude, double start_s, 
 std::vector<AltitudeSample> simulate_altitude(const AltitudeAt& altitude, double start_s, double end_s,
                                               double rate_hz, double phase_s, const NoiseOptions& noise,
                                               std::mt19937_64& rng);
-
-std::int64_t to_ns(double seconds);
 
 }  // namespace hopnav
