@@ -8,6 +8,7 @@
 
 #include "hopnav/config/json_reader.hpp"
 #include "hopnav/core/error.hpp"
+#include "hopnav/core/simd_clones.hpp"
 #include "hopnav/search/parabola.hpp"
 #include "hopnav/search/peak_covariance.hpp"
 
@@ -91,30 +92,19 @@ std::vector<PlaneWeights> plane_basis(const CfogOptions& o) {
   return planes;
 }
 
-}  // namespace
-
-int cfog_planes(const CfogOptions& o) { return static_cast<int>(plane_basis(o).size()); }
-
-std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& o, const cv::Mat& valid) {
-  if (grey.type() != CV_8UC1) throw Error("cfog: the image must be 8-bit grey");
-  cv::Mat gx, gy;
-  cv::Sobel(grey, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
-  cv::Sobel(grey, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
-  const int n = o.orientations, cols = grey.cols;
+// The gradient's unsigned projections on `orientations` directions, weighted
+// into each plane of `basis`: planes[p] = sum_j weight_j |g . u_orientation_j|.
+// Row by row, so that the projections of a row stay in the cache.
+HOPNAV_SIMD_CLONES void project_onto_basis(const cv::Mat& gx, const cv::Mat& gy, int orientations,
+                                           const std::vector<PlaneWeights>& basis, std::vector<cv::Mat>& planes) {
+  const int n = orientations, cols = gx.cols;
   std::vector<float> cosines(static_cast<size_t>(n)), sines(static_cast<size_t>(n));
   for (int k = 0; k < n; ++k) {
     cosines[static_cast<size_t>(k)] = static_cast<float>(std::cos(CV_PI * k / n));
     sines[static_cast<size_t>(k)] = static_cast<float>(std::sin(CV_PI * k / n));
   }
-  const std::vector<PlaneWeights> basis = plane_basis(o);
-  std::vector<cv::Mat> planes(basis.size());
-  for (cv::Mat& p : planes) p.create(grey.size(), CV_32F);
-  // The projections and their weights across orientations row by row, then
-  // the Gaussian in space: both are linear, so this order gives the same
-  // cube as blurring first, with one pass over the planes instead of
-  // several whole-plane temporaries.
   std::vector<float> raw(static_cast<size_t>(n) * static_cast<size_t>(cols));
-  for (int y = 0; y < grey.rows; ++y) {
+  for (int y = 0; y < gx.rows; ++y) {
     const float* row_x = gx.ptr<float>(y);
     const float* row_y = gy.ptr<float>(y);
     for (int k = 0; k < n; ++k) {
@@ -132,19 +122,14 @@ std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& o, const 
       }
     }
   }
-  if (o.sigma_px > 0.0) {
-    const int ksize = 2 * static_cast<int>(std::ceil(kGaussianSigmas * o.sigma_px)) + 1;
-    for (cv::Mat& p : planes) cv::GaussianBlur(p, p, cv::Size(ksize, ksize), o.sigma_px);
-  }
-  // Pixels the Sobel kernel and the Gaussian see an invalid pixel from.
-  cv::Mat usable;
-  if (!valid.empty()) {
-    const int reach = cfog_reach_px(o);
-    cv::erode(valid, usable, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1)));
-  }
-  // Unit length per pixel (zero where flat or unusable).
+}
+
+// Each pixel's vector over the planes scaled to unit length; zero where it
+// is flat (below kFlatEnergy) or `usable` (8-bit, optional) is 0.
+HOPNAV_SIMD_CLONES void normalise_per_pixel(std::vector<cv::Mat>& planes, const cv::Mat& usable) {
+  const int rows = planes.front().rows, cols = planes.front().cols;
   std::vector<float> scale(static_cast<size_t>(cols));
-  for (int y = 0; y < grey.rows; ++y) {
+  for (int y = 0; y < rows; ++y) {
     std::fill(scale.begin(), scale.end(), 0.0F);
     for (const cv::Mat& p : planes) {
       const float* v = p.ptr<float>(y);
@@ -160,6 +145,37 @@ std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& o, const 
       for (int x = 0; x < cols; ++x) v[x] *= scale[static_cast<size_t>(x)];
     }
   }
+}
+
+}  // namespace
+
+int cfog_planes(const CfogOptions& o) { return static_cast<int>(plane_basis(o).size()); }
+
+std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& o, const cv::Mat& valid) {
+  if (grey.type() != CV_8UC1) throw Error("cfog: the image must be 8-bit grey");
+  cv::Mat gx, gy;
+  cv::Sobel(grey, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
+  cv::Sobel(grey, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+  const std::vector<PlaneWeights> basis = plane_basis(o);
+  std::vector<cv::Mat> planes(basis.size());
+  for (cv::Mat& p : planes) p.create(grey.size(), CV_32F);
+  // The projections and their weights across orientations row by row, then
+  // the Gaussian in space: both are linear, so this order gives the same
+  // cube as blurring first, with one pass over the planes instead of
+  // several whole-plane temporaries.
+  project_onto_basis(gx, gy, o.orientations, basis, planes);
+  if (o.sigma_px > 0.0) {
+    const int ksize = 2 * static_cast<int>(std::ceil(kGaussianSigmas * o.sigma_px)) + 1;
+    for (cv::Mat& p : planes) cv::GaussianBlur(p, p, cv::Size(ksize, ksize), o.sigma_px);
+  }
+  // Pixels the Sobel kernel and the Gaussian see an invalid pixel from.
+  cv::Mat usable;
+  if (!valid.empty()) {
+    const int reach = cfog_reach_px(o);
+    cv::erode(valid, usable, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1)));
+  }
+  // Unit length per pixel (zero where flat or unusable).
+  normalise_per_pixel(planes, usable);
   return planes;
 }
 

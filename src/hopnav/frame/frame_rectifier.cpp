@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hopnav/core/error.hpp"
+#include "hopnav/core/simd_clones.hpp"
 #include "hopnav/frame/pyramid_sampling.hpp"
 
 namespace hopnav {
@@ -70,6 +71,21 @@ cv::Mat covered_by(const Eigen::Matrix3d& frame_from_out, cv::Size raw, int side
   return covered;
 }
 
+// Each pixel (a, b) of `map` (CV_32FC2) -> the raw frame's pixel the
+// normalised-camera homography `n` and the lens put it at.
+HOPNAV_SIMD_CLONES void map_through_lens(const Eigen::Matrix3d& n, const Lens& lens, cv::Mat& map) {
+  const double h00 = n(0, 0), h01 = n(0, 1), h02 = n(0, 2);
+  const double h10 = n(1, 0), h11 = n(1, 1), h12 = n(1, 2);
+  const double h20 = n(2, 0), h21 = n(2, 1), h22 = n(2, 2);
+  for (int b = 0; b < map.rows; ++b) {
+    auto* row = map.ptr<cv::Point2f>(b);
+    for (int a = 0; a < map.cols; ++a) {
+      const double w = 1.0 / (h20 * a + h21 * b + h22);
+      row[a] = lens.pixel((h00 * a + h01 * b + h02) * w, (h10 * a + h11 * b + h12) * w);
+    }
+  }
+}
+
 }  // namespace
 
 RectifiedFrame rectify_frame(const cv::Mat& raw, const CameraOptions& camera, const Eigen::Quaterniond& attitude,
@@ -117,21 +133,11 @@ RectifiedFrame rectify_frame(const cv::Mat& raw, const CameraOptions& camera, co
   Eigen::Matrix3d intrinsics;
   intrinsics << camera.fx, 0.0, camera.cx, 0.0, camera.fy, camera.cy, 0.0, 0.0, 1.0;
   const Eigen::Matrix3d n = intrinsics.inverse() * frame_from_out;
-  const double h00 = n(0, 0), h01 = n(0, 1), h02 = n(0, 2);
-  const double h10 = n(1, 0), h11 = n(1, 1), h12 = n(1, 2);
-  const double h20 = n(2, 0), h21 = n(2, 1), h22 = n(2, 2);
   const auto last_x = static_cast<float>(raw.cols - 1), last_y = static_cast<float>(raw.rows - 1);
   const auto cols = static_cast<float>(raw.cols), rows = static_cast<float>(raw.rows);
   // The points whose bilinear sample reads a pixel of the frame: -1 <= q < size.
   float min_x = cols, min_y = rows, max_x = -1.0f, max_y = -1.0f;
-  for (int b = 0; b < side; ++b) {
-    auto* row = map.ptr<cv::Point2f>(b);
-    for (int a = 0; a < side; ++a) {
-      const double w = 1.0 / (h20 * a + h21 * b + h22);
-      const cv::Point2f q = lens.pixel((h00 * a + h01 * b + h02) * w, (h10 * a + h11 * b + h12) * w);
-      row[a] = q;
-    }
-  }
+  map_through_lens(n, lens, map);
   // Apart from the arithmetic above, which the compiler then vectorises.
   for (int b = 0; b < side; ++b) {
     const auto* row = map.ptr<cv::Point2f>(b);
