@@ -4,7 +4,8 @@
 # (clang, ASan, UBSan; its own build in build-fuzz-smoke/; HOPNAV_FUZZ_SMOKE=0
 # leaves it out, e.g. while iterating). Arguments go to ctest: `-L unit` runs
 # the quick suite only (labels: unit, integration, node, browser, fuzz).
-# Tests on ../shared/data skip with a message when it is absent.
+# Tests on ../shared/data skip with a message when it is absent (fail with
+# HOPNAV_REQUIRE_SHARED_DATA=1, as .ci/run sets it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh

@@ -47,7 +47,7 @@ class SharedMapFormats : public ::testing::Test {
     if (!dir_.empty()) fs::remove_all(dir_);
   }
   void SetUp() override {
-    if (dir_.empty()) GTEST_SKIP() << "../shared/data/turku is absent";
+    if (dir_.empty()) HOPNAV_SKIP_WITHOUT_SHARED("../shared/data/turku is absent");
     ASSERT_TRUE(made_) << "the formats could not be made with GDAL's tools (gdal2tiles.py needs python3-gdal)";
   }
   static hopnav::MapOptions options_for(const std::string& name) {
