@@ -68,7 +68,7 @@ void feed_sensors(hopnav::Localizer& loc, int k, double altitude_m = 2000.0,
   }
 }
 
-// The straight demo flight kidnapped `jump_m` north at frame kKidnapAt.
+// The straight demo flight kidnapped `jump_m` north at frame `jump_at`.
 constexpr int kKidnapAt = 6;
 struct Kidnapping {
   std::vector<hopnav::Estimate> estimates;
@@ -78,16 +78,20 @@ struct Kidnapping {
   int recovered = -1;
 };
 
-Kidnapping fly_kidnapped(const hopnav::HopConfig& config, double jump_m = 500.0) {
+// `blur_first_px`: the first frame blurred by a Gaussian of that sigma (a
+// first fix that stands out less), 0 for none.
+Kidnapping fly_kidnapped(const hopnav::HopConfig& config, double jump_m = 500.0, int jump_at = kKidnapAt,
+                         double blur_first_px = 0.0) {
   hopnav::Localizer loc(demo().map, config);
-  const Flight f = straight_flight(16, kKidnapAt, jump_m);
+  Flight f = straight_flight(16, jump_at, jump_m);
+  if (blur_first_px > 0.0) cv::GaussianBlur(f.frames.front(), f.frames.front(), cv::Size(), blur_first_px);
   Kidnapping out;
   for (int k = 0; k < 16; ++k) {
     feed_sensors(loc, k);
     out.estimates.push_back(loc.feed_image(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]));
     const hopnav::Estimate& e = out.estimates.back();
     out.error_m.push_back(cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m());
-    if (out.recovered < 0 && k >= kKidnapAt && e.state == hopnav::TrackState::registered && out.error_m.back() < 50.0) {
+    if (out.recovered < 0 && k >= jump_at && e.state == hopnav::TrackState::registered && out.error_m.back() < 50.0) {
       out.recovered = k;
     }
   }
@@ -342,6 +346,62 @@ TEST(LocalizerIntegrity, ASecondLookAtTheWholeMapPublishesAHeldFirstFixItAgreesW
     ASSERT_GE(published, 0);
     for (size_t k = static_cast<size_t>(published); k < looked.estimates.size(); ++k) {
       EXPECT_EQ(looked.estimates[k].map_px, unheld.estimates[k].map_px) << schedule << ", frame " << k;
+    }
+  }
+}
+
+// A held first fix the vehicle leaves before anything confirmed it (the UAV
+// is kidnapped 500 m north on the frame after the first fix; inline, so
+// that frame looks again at once): a second look whose answer stands out
+// (PSR >= first_fix_min_psr) replaces the held track by its own place, which
+// is published there and then; answers that do not stand out leave the
+// track held and unpublished (counted as elsewhere), so nothing is ever
+// published at the place the vehicle left.
+TEST(LocalizerIntegrity, ASecondLookElsewhereReplacesAHeldFirstFixOnlyWhenItStandsOut) {
+  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  config.localizer.search_worker.schedule = "inline";
+  config.localizer.first_fix_look_again_s = 1.5;  // the next frame looks
+  config.localizer.first_fix_min_psr = 0.0;
+  // A blurred first frame: its first fix is right but stands out less
+  // (PSR 9.6 against the sharp frame's 12.4) than the kidnapped place will.
+  constexpr double kBlurPx = 4.0;
+  const Kidnapping probe = fly_kidnapped(config, 500.0, kKidnapAt, kBlurPx);
+  const int first = first_with_position(probe);
+  ASSERT_GE(first, 0);
+  const int jump_at = first + 1;
+  const Kidnapping unheld = fly_kidnapped(config, 500.0, jump_at, kBlurPx);
+  ASSERT_GE(unheld.recovered, jump_at);
+  const double first_psr = unheld.estimates[static_cast<size_t>(first)].psr;
+  const double answer_psr = unheld.estimates[static_cast<size_t>(unheld.recovered)].psr;
+  std::printf("first fix at frame %d (PSR %.2f); kidnapped at %d, found again at %d (PSR %.2f)\n", first, first_psr,
+              jump_at, unheld.recovered, answer_psr);
+  ASSERT_GT(answer_psr, first_psr + 0.2) << "the test needs the kidnapped place to stand out more than the first fix";
+
+  config.localizer.first_fix_min_psr = (first_psr + answer_psr) / 2.0;
+  const Kidnapping replaced = fly_kidnapped(config, 500.0, jump_at, kBlurPx);
+  const int published = first_with_position(replaced);
+  std::printf("threshold %.2f: published from frame %d\n", config.localizer.first_fix_min_psr, published);
+  EXPECT_EQ(replaced.counts.at("first_fix_not_distinct"), 1);
+  EXPECT_EQ(replaced.counts.count("first_fix_confirmed_by_second_look"), 0u);
+  EXPECT_EQ(published, jump_at) << "the look on the kidnapped frame replaced the held fix";
+  for (size_t k = 0; k < replaced.estimates.size(); ++k) {
+    if (replaced.estimates[k].has_position) {
+      EXPECT_LT(replaced.error_m[k], 50.0) << "frame " << k;
+    }
+  }
+
+  config.localizer.first_fix_min_psr = answer_psr + 1.0;
+  const Kidnapping held = fly_kidnapped(config, 500.0, jump_at, kBlurPx);
+  const auto elsewhere = held.counts.find("first_fix_second_look_elsewhere");
+  const int looks_elsewhere = elsewhere == held.counts.end() ? 0 : elsewhere->second;
+  std::printf("threshold %.2f: %d looks elsewhere, published from frame %d\n", config.localizer.first_fix_min_psr,
+              looks_elsewhere, first_with_position(held));
+  EXPECT_GE(looks_elsewhere, 1);
+  EXPECT_EQ(first_with_position(held), -1) << "the held track, 500 m from the vehicle, was never published";
+  EXPECT_EQ(held.counts.count("first_fix_confirmed_by_second_look"), 0u);
+  for (size_t k = 0; k < held.estimates.size(); ++k) {
+    if (held.estimates[k].has_position) {
+      EXPECT_LT(held.error_m[k], 50.0) << "frame " << k << " published the place left";
     }
   }
 }
