@@ -175,6 +175,41 @@ TEST(Tracker, AfterAResetTheNextFrameStartsNewTracks) {
   EXPECT_GT(tracker.track(frame(120.0)).size(), 60u);
 }
 
+// Each frame's tracks start from the last frame's image motion. A single
+// jump (the UAV kidnapped 900 m east: 209 px at 2000 m) is found by the
+// whole-frame shift and the frames after it start from the motion before
+// it, which they go on with: one retry (two when the next frame started from
+// the jump's motion). A lasting change of motion (40 m a
+// frame, then 900 m a frame) is a jump twice, then the new motion: two.
+TEST(Tracker, AJumpIsRetriedOnceAndALastingChangeOfMotionTwice) {
+  hopnav::CameraOptions cam;
+  const cv::Point2d start = world().pixel_to_local({150.0, 390.0});  // room to fly 4 km east
+  hopnav::FrameRenderer renderer(world());
+  const auto fly = [&](const std::vector<cv::Point2d>& path_en) {
+    hopnav::FeatureTracker tracker;
+    std::vector<size_t> tracks;
+    for (const cv::Point2d& en : path_en) {
+      tracks.push_back(tracker.track(renderer.render(cam, {start + en, 2000.0, hopnav::attitude_quaternion(0, 0, 0)})).size());
+    }
+    return std::make_pair(tracker.retries(), tracks);
+  };
+  constexpr double kJumpM = 900.0;  // 209 px, beyond what LK's pyramid starts from 9 px can reach
+  std::vector<cv::Point2d> kidnapped, gust;
+  for (int k = 0; k < 8; ++k) {
+    kidnapped.emplace_back(40.0 * k + (k >= 4 ? kJumpM : 0.0), 0.0);
+    gust.emplace_back(k < 4 ? 40.0 * k : 120.0 + kJumpM * (k - 3), 0.0);
+  }
+  for (const auto& [name, path] : {std::pair{"kidnapped", kidnapped}, std::pair{"gust", gust}}) {
+    const auto [retries, tracks] = fly(path);
+    std::printf("%s: %d retries, tracks", name, retries);
+    for (size_t n : tracks) std::printf(" %zu", n);
+    std::printf("\n");
+    EXPECT_EQ(retries, std::string(name) == "kidnapped" ? 1 : 2) << name;
+    // 900 m is a third of the frame: fewer corners are seen in both.
+    for (size_t k = 1; k < tracks.size(); ++k) EXPECT_GE(tracks[k], 30u) << name << ", frame " << k;
+  }
+}
+
 // The backward check runs on the finest level only (lk_backward_levels 0),
 // starting from the common motion. A yawing vehicle moves the frame's corners
 // far from the median shift (17 px at a corner for 4 degrees, half size):

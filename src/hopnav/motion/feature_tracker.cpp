@@ -48,6 +48,7 @@ void FeatureTracker::reset() {
   previous_.release();  // the pyramids' buffers are kept: allocating them anew costs more than building
   points_.clear();
   last_shift_ = {0.0f, 0.0f};
+  previous_jumped_ = false;
 }
 
 void FeatureTracker::detect(const cv::Mat& work) {
@@ -134,14 +135,26 @@ std::vector<PointPair> FeatureTracker::track(const cv::Mat& grey) {
     // Constant image velocity as the starting guess; when too few tracks
     // survive from it (a long gap between frames, a gust), the whole-frame
     // shift by phase correlation gives LK a start it converges from.
+    const int enough = options_.min_tracks / 2;
     pairs = track_from(pyramid_, work.size(), last_shift_);
-    if (static_cast<int>(pairs.size()) < options_.min_tracks / 2) {
+    bool jumped = false;  // the motion was found only from the whole-frame shift
+    if (static_cast<int>(pairs.size()) < enough) {
       std::vector<PointPair> retried = track_from(pyramid_, work.size(), global_shift(work));
-      if (retried.size() > pairs.size()) pairs = std::move(retried);
+      jumped = retried.size() > pairs.size();
+      if (jumped) pairs = std::move(retried);
     }
     points_.clear();
     for (const auto& p : pairs) points_.push_back(p.current);
-    last_shift_ = median_shift(pairs);
+    // The next frame starts from this one's motion, but not from a single
+    // jump's (frames missed in between, a kidnapping: the motion goes on
+    // after it as before it) nor from a frame the tracks were lost on
+    // (chance matches). A jump's motion as the next start had cost that
+    // frame a retry of its own (the latency benchmark's kidnapping: flow
+    // 5.8 ms on the frame after the jump instead of 1.5). Two jumps in a row
+    // are a new motion (a gust), which the frames after them start from.
+    retries_ += jumped;
+    if ((!jumped || previous_jumped_) && static_cast<int>(pairs.size()) >= enough) last_shift_ = median_shift(pairs);
+    previous_jumped_ = jumped;
   }
   work.copyTo(previous_);
   std::swap(previous_pyramid_, pyramid_);

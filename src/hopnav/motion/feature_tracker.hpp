@@ -48,6 +48,9 @@ class FeatureTracker {
   // Pairs between the previous frame given and this one (empty on the first).
   std::vector<PointPair> track(const cv::Mat& grey);
   void reset();
+  // Frames whose tracks were found only from the whole-frame shift (the
+  // motion from the last frame's lost them), since construction.
+  int retries() const { return retries_; }
 
  private:
   // work: the frame at track_scale; points_ and previous_ are at that scale too.
@@ -65,7 +68,9 @@ class FeatureTracker {
   LkPyramid previous_pyramid_;
   LkPyramid pyramid_;  // this frame's; swapped with the previous to keep both buffers
   std::vector<cv::Point2f> points_;
-  cv::Point2f last_shift_{0.0f, 0.0f};  // median image motion of the last pair
+  cv::Point2f last_shift_{0.0f, 0.0f};  // the image motion the next frame starts from
+  bool previous_jumped_ = false;         // the last frame's motion was a jump (see track)
+  int retries_ = 0;
 };
 
 }  // namespace hopnav
