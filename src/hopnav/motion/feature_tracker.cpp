@@ -147,13 +147,12 @@ std::vector<PointPair> FeatureTracker::track(const cv::Mat& grey) {
     for (const auto& p : pairs) points_.push_back(p.current);
     // The next frame starts from this one's motion, but not from a single
     // jump's (frames missed in between, a kidnapping: the motion goes on
-    // after it as before it) nor from a frame the tracks were lost on
-    // (chance matches). A jump's motion as the next start had cost that
-    // frame a retry of its own (the latency benchmark's kidnapping: flow
-    // 5.8 ms on the frame after the jump instead of 1.5). Two jumps in a row
-    // are a new motion (a gust), which the frames after them start from.
+    // after it as before it). A jump's motion as the next start had cost
+    // that frame a retry of its own (the latency benchmark's kidnapping:
+    // flow 5.8 ms on the frame after the jump instead of 1.5). Two jumps in
+    // a row are a new motion (a gust), which the frames after them start from.
     retries_ += jumped;
-    if ((!jumped || previous_jumped_) && static_cast<int>(pairs.size()) >= enough) last_shift_ = median_shift(pairs);
+    if (!jumped || previous_jumped_) last_shift_ = median_shift(pairs);
     previous_jumped_ = jumped;
   }
   work.copyTo(previous_);
