@@ -16,13 +16,20 @@ pairs=()
 for k in 1 2 3 4 5; do pairs+=("levir test_$k|levir-buda/A/test_$k.png|levir-buda/B/test_$k.png|2"); done
 pairs+=("sentinel-2|sentinel2-pair/ref_S2A_20160608T153121_T33UUU_sub.jp2|sentinel2-pair/tgt_S2A_20160529T153631_T33UUU_sub.jp2|0.1")
 pairs+=("puerto rico|puerto-rico/pre/tile_0_107.tif|puerto-rico/post/tile_0_107.tif|3.28")
+own_pixel="$(mktemp)"
+trap 'rm -f "$own_pixel"' EXIT
+echo '{"preset": "hopnav", "localizer": {"cfog": {"min_matched_window_px": 0}}}' > "$own_pixel"
 echo "| pair | window | descriptor | within 1 px | within 1.5 px | median px | after displacement: within 1 px | within 1.5 px | median px |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for p in "${pairs[@]}"; do
   IFS='|' read -r name map world ppm <<<"$p"
   for window in 96 192; do
-    for d in "HOG 16-px cells|--matcher hop --cell 16" "HOG 8-px cells|--matcher hop --cell 8" "NCC|--matcher ncc" \
-             "gradient NCC|--matcher gradient_ncc" "CFOG|--matcher cfog"; do
+    descriptors=("HOG 16-px cells|--matcher hop --cell 16" "HOG 8-px cells|--matcher hop --cell 8" "NCC|--matcher ncc"
+                 "gradient NCC|--matcher gradient_ncc" "CFOG|--matcher cfog")
+    # The default matches a 192-px window on the map halved where its pixel
+    # stays within 1 m (cfog.min_matched_window_px): the same at the map's own pixel.
+    [ "$window" -ge 192 ] && descriptors+=("CFOG, map's own pixel|--matcher cfog --config $own_pixel")
+    for d in "${descriptors[@]}"; do
       IFS='|' read -r label opts <<<"$d"
       # shellcheck disable=SC2086
       line=$("$bench" --map "$data/$map" --world "$data/$world" --px-per-m "$ppm" --window "$window" $opts \

@@ -26,6 +26,7 @@ add_library(hopnav_core
   hopnav/geo/terrain.cpp
   hopnav/geo/map_options.cpp
   hopnav/geo/tile_renderer.cpp
+  hopnav/localizer/cfog_map_levels.cpp
   hopnav/localizer/localizer.cpp
   hopnav/localizer/localizer_options.cpp
   hopnav/localizer/matcher.cpp

@@ -22,8 +22,8 @@
 #include "hopnav/core/statistics.hpp"
 #include "hopnav/core/units.hpp"
 #include "hopnav/eval/evaluator.hpp"
-#include "hopnav/features/cfog_map_cache.hpp"
 #include "hopnav/geo/terrain_io.hpp"
+#include "hopnav/localizer/cfog_map_levels.hpp"
 #include "hopnav/localizer/localizer.hpp"
 #include "hopnav/localizer/matcher.hpp"
 #include "hopnav/localizer/matching_geometry.hpp"
@@ -69,13 +69,16 @@ int run(int argc, char** argv) {
                                                     : hopnav::HopConfig::from_preset("hopnav");
   const hopnav::HopConfig config = hopnav::method_config(method, d, base);
   hopnav::Localizer localizer(map, config, hopnav::load_map_terrain(config.map, map.grid()));
-  auto cubes = std::make_shared<hopnav::CfogMapCache>(
-      map.grey(), map.valid(), config.localizer.cfog,
-      static_cast<std::size_t>(std::max(1.0, config.localizer.cfog.map_cache_mb) * hopnav::kBytesPerMib));
-  std::vector<std::unique_ptr<hopnav::MatcherLayout>> layouts;
-  for (const hopnav::HogOptions& hog : hopnav::matching_layouts(config.hog, config.localizer.geometry)) {
-    layouts.push_back(hopnav::make_matcher_layout(map, config, hog, cubes));
+  hopnav::HopConfig cubed = config;
+  cubed.localizer.cfog.map_cache_mb = std::max(1.0, config.localizer.cfog.map_cache_mb);
+  const std::vector<hopnav::HogOptions> hogs = hopnav::matching_layouts(config.hog, config.localizer.geometry);
+  std::vector<int> halvings;
+  for (const hopnav::HogOptions& hog : hogs) {
+    halvings.push_back(hopnav::cfog_halvings(hog.window, map.px_per_m(), config.localizer.cfog));
   }
+  auto levels = std::make_shared<hopnav::CfogMapLevels>(map, cubed.localizer.cfog, halvings, true);
+  std::vector<std::unique_ptr<hopnav::MatcherLayout>> layouts;
+  for (const hopnav::HogOptions& hog : hogs) layouts.push_back(hopnav::make_matcher_layout(map, config, hog, levels));
 
   std::vector<hopnav::PipelineInput> inputs;
   hopnav::replay_dataset(d, [&](hopnav::PipelineInput in) { inputs.push_back(std::move(in)); });
@@ -112,7 +115,7 @@ int run(int argc, char** argv) {
       const hopnav::GroundTruthRecord& g = d.groundtruth.at(static_cast<size_t>(frame));
       const cv::Point2d truth(g.map_x_px, g.map_y_px);
       hopnav::MatcherLayout& layout = *layouts.at(static_cast<size_t>(m.layout));
-      cubes->start_frame();
+      levels->start_frame();
       r.window = layout.config.hog.window;
       r.match = layout.matcher->match_near(m.rectified, truth + m.window_offset_px);
       const cv::Point2d at = hopnav::vehicle_at(r.match, m.window_offset_px);

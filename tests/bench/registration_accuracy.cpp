@@ -79,13 +79,14 @@ const char* kUsage = R"(usage: hop-bench-accuracy --map RASTER... [--world RASTE
   --matcher M         local matcher: hop (HOG particle search, default) | cfog | ncc | gradient_ncc
   --window PX         window side (cells scale with it: 12 across; --cell after it)
   --min-psr P         cfog: the PSR a match needs    --min-score S   cfog: the score it needs
+  --halved-min-score S  cfog: the score a match on a halved level needs (cfog.halved_min_score)
 )";
 
 int run(int argc, char** argv) {
   const hopnav::cli::Args args(argc, argv, {"map", "world", "px-per-m", "preset", "config", "cell",
                                             "refine", "count", "shift", "min-texture", "global",
                                             "signal", "seed", "particles", "tau", "blur", "verbose", "help",
-                                            "matcher", "window", "min-psr", "min-score"});
+                                            "matcher", "window", "min-psr", "min-score", "halved-min-score"});
   if (args.has("help") || !args.has("map")) {
     std::cout << kUsage;
     return args.has("help") ? 0 : 1;
@@ -110,6 +111,7 @@ int run(int argc, char** argv) {
   c.localizer.matcher = args.one("matcher", "hop");
   c.localizer.cfog.min_psr = args.number("min-psr", c.localizer.cfog.min_psr);
   c.localizer.cfog.min_score = args.number("min-score", c.localizer.cfog.min_score);
+  c.localizer.cfog.halved_min_score = args.number("halved-min-score", c.localizer.cfog.halved_min_score);
   c.search.refine = args.one("refine", c.search.refine);
   c.search.particles = static_cast<int>(args.number("particles", c.search.particles));
   c.search.distance_threshold = args.number("tau", c.search.distance_threshold);

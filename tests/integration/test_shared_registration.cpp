@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "hopnav/eval/crop_trials.hpp"
+#include "hopnav/features/cfog.hpp"
 #include "hopnav/geo/map_builder.hpp"
 #include "hopnav/localizer/matcher.hpp"
 #include "hopnav/search/global_search.hpp"
@@ -45,16 +46,20 @@ hopnav::HopConfig config(const std::string& preset, int window, const std::strin
   return c;
 }
 
-// Measured on LEVIR's two dates by the tests below (values printed there).
-constexpr double kCfogFloorWithin3px = 0.33;       // measured 40 %
-constexpr double kCfogFloorFixedWithin3px = 0.18;  // measured 24 %
-constexpr int kCfogMostWrongAccepted = 3;          // of 100; measured 0
+// Measured on LEVIR's two dates by the tests below (values printed there),
+// the 192-px window matched on the map halved once (1 m px).
+constexpr double kCfogFloorWithin3px = 0.42;       // measured 50 %
+constexpr double kCfogFloorFixedWithin3px = 0.38;  // measured 46 %
+constexpr int kCfogMostWrongAccepted = 3;          // of 100; measured 1
 
 // The CFOG matcher as the hopnav preset configures it, on the registrar's
-// map, window and search square.
-std::unique_ptr<hopnav::Matcher> cfog_matcher(const hopnav::Map& map, hopnav::Registrar& registrar) {
+// map, window and search square; `min_matched_window_px` 0 matches at the
+// map's own resolution.
+std::unique_ptr<hopnav::Matcher> cfog_matcher(const hopnav::Map& map, hopnav::Registrar& registrar,
+                                              int min_matched_window_px = -1) {
   hopnav::HopConfig c = hopnav::HopConfig::from_preset("hopnav");
   c.localizer.matcher = "cfog";
+  if (min_matched_window_px >= 0) c.localizer.cfog.min_matched_window_px = min_matched_window_px;
   return hopnav::make_matcher(map, c, c.localizer, registrar);
 }
 
@@ -140,8 +145,8 @@ TEST_F(TwoDates, LocalSearchSuccessRate) {
 
 // The CFOG matcher (the default's) on the same second-date crops as HOG
 // above, with the same 192-px window and search square. Measured (100 crops,
-// seed 21): the best place within 3 px of the georeference for 40 % of the
-// crops against HOG's 21 %, and within 3 px with its own test passed 24 %
+// seed 21): the best place within 3 px of the georeference for 50 % of the
+// crops against HOG's 21 %, and within 3 px with its own test passed 46 %
 // against 21 % (LEVIR's two dates are themselves displaced by 1-9 px).
 TEST_F(TwoDates, CfogFindsSecondDateCropsFarMoreOftenThanHog) {
   HOPNAV_REQUIRE_SHARED_DATA();
@@ -161,6 +166,31 @@ TEST_F(TwoDates, CfogFindsSecondDateCropsFarMoreOftenThanHog) {
   EXPECT_GE(cfog3_fixed, kCfogFloorFixedWithin3px);
   EXPECT_GE(cfog3_fixed, hopnav::fraction_within(by_hog, 3.0, true));
   EXPECT_LT(hopnav::median_error_px(by_cfog), 0.6 * hopnav::median_error_px(by_hog));
+}
+
+// What the dates share is coarser than a 0.5 m pixel (fields, roads, the
+// woodland's edges; single crowns, shadows and cars change): the same 96 m
+// window matched on the map halved once (96 px at 1 m) finds more crops,
+// and more that pass its own test, than at the map's own 0.5 m. Measured
+// (100 crops, seed 21): within 3 px 50 % against 41 %, fixed and within
+// 3 px 46 % against 27 %.
+TEST_F(TwoDates, CfogOnTheHalvedMapFindsMoreSecondDateCropsThanAtTheMapsOwnResolution) {
+  HOPNAV_REQUIRE_SHARED_DATA();
+  const hopnav::HopConfig c = hopnav::HopConfig::from_preset("hopnav");
+  ASSERT_EQ(c.hog.window, 192);
+  ASSERT_EQ(hopnav::cfog_halvings(c.hog.window, map_->px_per_m(), c.localizer.cfog), 1);
+  hopnav::Registrar r(*map_, c);
+  const auto halved = cfog_matcher(*map_, r);
+  const auto own = cfog_matcher(*map_, r, 0);
+  const auto on_halved = hopnav::run_crop_trials(*map_, *world_, r, crops(100, 21), hopnav::locate_by(*halved));
+  const auto on_own = hopnav::run_crop_trials(*map_, *world_, r, crops(100, 21), hopnav::locate_by(*own));
+  for (double px : {1.5, 3.0, 5.0}) {
+    std::printf("levir two dates, within %.1f px: halved %.0f %% (fixed %.0f %%), own resolution %.0f %% (fixed %.0f %%)\n",
+                px, 100 * hopnav::fraction_within(on_halved, px, false), 100 * hopnav::fraction_within(on_halved, px, true),
+                100 * hopnav::fraction_within(on_own, px, false), 100 * hopnav::fraction_within(on_own, px, true));
+  }
+  EXPECT_GE(hopnav::fraction_within(on_halved, 3.0, false), hopnav::fraction_within(on_own, 3.0, false) + 0.05);
+  EXPECT_GE(hopnav::fraction_within(on_halved, 3.0, true), hopnav::fraction_within(on_own, 3.0, true) + 0.10);
 }
 
 // A prediction 120 px from the truth leaves the right place outside the

@@ -216,6 +216,63 @@ TEST(Cfog, AWrongSquareFailsTheTest) {
   EXPECT_FALSE(m.score >= o.min_score && m.psr >= o.min_psr) << "score " << m.score << " psr " << m.psr;
 }
 
+// A window is halved while it keeps min_matched_window_px across and the
+// halved pixel stays within max_matched_pixel_m.
+TEST(Cfog, AWindowIsHalvedWhileItStaysWideAndItsPixelFine) {
+  hopnav::CfogOptions o;
+  ASSERT_EQ(o.min_matched_window_px, 96);
+  ASSERT_DOUBLE_EQ(o.max_matched_pixel_m, 1.0);
+  EXPECT_EQ(hopnav::cfog_halvings(192, 2.0, o), 1);  // LEVIR's 0.5 m: 96 px at 1 m
+  EXPECT_EQ(hopnav::cfog_halvings(144, 2.0, o), 0);  // 72 px would be too few
+  EXPECT_EQ(hopnav::cfog_halvings(96, 2.0, o), 0);
+  EXPECT_EQ(hopnav::cfog_halvings(384, 4.0, o), 2);  // 0.25 m: 96 px at 1 m
+  EXPECT_EQ(hopnav::cfog_halvings(384, 2.0, o), 1);  // a 2 m pixel would be too coarse
+  EXPECT_EQ(hopnav::cfog_halvings(192, 3.15, o), 1);
+  EXPECT_EQ(hopnav::cfog_halvings(192, 0.1, o), 0);  // Sentinel-2's 10 m stays as it is
+  o.min_matched_window_px = 0;
+  EXPECT_EQ(hopnav::cfog_halvings(384, 4.0, o), 0);
+}
+
+// The matcher on the map halved once (the demo's 10 m made 20 m by allowing
+// that pixel) finds the second date's crops where the matcher at the map's
+// own resolution does: the level's pixels are mapped back onto the map's,
+// whatever the window's place in the frame (the crops' odd and even
+// offsets).
+TEST(Cfog, AWindowMatchedOnTheHalvedMapIsFoundWhereTheMapsOwnLevelFindsIt) {
+  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+  config.hog.window = 192;
+  config.hog.cell = 16;
+  config.hog.block = 32;
+  config.hog.stride = 16;
+  config.localizer.matcher = "cfog";
+  hopnav::Registrar registrar(demo_map(), config);
+  hopnav::LocalizerOptions halved = config.localizer, own = config.localizer;
+  halved.cfog.max_matched_pixel_m = 25.0;
+  own.cfog.min_matched_window_px = 0;
+  ASSERT_EQ(hopnav::cfog_halvings(192, demo_map().px_per_m(), halved.cfog), 1);
+  const auto on_halved = hopnav::make_matcher(demo_map(), config, halved, registrar);
+  const auto on_own = hopnav::make_matcher(demo_map(), config, own, registrar);
+  hopnav::CropTrialOptions o;
+  o.count = 60;
+  o.seed = 7;
+  o.max_shift_px = 10.0;
+  const auto a = hopnav::run_crop_trials(demo_map(), demo_world(), registrar, o, hopnav::locate_by(*on_halved));
+  const auto b = hopnav::run_crop_trials(demo_map(), demo_world(), registrar, o, hopnav::locate_by(*on_own));
+  ASSERT_EQ(a.size(), b.size());
+  int both = 0, together = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (!a[i].result.fixed || !b[i].result.fixed) continue;
+    ++both;
+    together += cv::norm(a[i].result.centre - b[i].result.centre) < 1.0;
+  }
+  std::printf("halved: %zu crops, fixed within 3 px %.0f %% (own level %.0f %%), both fixed %d, within 1 px of each other %d\n",
+              a.size(), 100 * hopnav::fraction_within(a, 3.0, true), 100 * hopnav::fraction_within(b, 3.0, true), both,
+              together);
+  ASSERT_GE(both, static_cast<int>(a.size()) / 2);
+  EXPECT_GE(together, 0.9 * both);
+  EXPECT_GE(hopnav::fraction_within(a, 3.0, true), 0.5);
+}
+
 // The second opinion (CfogOptions::agree_px): second-date crops of the demo
 // searched around a prediction up to 15 px off, and in squares 120 px from
 // the truth that cannot hold it, by the CFOG matcher with and without it. It

@@ -33,11 +33,26 @@ void CfogOptions::read(JsonReader& in) {
   psr_exclusion_px = in.integer("psr_exclusion_px", psr_exclusion_px, 0, 100, "the PSR's sidelobes start this far from the peak, px");
   coarse_to_fine = in.boolean("coarse_to_fine", coarse_to_fine, "search at half resolution, then climb to the peak at full resolution (a quarter of the cost)");
   map_cache_mb = in.number("map_cache_mb", map_cache_mb, 0.0, 65536.0, "memory for the map's descriptor cube kept in tiles between local searches, MB (0: cube each searched square anew)");
+  min_matched_window_px = in.integer("min_matched_window_px", min_matched_window_px, 0, 4096, "a window is matched on frame and map halved as often as it stays at least this wide, px (0: always at full resolution)");
+  max_matched_pixel_m = in.number("max_matched_pixel_m", max_matched_pixel_m, 0.0, 1000.0, "... and the halved map's pixel within this size, m");
+  halved_min_score = in.number("halved_min_score", halved_min_score, -1.0, 1.0, "the score a match on a halved level needs (min_score: on the map's own level)");
 }
 
 nlohmann::json CfogOptions::to_json() const {
   return {{"orientations", orientations}, {"sigma_px", sigma_px}, {"max_harmonic", max_harmonic}, {"min_score", min_score},
-           {"min_psr", min_psr}, {"agree_px", agree_px}, {"agree_min_score", agree_min_score}, {"agree_min_psr", agree_min_psr}, {"psr_exclusion_px", psr_exclusion_px}, {"coarse_to_fine", coarse_to_fine}, {"map_cache_mb", map_cache_mb}};
+           {"min_psr", min_psr}, {"agree_px", agree_px}, {"agree_min_score", agree_min_score}, {"agree_min_psr", agree_min_psr}, {"psr_exclusion_px", psr_exclusion_px}, {"coarse_to_fine", coarse_to_fine}, {"map_cache_mb", map_cache_mb},
+           {"min_matched_window_px", min_matched_window_px}, {"max_matched_pixel_m", max_matched_pixel_m}, {"halved_min_score", halved_min_score}};
+}
+
+int cfog_halvings(int window_px, double px_per_m, const CfogOptions& o) {
+  if (o.min_matched_window_px <= 0 || px_per_m <= 0.0) return 0;
+  int halvings = 0;
+  // Each halving doubles the pixel: 1 / px_per_m m at the map's own level.
+  while ((window_px >> (halvings + 1)) >= o.min_matched_window_px &&
+         static_cast<double>(1 << (halvings + 1)) / px_per_m <= o.max_matched_pixel_m) {
+    ++halvings;
+  }
+  return halvings;
 }
 
 int cfog_reach_px(const CfogOptions& o) { return 1 + static_cast<int>(std::ceil(kGaussianSigmas * o.sigma_px)); }

@@ -63,6 +63,26 @@ struct CfogOptions {
   // anew; 0: cube each square. A search square touches up to nine 128-px
   // tiles (0.3 MB each in 5 planes), so less than ~3 MB thrashes.
   double map_cache_mb = 128.0;
+  // A window is matched on the frame and map halved as often as it keeps at
+  // least min_matched_window_px across and the map's pixel stays within
+  // max_matched_pixel_m: across dates what changes is the finest detail
+  // (single crowns, shadows, cars), what the dates share is larger (fields,
+  // roads, the woodland's edges). On the five LEVIR pairs' second-date crops
+  // (0.5 m), 96 m windows matched at 1 m instead of 0.5 m: right peaks' PSR
+  // (medians) 4.2 -> 6.8, 3.5 -> 4.4, 8.5 -> 11.6, 4.4 -> 7.9, 4.4 -> 6.6;
+  // on Sentinel-2 (10 m) halving only coarsened the fix (docs/evaluation.md).
+  // A halving is also a quarter of the match's work. 0: full resolution.
+  int min_matched_window_px = 96;
+  double max_matched_pixel_m = 1.0;
+  // The score a match on a halved level needs (min_score is the map's own
+  // level's). Without the finest detail, which decorrelates across dates,
+  // right and wrong places both score higher: on the LEVIR crops' 96 m
+  // windows at 1 m, searches that cannot hold the truth passed 8 of 500 at
+  // 0.06 and 1 at 0.09 with the same right fixes, but rendered frames (noise,
+  // blur, gain) score lower than crops, and on levir-2date 0.09 refused a
+  // third more frames (failures 44 -> 63 %, RMSE 2.8 -> 5.3 m) for wrong
+  // fixes 0.1 -> 0.0 % (docs/evaluation.md): the same floor as the map's own.
+  double halved_min_score = 0.06;
 
   void read(JsonReader& in);
   nlohmann::json to_json() const;
@@ -79,6 +99,10 @@ std::vector<cv::Mat> cfog_cube(const cv::Mat& grey, const CfogOptions& options, 
 // How far past a pixel the cube's value depends on the image (Sobel and
 // Gaussian supports): a cut-out needs this border to equal the whole's.
 int cfog_reach_px(const CfogOptions& options);
+
+// How often a window `window_px` wide on a map of `px_per_m` is halved
+// before it is matched (min_matched_window_px, max_matched_pixel_m).
+int cfog_halvings(int window_px, double px_per_m, const CfogOptions& options);
 
 // The cube over `area` of a larger image (planes of area's size, views into
 // a cube of area and cfog_reach_px around it, as far as the image goes):

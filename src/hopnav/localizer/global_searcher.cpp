@@ -12,10 +12,18 @@ constexpr double kAgreeShare = 0.03;
 constexpr double kMinAgreePx = 4.0;
 }  // namespace
 
-GlobalSearcher::GlobalSearcher(const Map& map, const HopConfig& config, const std::vector<HogOptions>& layouts)
+GlobalSearcher::GlobalSearcher(const Map& map, const HopConfig& config, const std::vector<HogOptions>& layouts,
+                               std::shared_ptr<CfogMapLevels> map_levels)
     : global_min_psr_(config.localizer.global_min_psr),
       global_(std::make_shared<SharedGlobalSearch>(map, config.global)) {
-  for (const HogOptions& hog : layouts) layouts_.push_back(make_matcher_layout(map, config, hog, nullptr, global_));
+  // A global peak is a square that may not hold the truth at all, the case
+  // where a halved level lets more wrong places pass (LEVIR crops: 8 of 500
+  // against 1 at the map's own pixel): its peaks are verified there.
+  HopConfig verified_on_own_pixel = config;
+  verified_on_own_pixel.localizer.cfog.min_matched_window_px = 0;
+  for (const HogOptions& hog : layouts) {
+    layouts_.push_back(make_matcher_layout(map, verified_on_own_pixel, hog, map_levels, global_));
+  }
 }
 
 namespace {

@@ -71,7 +71,11 @@ class GlobalSearcher {
  public:
   using Request = GlobalSearchRequest;
   using Result = GlobalSearchResult;
-  GlobalSearcher(const Map& map, const HopConfig& config, const std::vector<HogOptions>& layouts);
+  // `map_levels`: the map's levels without tile caches (CfogMapLevels::
+  // without_cubes), whose own level the CFOG matcher verifies peaks on; null:
+  // each matcher makes its own.
+  GlobalSearcher(const Map& map, const HopConfig& config, const std::vector<HogOptions>& layouts,
+                 std::shared_ptr<CfogMapLevels> map_levels = nullptr);
   GlobalSearcher(const GlobalSearcher&) = delete;
   GlobalSearcher& operator=(const GlobalSearcher&) = delete;
 

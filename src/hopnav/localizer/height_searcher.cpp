@@ -18,9 +18,9 @@ constexpr double kMinHeightScale = 0.3;
 }  // namespace
 
 HeightSearcher::HeightSearcher(const Map& map, const HopConfig& config, const std::vector<HogOptions>& layouts,
-                               std::shared_ptr<CfogMapCache> map_cubes)
+                               std::shared_ptr<CfogMapLevels> map_levels)
     : map_(map), options_(config.localizer) {
-  for (const HogOptions& hog : layouts) layouts_.push_back(make_matcher_layout(map, config, hog, map_cubes));
+  for (const HogOptions& hog : layouts) layouts_.push_back(make_matcher_layout(map, config, hog, map_levels));
 }
 
 HeightSearchResult HeightSearcher::search(const HeightSearchRequest& request) {

@@ -13,7 +13,7 @@
 #include "hopnav/search/registrar.hpp"
 
 namespace hopnav {
-class CfogMapCache;
+class CfogMapLevels;
 
 // A frame whose local search failed, to be tried as seen from other heights
 // above the ground (localizer.height_search_percent): everything the search
@@ -53,7 +53,7 @@ class HeightSearcher {
   using Result = HeightSearchResult;
 
   HeightSearcher(const Map& map, const HopConfig& config, const std::vector<HogOptions>& layouts,
-                 std::shared_ptr<CfogMapCache> map_cubes);
+                 std::shared_ptr<CfogMapLevels> map_levels);
   HeightSearcher(const HeightSearcher&) = delete;
   HeightSearcher& operator=(const HeightSearcher&) = delete;
 

@@ -7,7 +7,7 @@
 
 #include "hopnav/core/cpu_time.hpp"
 #include "hopnav/core/error.hpp"
-#include "hopnav/features/cfog_map_cache.hpp"
+#include "hopnav/localizer/cfog_map_levels.hpp"
 #include "hopnav/frame/frame_rectifier.hpp"
 #include "hopnav/localizer/reinit_policy.hpp"
 #include "hopnav/motion/translation.hpp"
@@ -41,10 +41,14 @@ constexpr size_t kMinMdHistory = 5;
 // frame to frame; the global searches' verifications are scattered over the
 // map and cube only their squares. Null unless the matcher is CFOG with a
 // cache budget.
-std::shared_ptr<CfogMapCache> map_cube_cache(const Map& map, const LocalizerOptions& options) {
-  if (options.matcher != "cfog" || options.cfog.map_cache_mb <= 0.0) return nullptr;
-  return std::make_shared<CfogMapCache>(map.grey(), map.valid(), options.cfog,
-                                        static_cast<std::size_t>(options.cfog.map_cache_mb * kBytesPerMib));
+// The levels the layouts' CFOG windows are matched on, with their cubes'
+// tile caches.
+std::shared_ptr<CfogMapLevels> map_levels(const Map& map, const LocalizerOptions& options,
+                                          const std::vector<HogOptions>& layouts) {
+  if (options.matcher != "cfog") return nullptr;
+  std::vector<int> halvings;
+  for (const HogOptions& hog : layouts) halvings.push_back(cfog_halvings(hog.window, map.px_per_m(), options.cfog));
+  return std::make_shared<CfogMapLevels>(map, options.cfog, halvings, true);
 }
 
 // A height search is applied by the frame after the one that failed (the
@@ -79,9 +83,11 @@ Localizer::Localizer(const Map& map, const HopConfig& config, std::shared_ptr<co
       options_(config.localizer),
       camera_(config.camera),
       hog_layouts_(matching_layouts(config.hog, config.localizer.geometry)),
-      map_cubes_(map_cube_cache(map, config.localizer)),
-      searches_(std::make_unique<GlobalSearcher>(map, config, hog_layouts_), config.localizer.search_worker),
-      heights_(std::make_unique<HeightSearcher>(map, config, hog_layouts_, map_cubes_),
+      map_levels_(map_levels(map, config.localizer, hog_layouts_)),
+      searches_(std::make_unique<GlobalSearcher>(map, config, hog_layouts_,
+                                                 map_levels_ ? map_levels_->without_cubes() : nullptr),
+                config.localizer.search_worker),
+      heights_(std::make_unique<HeightSearcher>(map, config, hog_layouts_, map_levels_),
                height_worker_options(config.localizer.search_worker)),
       tracker_(config.localizer.tracker),
       attitude_(kSensorCapacity),
@@ -92,17 +98,17 @@ Localizer::Localizer(const Map& map, const HopConfig& config, std::shared_ptr<co
   for (const HogOptions& hog : hog_layouts_) {
     auto layout = std::make_unique<Layout>();
     // The registrar and matcher are on the heap: moved, the matcher still refers to its registrar.
-    static_cast<MatcherLayout&>(*layout) = std::move(*make_matcher_layout(map, config, hog, map_cubes_));
+    static_cast<MatcherLayout&>(*layout) = std::move(*make_matcher_layout(map, config, hog, map_levels_));
     layouts_.push_back(std::move(layout));
   }
-  if (map_cubes_) {
+  if (map_levels_) {
     // Threaded: the frame due to apply an answer confirms it by a local match there,
     // on ground whose map tiles no track has made: the maker makes them
     // while the answer waits for its frame (apply_after_s).
     const int side = hog_layouts_.front().window + config_.search.coarse_side + 2 * options_.frame_margin_px;
-    searches_.on_found([cubes = map_cubes_, side](const GlobalSearchResult& r) {
+    searches_.on_found([levels = map_levels_, side](const GlobalSearchResult& r) {
       if (!r.fixed) return;
-      cubes->prefetch(cv::Rect(static_cast<int>(std::lround(r.position_px.x)) - side / 2,
+      levels->prefetch(cv::Rect(static_cast<int>(std::lround(r.position_px.x)) - side / 2,
                                static_cast<int>(std::lround(r.position_px.y)) - side / 2, side, side));
     });
   }
@@ -465,7 +471,7 @@ Estimate Localizer::register_motion(const FrameMotion& from_motion_stage) {
   e.t_ns = from_motion_stage.t_ns;
   e.times = from_motion_stage.times;
   if (from_motion_stage.reject != Reason::none) return reject(e, from_motion_stage.reject);
-  if (map_cubes_) map_cubes_->start_frame();
+  if (map_levels_) map_levels_->start_frame();
   if (background()) collect_height(from_motion_stage);
   const FrameMotion m = brought_up_to_date(from_motion_stage);
   e.times = m.times;
@@ -512,13 +518,13 @@ void Localizer::start_search_thread() {
   if (!background()) return;
   searches_.start_thread();
   heights_.start_thread();
-  if (map_cubes_) map_cubes_->start_maker(options_.search_worker.maker_nice);
+  if (map_levels_) map_levels_->start_maker(options_.search_worker.maker_nice);
 }
 
 void Localizer::stop_search_thread() {
   searches_.stop_thread();
   heights_.stop_thread();
-  if (map_cubes_) map_cubes_->stop_maker();
+  if (map_levels_) map_levels_->stop_maker();
 }
 
 void Localizer::warm_up() {

@@ -344,9 +344,9 @@ class Localizer {
   LocalizerOptions options_;
   CameraOptions camera_;
   std::vector<HogOptions> hog_layouts_;          // largest window first
-  // The map's CFOG cube, kept for the local searches of every layout (null
-  // unless the matcher is cfog with a cache budget).
-  std::shared_ptr<CfogMapCache> map_cubes_;
+  // The map's levels CFOG matches on and their cubes, kept for the local
+  // searches of every layout (null unless the matcher is cfog).
+  std::shared_ptr<CfogMapLevels> map_levels_;
   std::vector<std::unique_ptr<Layout>> layouts_;  // one per hog_layouts_ entry
   SearchWorker searches_;  // the global searches, on registrars of their own
   HeightWorker heights_;   // the height searches, on matchers of their own

@@ -12,7 +12,7 @@
 #include "hopnav/search/registrar.hpp"
 
 namespace hopnav {
-class CfogMapCache;
+class CfogMapLevels;
 
 // One local match of a rectified frame around the track's prediction.
 struct LocalMatch {
@@ -61,17 +61,18 @@ class Matcher {
 
 // The one `options.matcher` names. `map` and `registrar` outlive it (the
 // localiser owns both); `config` gives the window and search square.
-// `map_cubes`: the map's CFOG cube kept between searches, shared by the
-// layouts that search near the track (null: each search cubes its square).
+// `map_levels`: the map's levels CFOG matches on, with their cubes kept
+// between searches, shared by the layouts of one localiser (null: the
+// matcher makes the level it needs and cubes each square anew).
 std::unique_ptr<Matcher> make_matcher(const Map& map, const HopConfig& config, const LocalizerOptions& options,
-                                      Registrar& registrar, std::shared_ptr<CfogMapCache> map_cubes = nullptr);
+                                      Registrar& registrar, std::shared_ptr<CfogMapLevels> map_levels = nullptr);
 
 // The matchers; make_matcher picks one.
 std::unique_ptr<Matcher> make_hop_matcher(Registrar& registrar);
 std::unique_ptr<Matcher> make_ncc_matcher(const Map& map, const HopConfig& config, const LocalizerOptions& options,
                                           const Registrar& registrar);
 std::unique_ptr<Matcher> make_cfog_matcher(const Map& map, const HopConfig& config, const LocalizerOptions& options,
-                                           const Registrar& registrar, std::shared_ptr<CfogMapCache> map_cubes);
+                                           const Registrar& registrar, std::shared_ptr<CfogMapLevels> map_levels);
 std::unique_ptr<Matcher> make_feature_matcher(const Map& map, const HopConfig& config,
                                               const LocalizerOptions& options);
 
@@ -87,7 +88,7 @@ struct MatcherLayout {
 };
 // `global`: a global search shared with the other layouts' registrars.
 std::unique_ptr<MatcherLayout> make_matcher_layout(const Map& map, const HopConfig& config, const HogOptions& hog,
-                                                   std::shared_ptr<CfogMapCache> map_cubes = nullptr,
+                                                   std::shared_ptr<CfogMapLevels> map_levels = nullptr,
                                                    std::shared_ptr<SharedGlobalSearch> global = nullptr);
 
 // Where a local match puts the vehicle: the window's centre minus its

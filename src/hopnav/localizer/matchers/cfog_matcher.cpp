@@ -3,11 +3,13 @@
 // best similarity's sub-pixel place, accepted by its own score and PSR. It
 // also verifies the global search's peaks, where the HOG MD across dates
 // refuses right places (levir-2date: MD 0.8-1.0 at most right peaks).
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
 #include "hopnav/features/cfog.hpp"
-#include "hopnav/features/cfog_map_cache.hpp"
+#include "hopnav/localizer/cfog_map_levels.hpp"
+#include "hopnav/search/map_pyramid.hpp"
 #include "hopnav/localizer/matcher.hpp"
 #include "hopnav/search/correlation_signal.hpp"
 #include "hopnav/search/ncc_search.hpp"
@@ -27,58 +29,78 @@ constexpr int kSecondOpinionReachPx = 9;
 class CfogMatcher final : public Matcher {
  public:
   CfogMatcher(const Map& map, const HopConfig& config, const LocalizerOptions& options, const Registrar& registrar,
-              std::shared_ptr<CfogMapCache> map_cubes)
+              std::shared_ptr<CfogMapLevels> levels)
       : map_(map),
         window_side_(config.hog.window),
         reach_px_(config.search.coarse_side / 2),
         options_(options.cfog),
         registrar_(registrar),
-        map_cubes_(std::move(map_cubes)) {}
+        halvings_(cfog_halvings(window_side_, map.px_per_m(), options.cfog)),
+        levels_(levels && levels->has(halvings_)
+                    ? std::move(levels)
+                    : std::make_shared<CfogMapLevels>(map, options.cfog, std::vector<int>{halvings_}, false)),
+        level_(levels_->level(halvings_)),
+        min_score_(halvings_ > 0 ? options.cfog.halved_min_score : options.cfog.min_score),
+        agree_min_score_(halvings_ > 0 ? std::max(options.cfog.agree_min_score, options.cfog.halved_min_score)
+                                       : options.cfog.agree_min_score) {}
 
   LocalMatch match_near(const RectifiedFrame& frame, cv::Point2d predicted) override {
     LocalMatch m;
     m.level = SearchLevel::fine;
     m.refused = Reason::registration_search_off_map;
+    const int scale = 1 << halvings_;
+    const int side = window_side_ / scale;
+    const int reach = reach_px_ / scale;
     // The frame's cube over the window and the neighbours its edge
     // gradients see (as in the map), not the whole rectified frame, which is
-    // cut for the largest layout.
+    // cut for the largest layout; on the matched level, whose pixel (i, j)
+    // is the frame's (scale i, scale j) + cut.tl().
     const int border = cfog_reach_px(options_);
+    const cv::Rect middle = middle_window(frame.image, window_side_);
+    const FrameLevel at = frame_level(frame, middle, border);
+    // Where the level's window starts in the frame: up to a pixel of the
+    // frame's own level after the middle window (the level's pixels fall on
+    // every scale-th one).
+    const cv::Point window_tl((middle.x - at.origin.x + scale - 1) / scale, (middle.y - at.origin.y + scale - 1) / scale);
+    const cv::Point2d shift(at.origin.x + scale * window_tl.x - middle.x, at.origin.y + scale * window_tl.y - middle.y);
     const std::vector<cv::Mat> window =
-        cfog_cube_within(frame.image, frame.covered, options_, middle_window(frame.image, window_side_));
+        cfog_cube_within(at.grey, at.covered, options_, cv::Rect(window_tl, cv::Size(side, side)));
 
-    const cv::Point2d top_left = registrar_.top_left_of(predicted);
     // The map square every searched window lies in, plus the same neighbours.
-    const cv::Rect wanted(static_cast<int>(std::lround(top_left.x)) - reach_px_ - border,
-                          static_cast<int>(std::lround(top_left.y)) - reach_px_ - border,
-                          window_side_ + 2 * (reach_px_ + border), window_side_ + 2 * (reach_px_ + border));
-    const cv::Rect area = wanted & cv::Rect(0, 0, map_.width(), map_.height());
-    if (area.width < window_side_ + 2 * border || area.height < window_side_ + 2 * border) return m;
+    const cv::Point2d top_left = registrar_.top_left_of(predicted);
+    const cv::Point2d expected = (top_left + shift) * (1.0 / scale);
+    const cv::Rect wanted(static_cast<int>(std::lround(expected.x)) - reach - border,
+                          static_cast<int>(std::lround(expected.y)) - reach - border, side + 2 * (reach + border),
+                          side + 2 * (reach + border));
+    const cv::Rect area = wanted & cv::Rect(0, 0, level_.grey.cols, level_.grey.rows);
+    if (area.width < side + 2 * border || area.height < side + 2 * border) return m;
     // The searched places: the square less the border its cube is made with.
     const cv::Rect inner(area.x + border, area.y + border, area.width - 2 * border, area.height - 2 * border);
-    const std::vector<cv::Mat> search = map_cubes_ ? map_cubes_->cube(inner)
-                                                   : cfog_cube_within(map_.grey(), map_.valid(), options_, inner);
+    const std::vector<cv::Mat> search =
+        level_.cubes ? level_.cubes->cube(inner) : cfog_cube_within(level_.grey, level_.valid, options_, inner);
     const CfogMatch r = cfog_match(search, window, options_);
     if (!r.found) return m;
-    const cv::Point2d found(inner.x + r.top_left.x, inner.y + r.top_left.y);
+    // Back on the map's own level: the window's top-left there.
+    const cv::Point2d found = (cv::Point2d(inner.tl()) + r.top_left) * static_cast<double>(scale) - shift;
     m.centre = registrar_.centre_of(found);
     m.md = 1.0 - r.score;
     m.psr = r.psr;
-    m.covariance_px2 = r.covariance_px2;
-    if (options_.min_score > 0.0) m.score_margin = r.score / options_.min_score - 1.0;
+    m.covariance_px2 = r.covariance_px2 * static_cast<double>(scale * scale);
+    if (min_score_ > 0.0) m.score_margin = r.score / min_score_ - 1.0;
     // A peak on the square's border is no fix however it scores: the best
     // place may lie beyond (no second opinion either).
     if (r.on_edge) {
       m.refused = Reason::registration_match_on_search_edge;
       return m;
     }
-    m.fixed = r.score >= options_.min_score && r.psr >= options_.min_psr;
-    if (!m.fixed && options_.agree_px > 0.0 && r.score >= options_.agree_min_score &&
+    m.fixed = r.score >= min_score_ && r.psr >= options_.min_psr;
+    if (!m.fixed && options_.agree_px > 0.0 && r.score >= agree_min_score_ &&
         r.psr >= options_.agree_min_psr) {
       m.fixed = second_opinion_agrees(frame, top_left, found);
       m.by_second_opinion = m.fixed;
     }
     m.refused = m.fixed                        ? Reason::none
-                : r.score < options_.min_score ? Reason::registration_match_weak
+                : r.score < min_score_ ? Reason::registration_match_weak
                                                : Reason::registration_match_not_distinct;
     return m;
   }
@@ -114,18 +136,46 @@ class CfogMatcher final : public Matcher {
     return std::abs(off.x) < edge && std::abs(off.y) < edge && cv::norm(second - found) <= options_.agree_px;
   }
 
+  // The part of a rectified frame a window's cube needs, on the matched level.
+  struct FrameLevel {
+    cv::Mat grey, covered;
+    cv::Point origin;  // the frame pixel of the level's (0, 0)
+  };
+  FrameLevel frame_level(const RectifiedFrame& frame, cv::Rect middle, int border) const {
+    const cv::Mat covered = frame.covered.empty() ? cv::Mat(frame.image.size(), CV_8U, cv::Scalar(255)) : frame.covered;
+    if (halvings_ == 0) return {frame.image, covered, {0, 0}};
+    // Beyond the window's cube reach, the halvings' own support (pyrDown's
+    // 2 px a halving) and the cut's edge, which they treat as an image edge.
+    const int scale = 1 << halvings_;
+    const int margin = scale * (border + kCutMarginPx);
+    cv::Rect cut(middle.x - margin, middle.y - margin, middle.width + 2 * margin, middle.height + 2 * margin);
+    // An origin on every scale-th pixel keeps the levels' pixels on the frame's.
+    cut.x = std::max(0, cut.x / scale * scale);
+    cut.y = std::max(0, cut.y / scale * scale);
+    cut &= cv::Rect(0, 0, frame.image.cols, frame.image.rows);
+    const PyramidLevel halved = halve_map(frame.image(cut), covered(cut), halvings_);
+    return {halved.grey, halved.valid, cut.tl()};
+  }
+  // Pixels of the matched level beyond the cube's reach that a frame's cut
+  // keeps: pyrDown's kernel reach and the margin its edge handling spoils.
+  static constexpr int kCutMarginPx = 4;
+
   const Map& map_;
   const int window_side_, reach_px_;
   const CfogOptions options_;
   const Registrar& registrar_;
-  const std::shared_ptr<CfogMapCache> map_cubes_;  // null: each square cubed anew
+  const int halvings_;  // the window is matched on the map halved this often
+  const std::shared_ptr<CfogMapLevels> levels_;
+  const CfogMapLevels::Level& level_;
+  // The scores a match on that level needs, by itself and with the second opinion.
+  const double min_score_, agree_min_score_;
 };
 
 }  // namespace
 
 std::unique_ptr<Matcher> make_cfog_matcher(const Map& map, const HopConfig& config, const LocalizerOptions& options,
-                                           const Registrar& registrar, std::shared_ptr<CfogMapCache> map_cubes) {
-  return std::make_unique<CfogMatcher>(map, config, options, registrar, std::move(map_cubes));
+                                           const Registrar& registrar, std::shared_ptr<CfogMapLevels> map_levels) {
+  return std::make_unique<CfogMatcher>(map, config, options, registrar, std::move(map_levels));
 }
 
 }  // namespace hopnav
