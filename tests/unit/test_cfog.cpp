@@ -252,25 +252,30 @@ TEST(Cfog, AWindowMatchedOnTheHalvedMapIsFoundWhereTheMapsOwnLevelFindsIt) {
   ASSERT_EQ(hopnav::cfog_halvings(192, demo_map().px_per_m(), halved.cfog), 1);
   const auto on_halved = hopnav::make_matcher(demo_map(), config, halved, registrar);
   const auto on_own = hopnav::make_matcher(demo_map(), config, own, registrar);
-  hopnav::CropTrialOptions o;
-  o.count = 60;
-  o.seed = 7;
-  o.max_shift_px = 10.0;
-  const auto a = hopnav::run_crop_trials(demo_map(), demo_world(), registrar, o, hopnav::locate_by(*on_halved));
-  const auto b = hopnav::run_crop_trials(demo_map(), demo_world(), registrar, o, hopnav::locate_by(*on_own));
-  ASSERT_EQ(a.size(), b.size());
-  int both = 0, together = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    if (!a[i].result.fixed || !b[i].result.fixed) continue;
-    ++both;
-    together += cv::norm(a[i].result.centre - b[i].result.centre) < 1.0;
+  // An even margin puts the window on the level's pixels, an odd one a
+  // frame pixel after them: the level's window then starts one pixel late.
+  for (const int margin : {8, 9}) {
+    hopnav::CropTrialOptions o;
+    o.count = 60;
+    o.seed = 7;
+    o.max_shift_px = 10.0;
+    o.frame_margin = margin;
+    const auto a = hopnav::run_crop_trials(demo_map(), demo_world(), registrar, o, hopnav::locate_by(*on_halved));
+    const auto b = hopnav::run_crop_trials(demo_map(), demo_world(), registrar, o, hopnav::locate_by(*on_own));
+    ASSERT_EQ(a.size(), b.size());
+    int both = 0, together = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+      if (!a[i].result.fixed || !b[i].result.fixed) continue;
+      ++both;
+      together += cv::norm(a[i].result.centre - b[i].result.centre) < 1.0;
+    }
+    std::printf("halved, margin %d: %zu crops, fixed within 3 px %.0f %% (own level %.0f %%), both fixed %d, within 1 px of each other %d\n",
+                margin, a.size(), 100 * hopnav::fraction_within(a, 3.0, true), 100 * hopnav::fraction_within(b, 3.0, true),
+                both, together);
+    ASSERT_GE(both, static_cast<int>(a.size()) / 2);
+    EXPECT_GE(together, 0.9 * both) << "margin " << margin;
+    EXPECT_GE(hopnav::fraction_within(a, 3.0, true), 0.5) << "margin " << margin;
   }
-  std::printf("halved: %zu crops, fixed within 3 px %.0f %% (own level %.0f %%), both fixed %d, within 1 px of each other %d\n",
-              a.size(), 100 * hopnav::fraction_within(a, 3.0, true), 100 * hopnav::fraction_within(b, 3.0, true), both,
-              together);
-  ASSERT_GE(both, static_cast<int>(a.size()) / 2);
-  EXPECT_GE(together, 0.9 * both);
-  EXPECT_GE(hopnav::fraction_within(a, 3.0, true), 0.5);
 }
 
 // The second opinion (CfogOptions::agree_px): second-date crops of the demo
