@@ -37,12 +37,11 @@ constexpr double kMinGlobalHeightScale = 0.5;
 // The MD history is trusted for the rise test from this many fixes.
 constexpr size_t kMinMdHistory = 5;
 
-// The map's cube serves the searches near the track, which overlap from
-// frame to frame; the global searches' verifications are scattered over the
-// map and cube only their squares. Null unless the matcher is CFOG with a
-// cache budget.
-// The levels the layouts' CFOG windows are matched on, with their cubes'
-// tile caches.
+// The levels the layouts' CFOG windows are matched on, each with its cube's
+// tile cache (when the options give it memory): the searches near the track
+// overlap from frame to frame; the global searches' verifications are
+// scattered over the map and cube only their squares. Null unless the
+// matcher is CFOG.
 std::shared_ptr<CfogMapLevels> map_levels(const Map& map, const LocalizerOptions& options,
                                           const std::vector<HogOptions>& layouts) {
   if (options.matcher != "cfog") return nullptr;
