@@ -72,11 +72,7 @@ int run(int argc, char** argv) {
   hopnav::HopConfig cubed = config;
   cubed.localizer.cfog.map_cache_mb = std::max(1.0, config.localizer.cfog.map_cache_mb);
   const std::vector<hopnav::HogOptions> hogs = hopnav::matching_layouts(config.hog, config.localizer.geometry);
-  std::vector<int> halvings;
-  for (const hopnav::HogOptions& hog : hogs) {
-    halvings.push_back(hopnav::cfog_halvings(hog.window, map.px_per_m(), config.localizer.cfog));
-  }
-  auto levels = std::make_shared<hopnav::CfogMapLevels>(map, cubed.localizer.cfog, halvings, true);
+  const auto levels = hopnav::CfogMapLevels::for_layouts(map, cubed.localizer.cfog, hogs);
   std::vector<std::unique_ptr<hopnav::MatcherLayout>> layouts;
   for (const hopnav::HogOptions& hog : hogs) layouts.push_back(hopnav::make_matcher_layout(map, config, hog, levels));
 

@@ -43,12 +43,12 @@ SearchedSquare square_around(cv::Point off, const hopnav::CfogOptions& o) {
           cut(hopnav::cfog_cube(demo_world().grey()(kFrameArea), o), cv::Rect(8, 8, kWindow, kWindow))};
 }
 
-// The hopnav preset with the tests' window, 12 HOG cells across as the
-// per-frame layouts have.
-hopnav::HopConfig config_with_window() {
+// The hopnav preset with a window (the tests' by default), 12 HOG cells
+// across as the per-frame layouts have.
+hopnav::HopConfig config_with_window(int window = kWindow) {
   hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
-  config.hog.window = kWindow;
-  config.hog.cell = kWindow / 12;
+  config.hog.window = window;
+  config.hog.cell = window / 12;
   config.hog.block = 2 * config.hog.cell;
   config.hog.stride = config.hog.cell;
   return config;
@@ -239,11 +239,7 @@ TEST(Cfog, AWindowIsHalvedWhileItStaysWideAndItsPixelFine) {
 // whatever the window's place in the frame (the crops' odd and even
 // offsets).
 TEST(Cfog, AWindowMatchedOnTheHalvedMapIsFoundWhereTheMapsOwnLevelFindsIt) {
-  hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
-  config.hog.window = 192;
-  config.hog.cell = 16;
-  config.hog.block = 32;
-  config.hog.stride = 16;
+  hopnav::HopConfig config = config_with_window(192);
   config.localizer.matcher = "cfog";
   hopnav::Registrar registrar(demo_map(), config);
   hopnav::LocalizerOptions halved = config.localizer, own = config.localizer;

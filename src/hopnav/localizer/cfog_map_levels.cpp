@@ -16,32 +16,23 @@ CfogMapLevels::CfogMapLevels(const Map& map, const CfogOptions& options, const s
   for (int h : wanted) {
     if (h < 0) throw Error("cfog map levels: a level cannot be finer than the map");
     if (levels_.count(h) != 0) continue;
+    const PyramidLevel images = stored_or_halved(map.grey(), map.valid(), map.levels(), h);
     Level level;
-    if (h == 0) {
-      level.grey = map.grey();
-      level.valid = map.valid();
-    } else {
-      bool found = false;
-      for (const PyramidLevel& kept : map.levels()) {
-        if (kept.halvings != h) continue;
-        level.grey = kept.grey;
-        level.valid = kept.valid;
-        found = true;
-      }
-      if (!found) {
-        // A map without a mask is valid everywhere; the halving wants one.
-        const cv::Mat valid = map.valid().empty() ? cv::Mat(map.grey().size(), CV_8U, cv::Scalar(255)) : map.valid();
-        PyramidLevel made = halve_map(map.grey(), valid, h);
-        level.grey = made.grey;
-        level.valid = made.valid;
-      }
-    }
+    level.grey = images.grey;
+    level.valid = images.valid;
     if (with_cubes && options.map_cache_mb > 0.0) {
       level.cubes = std::make_unique<CfogMapCache>(level.grey, level.valid, options,
                                                    static_cast<std::size_t>(options.map_cache_mb * kBytesPerMib));
     }
     levels_.emplace(h, std::move(level));
   }
+}
+
+std::shared_ptr<CfogMapLevels> CfogMapLevels::for_layouts(const Map& map, const CfogOptions& options,
+                                                          const std::vector<HogOptions>& layouts) {
+  std::vector<int> halvings;
+  for (const HogOptions& hog : layouts) halvings.push_back(cfog_halvings(hog.window, map.px_per_m(), options));
+  return std::make_shared<CfogMapLevels>(map, options, halvings, true);
 }
 
 std::shared_ptr<CfogMapLevels> CfogMapLevels::without_cubes() const {

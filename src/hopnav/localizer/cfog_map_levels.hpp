@@ -6,6 +6,7 @@
 
 #include "hopnav/features/cfog.hpp"
 #include "hopnav/features/cfog_map_cache.hpp"
+#include "hopnav/features/hog_options.hpp"
 
 namespace hopnav {
 class Map;
@@ -18,7 +19,7 @@ class Map;
 class CfogMapLevels {
  public:
   struct Level {
-    cv::Mat grey, valid;                 // valid may be empty (all valid)
+    cv::Mat grey, valid;
     std::unique_ptr<CfogMapCache> cubes;  // null: each square cubed anew
   };
   // `halvings`: the levels wanted besides the map's own (0). The map's own
@@ -28,6 +29,11 @@ class CfogMapLevels {
   CfogMapLevels(const Map& map, const CfogOptions& options, const std::vector<int>& halvings, bool with_cubes);
   CfogMapLevels(const CfogMapLevels&) = delete;
   CfogMapLevels& operator=(const CfogMapLevels&) = delete;
+
+  // The levels the layouts' windows are matched on (cfog_halvings of each),
+  // with their tile caches.
+  static std::shared_ptr<CfogMapLevels> for_layouts(const Map& map, const CfogOptions& options,
+                                                    const std::vector<HogOptions>& layouts);
 
   // The same levels' images (shared, not copied) without tile caches: for the
   // global search's verifications, scattered over the map, which would only

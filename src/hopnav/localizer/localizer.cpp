@@ -44,10 +44,7 @@ constexpr size_t kMinMdHistory = 5;
 // matcher is CFOG.
 std::shared_ptr<CfogMapLevels> map_levels(const Map& map, const LocalizerOptions& options,
                                           const std::vector<HogOptions>& layouts) {
-  if (options.matcher != "cfog") return nullptr;
-  std::vector<int> halvings;
-  for (const HogOptions& hog : layouts) halvings.push_back(cfog_halvings(hog.window, map.px_per_m(), options.cfog));
-  return std::make_shared<CfogMapLevels>(map, options.cfog, halvings, true);
+  return options.matcher == "cfog" ? CfogMapLevels::for_layouts(map, options.cfog, layouts) : nullptr;
 }
 
 // A height search is applied by the frame after the one that failed (the

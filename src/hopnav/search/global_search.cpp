@@ -130,9 +130,7 @@ GlobalSearch::GlobalSearch(const cv::Mat& map_grey, const cv::Mat& map_valid, Gl
     prepare(full_, map_grey, map_valid, 0);
     return;
   }
-  // A map file's stored level spares reading the whole map to make it.
-  const auto at = std::find_if(stored.begin(), stored.end(), [&](const PyramidLevel& l) { return l.halvings == level_; });
-  const PyramidLevel coarse = at != stored.end() ? *at : halve_map(map_grey, map_valid, level_);
+  const PyramidLevel coarse = stored_or_halved(map_grey, map_valid, stored, level_);
   prepare(coarse_, coarse.grey, coarse.valid, level_);
 }
 

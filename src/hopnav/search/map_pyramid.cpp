@@ -59,4 +59,11 @@ PyramidLevel halve_map(const cv::Mat& grey, const cv::Mat& valid, int halvings) 
   return level;
 }
 
+PyramidLevel stored_or_halved(const cv::Mat& grey, const cv::Mat& valid, const std::vector<PyramidLevel>& stored,
+                              int halvings) {
+  const auto at =
+      std::find_if(stored.begin(), stored.end(), [&](const PyramidLevel& l) { return l.halvings == halvings; });
+  return at != stored.end() ? *at : halve_map(grey, valid, halvings);
+}
+
 }  // namespace hopnav

@@ -29,4 +29,9 @@ cv::Range halving_support(int out_first, int out_rows, int in_height);
 // The whole image halved `halvings` times (halve_map_rows on all rows).
 PyramidLevel halve_map(const cv::Mat& grey, const cv::Mat& valid, int halvings);
 
+// The level of `halvings` among `stored` (a map file's own levels, which
+// spare reading the whole map to make them), else the map halved.
+PyramidLevel stored_or_halved(const cv::Mat& grey, const cv::Mat& valid, const std::vector<PyramidLevel>& stored,
+                              int halvings);
+
 }  // namespace hopnav

@@ -138,12 +138,11 @@ class CfogMatcher final : public Matcher {
 
   // The part of a rectified frame a window's cube needs, on the matched level.
   struct FrameLevel {
-    cv::Mat grey, covered;
+    cv::Mat grey, covered;  // covered may be empty (all covered) at the map's own level
     cv::Point origin;  // the frame pixel of the level's (0, 0)
   };
   FrameLevel frame_level(const RectifiedFrame& frame, cv::Rect middle, int border) const {
-    const cv::Mat covered = frame.covered.empty() ? cv::Mat(frame.image.size(), CV_8U, cv::Scalar(255)) : frame.covered;
-    if (halvings_ == 0) return {frame.image, covered, {0, 0}};
+    if (halvings_ == 0) return {frame.image, frame.covered, {0, 0}};
     // Beyond the window's cube reach, the halvings' own support (pyrDown's
     // 2 px a halving) and the cut's edge, which they treat as an image edge.
     const int scale = 1 << halvings_;
@@ -153,7 +152,9 @@ class CfogMatcher final : public Matcher {
     cut.x = std::max(0, cut.x / scale * scale);
     cut.y = std::max(0, cut.y / scale * scale);
     cut &= cv::Rect(0, 0, frame.image.cols, frame.image.rows);
-    const PyramidLevel halved = halve_map(frame.image(cut), covered(cut), halvings_);
+    // A frame without a coverage mask is covered everywhere; the halving wants one.
+    const cv::Mat covered = frame.covered.empty() ? cv::Mat(cut.size(), CV_8U, cv::Scalar(255)) : frame.covered(cut);
+    const PyramidLevel halved = halve_map(frame.image(cut), covered, halvings_);
     return {halved.grey, halved.valid, cut.tl()};
   }
   // Pixels of the matched level beyond the cube's reach that a frame's cut
