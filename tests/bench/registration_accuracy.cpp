@@ -176,8 +176,14 @@ int run(int argc, char** argv) {
         mean_field += d * (1.0 / static_cast<double>(fit.field_px.size()));
       }
       const double rms_axis_px = std::sqrt(squares / (2.0 * static_cast<double>(fit.field_px.size())));
-      std::printf("displacement field at the crops: per-axis RMS %.2f px (%.2f m), mean (%.2f, %.2f) px\n",
-                  rms_axis_px, rms_axis_px / map.px_per_m(), mean_field.x, mean_field.y);
+      size_t largest = 0;
+      for (size_t i = 0; i < fit.field_px.size(); ++i) {
+        if (cv::norm(fit.field_px[i]) > cv::norm(fit.field_px[largest])) largest = i;
+      }
+      std::printf("displacement field at the crops: per-axis RMS %.2f px (%.2f m), mean (%.2f, %.2f) px, "
+                  "largest (%.1f, %.1f) px at map (%.0f, %.0f)\n",
+                  rms_axis_px, rms_axis_px / map.px_per_m(), mean_field.x, mean_field.y, fit.field_px[largest].x,
+                  fit.field_px[largest].y, right[largest].truth.x, right[largest].truth.y);
     }
   }
   using hopnav::median;

@@ -5,10 +5,13 @@
 
 #include <chrono>
 #include <cstdio>
+#include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "hopnav/eval/crop_trials.hpp"
 #include "hopnav/features/cfog.hpp"
 #include "hopnav/geo/map_builder.hpp"
+#include "hopnav/localizer/global_searcher.hpp"
 #include "hopnav/localizer/matcher.hpp"
 #include "hopnav/search/global_search.hpp"
 #include "support/test_data.hpp"
@@ -244,6 +247,64 @@ TEST_F(TwoDates, GlobalSearchFindsSecondDateCropsOnTheJoinedMap) {
   EXPECT_GE(ok3, 0.45);
   EXPECT_GE(ok10, 0.70);
   EXPECT_LT(ms / static_cast<double>(t.size()), 1000.0);
+}
+
+// A global peak is verified on the map's own pixel, and where that refuses
+// a place it found, the matched (halved) level's passing match at the same
+// place vouches for it. Second-date crops as a frame rectified from 80 m
+// shows them (blur and sensor noise), searched over the whole joined map:
+// the agreement adds right fixes and no wrong one. Measured (60 crops, seed
+// 51): fixed within 6 px of the georeference 28 -> 34 (6 vouched for), wrong
+// (beyond 12 px) 2 -> 2, none of them vouched for.
+TEST_F(TwoDates, GlobalPeaksTheMatchedLevelVouchesForAddRightFixesAndNoWrongOne) {
+  HOPNAV_REQUIRE_SHARED_DATA();
+  hopnav::HopConfig both = hopnav::HopConfig::from_preset("hopnav");
+  ASSERT_GT(both.localizer.cfog.global_levels_agree_px, 0.0);
+  ASSERT_EQ(hopnav::cfog_halvings(both.hog.window, map_->px_per_m(), both.localizer.cfog), 1);
+  hopnav::HopConfig own = both;
+  own.localizer.cfog.global_levels_agree_px = 0.0;
+  hopnav::GlobalSearcher by_own(*map_, own, {own.hog});
+  hopnav::GlobalSearcher by_both(*map_, both, {both.hog});
+  const int side = both.hog.window + 16;  // the window and the neighbours its edges see
+  std::mt19937 rng(51);
+  std::uniform_int_distribution<int> x(0, world_->width() - side), y(0, world_->height() - side);
+  struct Count {
+    int right = 0, wrong = 0, vouched = 0, vouched_wrong = 0;
+  } c_own, c_both;
+  const auto score = [&](const hopnav::GlobalSearchResult& r, cv::Point2d truth, Count& c) {
+    if (!r.fixed) return;
+    const double off = cv::norm(r.position_px - truth);
+    c.right += off <= 6.0;
+    c.wrong += off > 12.0;
+    c.vouched += r.match.by_levels_agreeing;
+    c.vouched_wrong += r.match.by_levels_agreeing && off > 12.0;
+  };
+  int crops = 0;
+  while (crops < 60) {
+    const cv::Rect cut(x(rng), y(rng), side, side);
+    if (cv::countNonZero(world_->valid()(cut)) < cut.area()) continue;
+    ++crops;
+    hopnav::GlobalSearchRequest request;
+    request.id = static_cast<std::uint64_t>(crops);
+    cv::GaussianBlur(world_->grey()(cut), request.frame.image, cv::Size(), 0.7);
+    cv::Mat noise(request.frame.image.size(), CV_16S);
+    cv::randn(noise, 0.0, 3.0);
+    cv::Mat noisy;
+    cv::add(request.frame.image, noise, noisy, cv::noArray(), CV_8U);
+    request.frame.image = noisy;
+    request.frame.covered = cv::Mat(request.frame.image.size(), CV_8UC1, cv::Scalar(255));
+    const cv::Point2d truth(cut.x + (side - 1) / 2.0, cut.y + (side - 1) / 2.0);
+    score(by_own.search(request), truth, c_own);
+    score(by_both.search(request), truth, c_both);
+  }
+  std::printf("levir two dates, global peaks verified: on the own pixel %d right, %d wrong; with the matched level "
+              "%d right, %d wrong (vouched for: %d, %d of them wrong)\n",
+              c_own.right, c_own.wrong, c_both.right, c_both.wrong, c_both.vouched, c_both.vouched_wrong);
+  EXPECT_EQ(c_own.vouched, 0);
+  EXPECT_GE(c_both.vouched, 3);
+  EXPECT_GE(c_both.right, c_own.right + 3);
+  EXPECT_EQ(c_both.vouched_wrong, 0);
+  EXPECT_LE(c_both.wrong, c_own.wrong);
 }
 
 // How fast is for the benchmark (hop-bench-core); a time limit here failed

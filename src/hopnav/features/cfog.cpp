@@ -36,12 +36,14 @@ void CfogOptions::read(JsonReader& in) {
   min_matched_window_px = in.integer("min_matched_window_px", min_matched_window_px, 0, 4096, "a window is matched on frame and map halved as often as it stays at least this wide, px (0: always at full resolution)");
   max_matched_pixel_m = in.number("max_matched_pixel_m", max_matched_pixel_m, 0.0, 1000.0, "... and the halved map's pixel within this size, m");
   halved_min_score = in.number("halved_min_score", halved_min_score, -1.0, 1.0, "the score a match on a halved level needs (min_score: on the map's own level)");
+  global_levels_agree_px = in.number("global_levels_agree_px", global_levels_agree_px, 0.0, 100.0, "a global peak the map's own pixel refuses passes where the halved level's match passes within this distance of the own pixel's best place, map px; 0: the own pixel alone");
 }
 
 nlohmann::json CfogOptions::to_json() const {
   return {{"orientations", orientations}, {"sigma_px", sigma_px}, {"max_harmonic", max_harmonic}, {"min_score", min_score},
            {"min_psr", min_psr}, {"agree_px", agree_px}, {"agree_min_score", agree_min_score}, {"agree_min_psr", agree_min_psr}, {"psr_exclusion_px", psr_exclusion_px}, {"coarse_to_fine", coarse_to_fine}, {"map_cache_mb", map_cache_mb},
-           {"min_matched_window_px", min_matched_window_px}, {"max_matched_pixel_m", max_matched_pixel_m}, {"halved_min_score", halved_min_score}};
+           {"min_matched_window_px", min_matched_window_px}, {"max_matched_pixel_m", max_matched_pixel_m}, {"halved_min_score", halved_min_score},
+          {"global_levels_agree_px", global_levels_agree_px}};
 }
 
 int cfog_halvings(int window_px, double px_per_m, const CfogOptions& o) {

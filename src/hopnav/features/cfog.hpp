@@ -83,6 +83,15 @@ struct CfogOptions {
   // third more frames (failures 44 -> 63 %, RMSE 2.8 -> 5.3 m) for wrong
   // fixes 0.1 -> 0.0 % (docs/evaluation.md): the same floor as the map's own.
   double halved_min_score = 0.06;
+  // A global peak is verified on the map's own pixel (a halved level lets
+  // more look-alikes through where the square may not hold the truth at
+  // all). Where the own pixel's best place there fails its test but the
+  // matched level's match passes and lies within this many map px of it,
+  // the peak passes: the levels see different detail (the finest decorrelates
+  // across dates, the coarser repeats), so a look-alike seldom peaks at one
+  // place on both. 0: the own pixel alone. On levir-2date: 5.3 -> 2.8 m,
+  // failures 61 -> 45 % (docs/evaluation.md).
+  double global_levels_agree_px = 3.0;
 
   void read(JsonReader& in);
   nlohmann::json to_json() const;

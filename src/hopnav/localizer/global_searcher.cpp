@@ -4,6 +4,8 @@
 #include <opencv2/imgproc.hpp>
 #include <optional>
 
+#include "hopnav/features/cfog.hpp"
+
 namespace hopnav {
 namespace {
 // Two turns' peaks at the same place: within 3 % of the frame's side (6 px
@@ -15,14 +17,20 @@ constexpr double kMinAgreePx = 4.0;
 GlobalSearcher::GlobalSearcher(const Map& map, const HopConfig& config, const std::vector<HogOptions>& layouts,
                                std::shared_ptr<CfogMapLevels> map_levels)
     : global_min_psr_(config.localizer.global_min_psr),
+      global_levels_agree_px_(config.localizer.cfog.global_levels_agree_px),
       global_(std::make_shared<SharedGlobalSearch>(map, config.global)) {
   // A global peak is a square that may not hold the truth at all, the case
   // where a halved level lets more wrong places pass (LEVIR crops: 8 of 500
-  // against 1 at the map's own pixel): its peaks are verified there.
+  // against 1 at the map's own pixel): its peaks are verified there, and on
+  // the matched level too where the layout has one (verify()).
   HopConfig verified_on_own_pixel = config;
   verified_on_own_pixel.localizer.cfog.min_matched_window_px = 0;
+  const CfogOptions& cfog = config.localizer.cfog;
+  const bool on_levels = config.localizer.matcher == "cfog" && cfog.global_levels_agree_px > 0.0;
   for (const HogOptions& hog : layouts) {
     layouts_.push_back(make_matcher_layout(map, verified_on_own_pixel, hog, map_levels, global_));
+    const bool halved = on_levels && cfog_halvings(hog.window, map.px_per_m(), cfog) > 0;
+    matched_level_layouts_.push_back(halved ? make_matcher_layout(map, config, hog, map_levels, global_) : nullptr);
   }
 }
 
@@ -137,7 +145,7 @@ GlobalSearchResult GlobalSearcher::search_turned(const GlobalSearchRequest& requ
     out.match.psr = r.psr;
   } else {
     // The matcher's own test at the peak decides, and its place is the fix.
-    out.match = matcher.match_near(frame, r.centre);
+    out.match = verify(request.layout, frame, r.centre);
     out.md = out.match.md;
     out.psr = out.match.psr;
     if (!out.match.fixed) {
@@ -149,6 +157,25 @@ GlobalSearchResult GlobalSearcher::search_turned(const GlobalSearchRequest& requ
   out.fixed = true;
   out.position_px = out.match.centre - offset_px;
   return out;
+}
+
+LocalMatch GlobalSearcher::verify(int layout, const RectifiedFrame& frame, cv::Point2d peak) {
+  const size_t i = static_cast<size_t>(layout);
+  const LocalMatch own = layouts_.at(i)->matcher->match_near(frame, peak);
+  const std::unique_ptr<MatcherLayout>& matched_level = matched_level_layouts_.at(i);
+  // Only a peak the own pixel placed and refused for its score or its
+  // distinctness can be vouched for: one on the square's edge or off the
+  // map was not placed at all.
+  const bool placed = own.refused == Reason::registration_match_weak ||
+                      own.refused == Reason::registration_match_not_distinct;
+  if (own.fixed || !matched_level || !placed) return own;
+  // The matched level's test passed at the place where the finer level's
+  // best lies too: two levels, each with detail the other lacks, agreeing.
+  // Where one level's peak is a look-alike the other's best is seldom there.
+  LocalMatch coarse = matched_level->matcher->match_near(frame, peak);
+  if (!coarse.fixed || cv::norm(coarse.centre - own.centre) > global_levels_agree_px_) return own;
+  coarse.by_levels_agreeing = true;
+  return coarse;
 }
 
 }  // namespace hopnav

@@ -86,9 +86,17 @@ class GlobalSearcher {
   // `offset_px` from the vehicle.
   GlobalSearchResult search_turned(const GlobalSearchRequest& request, const RectifiedFrame& frame,
                                    cv::Point2d offset_px);
+  // The layout's matcher test at a global peak (the window's centre there):
+  // the map's own pixel's, or where that refuses a peak it placed, the
+  // matched level's when it passes within global_levels_agree_px of it.
+  LocalMatch verify(int layout, const RectifiedFrame& frame, cv::Point2d peak);
   double global_min_psr_;
+  double global_levels_agree_px_;
   std::shared_ptr<SharedGlobalSearch> global_;  // one for every layout
-  std::vector<std::unique_ptr<MatcherLayout>> layouts_;
+  std::vector<std::unique_ptr<MatcherLayout>> layouts_;  // verifying on the map's own pixel
+  // Per layout, the CFOG matcher on its matched level (cfog_halvings); null
+  // where that is the map's own or the agreement is off.
+  std::vector<std::unique_ptr<MatcherLayout>> matched_level_layouts_;
 };
 
 }  // namespace hopnav

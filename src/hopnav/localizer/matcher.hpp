@@ -36,6 +36,9 @@ struct LocalMatch {
   // agree_px): a peak not distinct by itself, which the localiser takes only
   // where its prediction says the truth is in the square.
   bool by_second_opinion = false;
+  // A global peak the map's own pixel refused, fixed because the matched
+  // (halved) level passed it at the same place (CFOG's global_levels_agree_px).
+  bool by_levels_agreeing = false;
 };
 
 // How the localiser registers a frame near its prediction: chosen once, from
