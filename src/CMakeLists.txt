@@ -37,6 +37,7 @@ add_library(hopnav_core
   hopnav/localizer/matchers/ncc_matcher.cpp
   hopnav/localizer/reasons.cpp
   hopnav/localizer/reinit_policy.cpp
+  hopnav/localizer/flow_scale.cpp
   hopnav/localizer/relief_drift.cpp
   hopnav/localizer/uncertainty.cpp
   hopnav/localizer/global_searcher.cpp

@@ -712,11 +712,13 @@ struct BaroFlight {
 // `schedule`: localizer.search_worker's ("inline": the height search runs on
 // the frame whose local search failed); `threaded`: the searches on their
 // own threads.
-// `relief_drift`: localizer.flow_drift_from_heights (the preset's true).
+// `relief_drift`: localizer.flow_drift_from_heights (the preset's true);
+// `flow_scale_baseline_m`: localizer's (negative: the preset's).
 BaroFlight fly_baro_high(const Flight& f, double search_percent, bool ahead, const std::string& schedule = "inline",
-                         bool threaded = false, bool relief_drift = true) {
+                         bool threaded = false, bool relief_drift = true, double flow_scale_baseline_m = -1.0) {
   hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
   config.localizer.flow_drift_from_heights = relief_drift;
+  if (flow_scale_baseline_m >= 0.0) config.localizer.flow_scale_baseline_m = flow_scale_baseline_m;
   config.localizer.search_worker.schedule = schedule;
   config.localizer.height_search_percent = search_percent;
   hopnav::Localizer loc(demo().map, config);
@@ -832,6 +834,45 @@ TEST(LocalizerHeight, AHeightFoundGrowsThePredictionsSigmaByTheReliefsShareOfThe
   // (10-20 % off) several times that.
   EXPECT_GT(hopnav::horizontal_sigma_m(with.estimates.back().covariance_en_m2),
             1.5 * hopnav::horizontal_sigma_m(without.estimates.back().covariance_en_m2));
+}
+
+// The flow's scale against the fixes is a share of the relief for the
+// published sigma only: measured across the fixes of the barometer-high
+// flight (the frames 80 m apart, every step a baseline), it moves no
+// estimate and changes no fix's sigma, only the predicted frames'; with the
+// relief's drift off it changes nothing.
+TEST(LocalizerHeight, TheFlowsScaleAgainstTheFixesMovesNoEstimate) {
+  const Flight f = straight_flight(kBaroFrames, kBaroFrames - 4, 500.0);
+  const BaroFlight measured = fly_baro_high(f, 20.0, false, "inline", false, true, 50.0);
+  const BaroFlight unmeasured = fly_baro_high(f, 20.0, false, "inline", false, true, 0.0);
+  const BaroFlight without_drift = fly_baro_high(f, 20.0, false, "inline", false, false, 50.0);
+  const BaroFlight without_either = fly_baro_high(f, 20.0, false, "inline", false, false, 0.0);
+  ASSERT_EQ(measured.estimates.size(), unmeasured.estimates.size());
+  int registered = 0, changed = 0;
+  for (size_t k = 0; k < measured.estimates.size(); ++k) {
+    const hopnav::Estimate& a = measured.estimates[k];
+    const hopnav::Estimate& b = unmeasured.estimates[k];
+    const double sigma_measured = hopnav::horizontal_sigma_m(a.covariance_en_m2);
+    const double sigma_unmeasured = hopnav::horizontal_sigma_m(b.covariance_en_m2);
+    std::printf("frame %zu %s: sigma %.2f m with the flow's shares, %.2f m without\n", k,
+                hopnav::to_string(a.state).c_str(), sigma_measured, sigma_unmeasured);
+    changed += sigma_measured != sigma_unmeasured;
+    EXPECT_EQ(a.state, b.state) << k;
+    EXPECT_EQ(a.map_px, b.map_px) << k;
+    EXPECT_EQ(measured.heights_m[k], unmeasured.heights_m[k]) << k;
+    EXPECT_EQ(without_drift.estimates[k].covariance_en_m2, without_either.estimates[k].covariance_en_m2) << k;
+    if (a.state == hopnav::TrackState::registered) {
+      ++registered;
+      EXPECT_EQ(a.covariance_en_m2, b.covariance_en_m2) << k;
+    }
+  }
+  EXPECT_GE(registered, 4);
+  EXPECT_EQ(measured.counts, unmeasured.counts);
+  // The predicted frames after the kidnapping are published with another
+  // sigma: the fixes taken at the corrected height measured shares near 0,
+  // which thin out the 20 % of the height found (measured: 25.4 -> 24.0,
+  // 34.1 -> 29.8, 44.9 -> 37.3 m).
+  EXPECT_GE(changed, 2);
 }
 
 // The relief's drift is told to the consumer, not to the localiser's own

@@ -2,11 +2,14 @@
 // covariance algebra, and the consistency statistics hop-eval reports.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "hopnav/eval/evaluator.hpp"
 #include "hopnav/features/cfog.hpp"
+#include "hopnav/localizer/flow_scale.hpp"
 #include "hopnav/localizer/relief_drift.hpp"
 #include "hopnav/localizer/uncertainty.hpp"
 #include "hopnav/search/peak_covariance.hpp"
@@ -133,6 +136,56 @@ TEST(Uncertainty, ReliefDriftIsTheRmsOfTheHeightsFoundOverTheHeights) {
   relief.add(5.0, -10.0);
   EXPECT_EQ(relief.found(), 2);
   EXPECT_NEAR(relief.fraction(), std::sqrt((0.1 * 0.1 + 0.4 * 0.4) / 2.0), 1e-12);
+}
+
+// A share measured with noise counts its square less the noise's variance,
+// so that on flat ground (shares that are the fixes' noise alone) the drift
+// stays near nothing, and over relief it is the relief's.
+TEST(Uncertainty, AShareMeasuredWithNoiseCountsLessItsNoise) {
+  hopnav::ReliefDrift flat;
+  const double noise = 0.04 * 0.04;  // two fixes' 1.4 m scatter over 50 m
+  for (const double share : {0.04, -0.03, 0.05, -0.04}) flat.add_share(share, noise);
+  EXPECT_NEAR(flat.fraction(), std::sqrt(std::max(0.0, (0.0016 + 0.0009 + 0.0025 + 0.0016) / 4.0 - noise)), 1e-12);
+  EXPECT_LT(flat.fraction(), 0.01);
+  hopnav::ReliefDrift hills;
+  for (const double share : {0.20, -0.25, 0.22}) hills.add_share(share, noise);
+  EXPECT_NEAR(hills.fraction(), std::sqrt((0.04 + 0.0625 + 0.0484) / 3.0 - noise), 1e-12);
+  // The heights found and the flow's shares are one RMS.
+  hills.add(8.0, 80.0);
+  EXPECT_EQ(hills.found(), 4);
+  EXPECT_NEAR(hills.fraction(), std::sqrt((0.04 + 0.0625 + 0.0484 - 3 * noise + 0.01) / 4.0), 1e-12);
+  hills.add_share(std::nan(""), noise);
+  EXPECT_EQ(hills.found(), 4);
+}
+
+// The flow's steps 10 % short of the fixes' displacement (the ground 10 %
+// farther below than the frames were taken at): nothing until the flow has
+// moved the baseline from the anchor, then the scale, and the next one
+// another baseline on; after a reset the next fix is only an anchor.
+TEST(Uncertainty, FlowScaleIsTheFixesDisplacementAlongTheFlowsOverTheFlowsOnceTheBaselineIsFlown) {
+  hopnav::FlowScale scale(50.0);
+  const cv::Point2d heading(0.6, -0.8);  // unit, any direction
+  std::vector<hopnav::FlowScale::Measurement> measured;
+  for (int k = 0; k <= 12; ++k) {
+    const cv::Point2d odometry = heading * (10.0 * k);
+    // A fix 1.1 times as far, 0.3 m across the line.
+    const cv::Point2d fix = heading * (11.0 * k) + cv::Point2d(0.8, 0.6) * 0.3;
+    if (const auto m = scale.on_fix(fix, odometry)) measured.push_back(*m);
+  }
+  ASSERT_EQ(measured.size(), 2U);  // at 50 m and 100 m of flow from the anchor at 0
+  for (const auto& m : measured) {
+    EXPECT_NEAR(m.scale, 1.1, 1e-9);
+    EXPECT_NEAR(m.flown_m, 50.0, 1e-9);
+  }
+  scale.reset();
+  EXPECT_FALSE(scale.on_fix({500.0, 0.0}, {0.0, 0.0}));
+  EXPECT_FALSE(scale.on_fix({540.0, 0.0}, {40.0, 0.0}));
+  const auto after = scale.on_fix({560.0, 0.0}, {60.0, 0.0});
+  ASSERT_TRUE(after);
+  EXPECT_NEAR(after->scale, 1.0, 1e-9);
+  hopnav::FlowScale off(0.0);
+  EXPECT_FALSE(off.on_fix({0.0, 0.0}, {0.0, 0.0}));
+  EXPECT_FALSE(off.on_fix({100.0, 0.0}, {100.0, 0.0}));
 }
 
 // A window of vertical stripes is found across them but not along them: its

@@ -59,6 +59,9 @@ HopConfig HopConfig::from_preset(const std::string& name) {
     // off: a track the flow carries over such ground drifts by that share
     // (levir-hills seed 2: 34 m off at a 6 m sigma from the 3 % alone).
     c.localizer.flow_drift_from_heights = true;
+    // ... and the flow's scale against the fixes measures that share on
+    // every stretch a track keeps registering, between the searches.
+    c.localizer.flow_scale_baseline_m = 50.0;
     // A lost track's drifted prediction makes its local fix a draw as much
     // as a find (levir-low: one wrong fix 47 m off held the track there).
     c.localizer.confirm_lost_fixes = true;

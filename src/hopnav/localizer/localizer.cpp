@@ -88,7 +88,9 @@ Localizer::Localizer(const Map& map, const HopConfig& config, std::shared_ptr<co
       tracker_(config.localizer.tracker),
       attitude_(kSensorCapacity),
       altitude_(kSensorCapacity),
-      scatter_(config.localizer.uncertainty) {
+      scatter_(config.localizer.uncertainty),
+      // With a DEM the ground under the footprint is known.
+      flow_scale_(terrain_ ? 0.0 : config.localizer.flow_scale_baseline_m) {
   // Every layout's HOG tiles are built when a frame first needs them. The
   // global searches have registrars of their own (GlobalSearcher).
   for (const HogOptions& hog : hog_layouts_) {
@@ -194,7 +196,8 @@ cv::Matx22d Localizer::fix_covariance(const FrameView& view, const LocalMatch& m
   return fix_covariance_m2(sources, map_.px_per_m(), options_.uncertainty, options_.fix_sigma_px);
 }
 
-void Localizer::mark_fixed(const Fix& fix) {
+void Localizer::mark_fixed(const Fix& fix, bool continues_track) {
+  if (!continues_track) flow_scale_.reset();
   track_ = Track{TrackState::registered, fix.position_px, fix.covariance_m2, 0.0, 0, fix.position_px};
   heights_.cancel();  // a height search of the track before it no longer applies
   // The frames after it are rectified with the heading the fix found.
@@ -205,6 +208,17 @@ void Localizer::mark_fixed(const Fix& fix) {
     ground_rise_m_ = ground_rise_m_ + fix.ground_rise_m;
   }
   held_by_flow_ = true;
+}
+
+void Localizer::measure_flow_scale(cv::Point2d fix_px) {
+  const double m_per_px = 1.0 / map_.px_per_m();
+  const std::optional<FlowScale::Measurement> m = flow_scale_.on_fix(fix_px * m_per_px, odometry_px_ * m_per_px);
+  const std::optional<double> scatter_m = scatter_.sigma_m();
+  if (!m || !scatter_m) return;
+  // Two fixes' scatter along the flown line, over its length: what the
+  // share measures of the fixes rather than of the ground.
+  const double noise = 2.0 * *scatter_m * *scatter_m / (m->flown_m * m->flown_m);
+  relief_drift_.add_share(1.0 - m->scale, noise);
 }
 
 bool Localizer::within_sigmas(const Track& track, cv::Point2d position_px, const cv::Matx22d& covariance_m2,
@@ -470,6 +484,7 @@ Estimate Localizer::register_motion(const FrameMotion& from_motion_stage) {
   if (map_levels_) map_levels_->start_frame();
   if (background()) collect_height(from_motion_stage);
   const FrameMotion m = brought_up_to_date(from_motion_stage);
+  if (m.flow_found) odometry_px_ += m.step_px;
   e.times = m.times;
   for (Reason note : m.notes) count(note);
   if (!m.can_register) count(Reason::registration_frame_does_not_cover_the_window);
@@ -477,6 +492,7 @@ Estimate Localizer::register_motion(const FrameMotion& from_motion_stage) {
     cancel_global();  // the flow since its frame is broken
     heights_.cancel();
   }
+  if (m.gap) flow_scale_.reset();
   if (m.gap && track_.state != TrackState::initialising) lose_track_over_gap(m.gap_s);
   e.tracks = m.tracks;
   e.accepted = true;
@@ -779,7 +795,8 @@ void Localizer::register_on_track(FrameView& view, const FrameMotion& m, Estimat
       fallback_ = Fallback{kept, true, true};
       return;
     }
-    mark_fixed(near.fix);
+    measure_flow_scale(near.fix.position_px);
+    mark_fixed(near.fix, true);
     confirm_held_first_fix(near.fix.position_px, view.layout.config.hog.window, -1.0);
     cancel_reinit();  // the track found itself
     return;

@@ -24,6 +24,7 @@
 #include "hopnav/localizer/matcher.hpp"
 #include "hopnav/localizer/reasons.hpp"
 #include "hopnav/localizer/reinit_policy.hpp"
+#include "hopnav/localizer/flow_scale.hpp"
 #include "hopnav/localizer/relief_drift.hpp"
 #include "hopnav/localizer/search_worker.hpp"
 #include "hopnav/localizer/sensor_buffer.hpp"
@@ -319,7 +320,12 @@ class Localizer {
   // A track moved by one flow step, its covariance grown by the step's.
   void carry(Track& track, const FrameMotion& m) const;
   void grow(Track& track, double step_sigma_m, double step_m) const;
-  void mark_fixed(const Fix& fix);
+  // `continues_track`: a local fix of a track that kept registering (the
+  // flow's scale is measured across such fixes; any other fix restarts it).
+  void mark_fixed(const Fix& fix, bool continues_track = false);
+  // The flow's scale against a continuing track's fix at `fix_px`, as a
+  // share of the relief for the published drift.
+  void measure_flow_scale(cv::Point2d fix_px);
   // A fix at position_px (its covariance) within `sigmas` of the track's prediction.
   bool within_sigmas(const Track& track, cv::Point2d position_px, const cv::Matx22d& covariance_m2, double sigmas) const;
   static bool md_rose(const Layout& layout, double md, const LocalizerOptions& options);
@@ -381,6 +387,8 @@ class Localizer {
   std::uint64_t next_search_id_ = 1;
   FixScatter scatter_;  // of the fixes, from their innovations
   ReliefDrift relief_drift_;  // the relief's share of the height, from the heights found
+  FlowScale flow_scale_;      // ... and from the flow's scale against the fixes (no DEM)
+  cv::Point2d odometry_px_;   // the sum of the flow's steps, for FlowScale
   int resets_ = 0;      // Estimate::resets
   // Since the last fix every frame's flow carried the track (no frame gap),
   // so even a lost track is a place to fall back to.

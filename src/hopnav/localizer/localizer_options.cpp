@@ -60,6 +60,7 @@ void LocalizerOptions::read(JsonReader& in) {
   flow_sigma_floor_m = in.number("flow_sigma_floor_m", flow_sigma_floor_m, 0.0, 1000.0, "the least 1-sigma a flow step adds, m");
   flow_drift_fraction = in.number("flow_drift_fraction", flow_drift_fraction, 0.0, 10.0, "the flow's systematic error (heading, height scale) as a share of the distance flown since the fix; it adds linearly, not in quadrature");
   flow_drift_from_heights = in.boolean("flow_drift_from_heights", flow_drift_from_heights, "without map.dem, the flow's drift also grows by the relief's share of the height that the heights found from the frames measure (their RMS), times the distance from the fix");
+  flow_scale_baseline_m = in.number("flow_scale_baseline_m", flow_scale_baseline_m, 0.0, 10000.0, "... and by the relief's share the flow's scale against the fixes measures, once the flow has moved this far between two fixes of a registering track, m; 0: the heights found alone");
   max_speed_mps = in.number("max_speed_mps", max_speed_mps, 0.1, 1e5, "flow steps faster than this are outliers; also bounds where the vehicle can be after a frame gap");
   max_frame_gap_s = in.number("max_frame_gap_s", max_frame_gap_s, 0.01, 1e6, "no frame for this long: the track is lost and the next frame searches globally");
   JsonReader t = in.child("tracker");
@@ -119,6 +120,7 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"flow_sigma_floor_m", flow_sigma_floor_m},
           {"flow_drift_fraction", flow_drift_fraction},
           {"flow_drift_from_heights", flow_drift_from_heights},
+          {"flow_scale_baseline_m", flow_scale_baseline_m},
           {"max_speed_mps", max_speed_mps},
           {"max_frame_gap_s", max_frame_gap_s},
           {"tracker",

@@ -161,6 +161,11 @@ struct LocalizerOptions {
   // heights found from the frames measure it (relief_drift.hpp), times the
   // distance from the fix, in quadrature with the rest.
   bool flow_drift_from_heights = false;
+  // ... and by the relief's share as the flow's scale against the fixes
+  // measures it (flow_scale.hpp), once the flow has moved this far between
+  // two fixes of a track that kept registering, m (0: the heights found
+  // alone). Only the published covariance: no position changes.
+  double flow_scale_baseline_m = 0.0;
   // A flow translation faster than this is an outlier (e.g. the homography
   // across a 180-degree turn between frames) and is not used.
   double max_speed_mps = 150.0;

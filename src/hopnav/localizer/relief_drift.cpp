@@ -1,5 +1,6 @@
 #include "hopnav/localizer/relief_drift.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hopnav {
@@ -11,6 +12,14 @@ void ReliefDrift::add(double rise_m, double height_m) {
   ++found_;
 }
 
-double ReliefDrift::fraction() const { return found_ > 0 ? std::sqrt(sum_squared_ / found_) : 0.0; }
+void ReliefDrift::add_share(double share, double noise_variance) {
+  if (!std::isfinite(share) || !std::isfinite(noise_variance)) return;
+  sum_squared_ += share * share - noise_variance;
+  ++found_;
+}
+
+double ReliefDrift::fraction() const {
+  return found_ > 0 ? std::sqrt(std::max(0.0, sum_squared_ / found_)) : 0.0;
+}
 
 }  // namespace hopnav

@@ -20,8 +20,13 @@ class ReliefDrift {
   // A height found: the frames had been rectified at `height_m` above the
   // ground and the search found them `rise_m` lower (negative: higher).
   void add(double rise_m, double height_m);
+  // The frames' scale measured off by `share` (the flow against the fixes:
+  // flow_scale.hpp) with a measurement noise of `noise_variance` (of the
+  // share), which is taken off its square so that noise alone adds nothing
+  // on average.
+  void add_share(double share, double noise_variance);
   // The relief's drift, a share of the distance from the fix (RMS of rise
-  // over height); 0 until a height is found.
+  // over height, less the measurements' noise); 0 until a height is found.
   double fraction() const;
   int found() const { return found_; }
 
