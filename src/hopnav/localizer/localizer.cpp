@@ -328,6 +328,7 @@ bool Localizer::global_fix(FrameView& view, const FrameMotion& m, cv::Point2d ne
   e.md = r.md;
   e.psr = r.psr;
   if (r.reason != Reason::none) count(r.reason);
+  if (r.fixed && r.match.by_levels_agreeing) count(Reason::global_peak_vouched_by_matched_level);
   if (!r.fixed) return false;
   *fix = Fix{r.position_px, fix_covariance(view, r.match), r.turn_deg, ground_rise_found_m(view, r), view.altitude_m};
   return true;
@@ -569,6 +570,9 @@ void Localizer::collect_global(const FrameMotion& m, Estimate& e) {
   e.times.global_ms = collected->waited_ms;
   if (collected->late) count(Reason::global_search_late);
   if (collected->result.reason != Reason::none) count(collected->result.reason);
+  if (collected->result.fixed && collected->result.match.by_levels_agreeing) {
+    count(Reason::global_peak_vouched_by_matched_level);
+  }
   pending_->result = std::move(collected->result);
 }
 

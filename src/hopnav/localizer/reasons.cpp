@@ -35,6 +35,7 @@ const char* name_of(Reason reason) {
     case Reason::first_fix_not_distinct: return "first_fix_not_distinct";
     case Reason::first_fix_confirmed_by_second_look: return "first_fix_confirmed_by_second_look";
     case Reason::first_fix_second_look_elsewhere: return "first_fix_second_look_elsewhere";
+    case Reason::global_peak_vouched_by_matched_level: return "global_peak_vouched_by_matched_level";
   }
   return "";
 }

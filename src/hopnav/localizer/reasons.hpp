@@ -62,9 +62,14 @@ enum class Reason {
   // published, or found another place, not distinct enough to replace it.
   first_fix_confirmed_by_second_look,
   first_fix_second_look_elsewhere,
+  // A global peak the map's own pixel refused that passed because the
+  // matched (halved) level's match passed at the same place
+  // (localizer.cfog.global_levels_agree_px); the answer still has to be
+  // confirmed by the frame that applies it.
+  global_peak_vouched_by_matched_level,
 };
 
-constexpr int kReasonCount = static_cast<int>(Reason::first_fix_second_look_elsewhere) + 1;
+constexpr int kReasonCount = static_cast<int>(Reason::global_peak_vouched_by_matched_level) + 1;
 
 // "frame_out_of_order" and so on; "" for Reason::none.
 const char* name_of(Reason reason);
