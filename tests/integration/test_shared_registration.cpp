@@ -254,8 +254,8 @@ TEST_F(TwoDates, GlobalSearchFindsSecondDateCropsOnTheJoinedMap) {
 // place vouches for it. Second-date crops as a frame rectified from 80 m
 // shows them (blur and sensor noise), searched over the whole joined map:
 // the agreement adds right fixes and no wrong one. Measured (60 crops, seed
-// 51): fixed within 6 px of the georeference 28 -> 34 (6 vouched for), wrong
-// (beyond 12 px) 2 -> 2, none of them vouched for.
+// 51): fixed within 6 px of the georeference 25 -> 33 (9 vouched for), wrong
+// (beyond 12 px) 1 -> 1, none of them vouched for.
 TEST_F(TwoDates, GlobalPeaksTheMatchedLevelVouchesForAddRightFixesAndNoWrongOne) {
   HOPNAV_REQUIRE_SHARED_DATA();
   hopnav::HopConfig both = hopnav::HopConfig::from_preset("hopnav");
@@ -267,6 +267,7 @@ TEST_F(TwoDates, GlobalPeaksTheMatchedLevelVouchesForAddRightFixesAndNoWrongOne)
   hopnav::GlobalSearcher by_both(*map_, both, {both.hog});
   const int side = both.hog.window + 16;  // the window and the neighbours its edges see
   std::mt19937 rng(51);
+  cv::RNG noise_rng(51);  // its own, so that the test's figures do not depend on the tests run before it
   std::uniform_int_distribution<int> x(0, world_->width() - side), y(0, world_->height() - side);
   struct Count {
     int right = 0, wrong = 0, vouched = 0, vouched_wrong = 0;
@@ -288,7 +289,7 @@ TEST_F(TwoDates, GlobalPeaksTheMatchedLevelVouchesForAddRightFixesAndNoWrongOne)
     request.id = static_cast<std::uint64_t>(crops);
     cv::GaussianBlur(world_->grey()(cut), request.frame.image, cv::Size(), 0.7);
     cv::Mat noise(request.frame.image.size(), CV_16S);
-    cv::randn(noise, 0.0, 3.0);
+    noise_rng.fill(noise, cv::RNG::NORMAL, 0.0, 3.0);
     cv::Mat noisy;
     cv::add(request.frame.image, noise, noisy, cv::noArray(), CV_8U);
     request.frame.image = noisy;
