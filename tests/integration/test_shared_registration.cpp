@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
-#include <random>
 
 #include "hopnav/eval/crop_trials.hpp"
 #include "hopnav/features/cfog.hpp"
@@ -254,8 +253,8 @@ TEST_F(TwoDates, GlobalSearchFindsSecondDateCropsOnTheJoinedMap) {
 // place vouches for it. Second-date crops as a frame rectified from 80 m
 // shows them (blur and sensor noise), searched over the whole joined map:
 // the agreement adds right fixes and no wrong one. Measured (60 crops, seed
-// 51): fixed within 6 px of the georeference 25 -> 33 (9 vouched for), wrong
-// (beyond 12 px) 1 -> 1, none of them vouched for.
+// 51): fixed within 6 px of the georeference 25 -> 34 (10 vouched for), wrong
+// (beyond 12 px) 0 -> 0.
 TEST_F(TwoDates, GlobalPeaksTheMatchedLevelVouchesForAddRightFixesAndNoWrongOne) {
   HOPNAV_REQUIRE_SHARED_DATA();
   hopnav::HopConfig both = hopnav::HopConfig::from_preset("hopnav");
@@ -263,41 +262,43 @@ TEST_F(TwoDates, GlobalPeaksTheMatchedLevelVouchesForAddRightFixesAndNoWrongOne)
   ASSERT_EQ(hopnav::cfog_halvings(both.hog.window, map_->px_per_m(), both.localizer.cfog), 1);
   hopnav::HopConfig own = both;
   own.localizer.cfog.global_levels_agree_px = 0.0;
-  hopnav::GlobalSearcher by_own(*map_, own, {own.hog});
-  hopnav::GlobalSearcher by_both(*map_, both, {both.hog});
-  const int side = both.hog.window + 16;  // the window and the neighbours its edges see
-  std::mt19937 rng(51);
-  cv::RNG noise_rng(51);  // its own, so that the test's figures do not depend on the tests run before it
-  std::uniform_int_distribution<int> x(0, world_->width() - side), y(0, world_->height() - side);
+  hopnav::Registrar registrar(*map_, both);
   struct Count {
     int right = 0, wrong = 0, vouched = 0, vouched_wrong = 0;
-  } c_own, c_both;
-  const auto score = [&](const hopnav::GlobalSearchResult& r, cv::Point2d truth, Count& c) {
-    if (!r.fixed) return;
-    const double off = cv::norm(r.position_px - truth);
-    c.right += off <= 6.0;
-    c.wrong += off > 12.0;
-    c.vouched += r.match.by_levels_agreeing;
-    c.vouched_wrong += r.match.by_levels_agreeing && off > 12.0;
   };
-  int crops = 0;
-  while (crops < 60) {
-    const cv::Rect cut(x(rng), y(rng), side, side);
-    if (cv::countNonZero(world_->valid()(cut)) < cut.area()) continue;
-    ++crops;
-    hopnav::GlobalSearchRequest request;
-    request.id = static_cast<std::uint64_t>(crops);
-    cv::GaussianBlur(world_->grey()(cut), request.frame.image, cv::Size(), 0.7);
-    cv::Mat noise(request.frame.image.size(), CV_16S);
-    noise_rng.fill(noise, cv::RNG::NORMAL, 0.0, 3.0);
-    cv::Mat noisy;
-    cv::add(request.frame.image, noise, noisy, cv::noArray(), CV_8U);
-    request.frame.image = noisy;
-    request.frame.covered = cv::Mat(request.frame.image.size(), CV_8UC1, cv::Scalar(255));
-    const cv::Point2d truth(cut.x + (side - 1) / 2.0, cut.y + (side - 1) / 2.0);
-    score(by_own.search(request), truth, c_own);
-    score(by_both.search(request), truth, c_both);
-  }
+  // The same crops (one seed) searched over the whole map by each searcher,
+  // with the same noise (an RNG of the run's own, so that the figures do not
+  // depend on the tests run before it).
+  const auto run = [&](const hopnav::HopConfig& config) {
+    hopnav::GlobalSearcher searcher(*map_, config, {config.hog});
+    cv::RNG noise_rng(51);
+    std::vector<bool> vouched;
+    const auto trials = hopnav::run_crop_trials(
+        *map_, *world_, registrar, crops(60, 51), [&](const cv::Mat& frame, cv::Point2d) {
+          hopnav::GlobalSearchRequest request;
+          cv::GaussianBlur(frame, request.frame.image, cv::Size(), 0.7);
+          cv::Mat noise(frame.size(), CV_16S);
+          noise_rng.fill(noise, cv::RNG::NORMAL, 0.0, 3.0);
+          cv::add(request.frame.image, noise, request.frame.image, cv::noArray(), CV_8U);
+          request.frame.covered = cv::Mat(frame.size(), CV_8UC1, cv::Scalar(255));
+          const hopnav::GlobalSearchResult r = searcher.search(request);
+          vouched.push_back(r.fixed && r.match.by_levels_agreeing);
+          hopnav::Registration out;
+          out.fixed = r.fixed;
+          out.centre = r.position_px;  // the window's centre: the request's offset is 0
+          return out;
+        });
+    Count c;
+    for (size_t i = 0; i < trials.size(); ++i) {
+      if (!trials[i].result.fixed) continue;
+      c.right += trials[i].error_px <= 6.0;
+      c.wrong += trials[i].error_px > 12.0;
+      c.vouched += vouched[i];
+      c.vouched_wrong += vouched[i] && trials[i].error_px > 12.0;
+    }
+    return c;
+  };
+  const Count c_own = run(own), c_both = run(both);
   std::printf("levir two dates, global peaks verified: on the own pixel %d right, %d wrong; with the matched level "
               "%d right, %d wrong (vouched for: %d, %d of them wrong)\n",
               c_own.right, c_own.wrong, c_both.right, c_both.wrong, c_both.vouched, c_both.vouched_wrong);

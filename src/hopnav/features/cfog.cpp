@@ -43,7 +43,7 @@ nlohmann::json CfogOptions::to_json() const {
   return {{"orientations", orientations}, {"sigma_px", sigma_px}, {"max_harmonic", max_harmonic}, {"min_score", min_score},
            {"min_psr", min_psr}, {"agree_px", agree_px}, {"agree_min_score", agree_min_score}, {"agree_min_psr", agree_min_psr}, {"psr_exclusion_px", psr_exclusion_px}, {"coarse_to_fine", coarse_to_fine}, {"map_cache_mb", map_cache_mb},
            {"min_matched_window_px", min_matched_window_px}, {"max_matched_pixel_m", max_matched_pixel_m}, {"halved_min_score", halved_min_score},
-          {"global_levels_agree_px", global_levels_agree_px}};
+           {"global_levels_agree_px", global_levels_agree_px}};
 }
 
 int cfog_halvings(int window_px, double px_per_m, const CfogOptions& o) {

@@ -151,6 +151,11 @@ std::map<std::string, int> Localizer::rejected() const {
   return out;
 }
 
+void Localizer::count_global(const GlobalSearchResult& r) {
+  if (r.reason != Reason::none) count(r.reason);
+  if (r.fixed && r.match.by_levels_agreeing) count(Reason::global_peak_vouched_by_matched_level);
+}
+
 Estimate Localizer::reject(Estimate e, Reason reason) {
   count(reason);
   e.accepted = false;
@@ -327,8 +332,7 @@ bool Localizer::global_fix(FrameView& view, const FrameMotion& m, cv::Point2d ne
   e.window_px = view.layout.config.hog.window;
   e.md = r.md;
   e.psr = r.psr;
-  if (r.reason != Reason::none) count(r.reason);
-  if (r.fixed && r.match.by_levels_agreeing) count(Reason::global_peak_vouched_by_matched_level);
+  count_global(r);
   if (!r.fixed) return false;
   *fix = Fix{r.position_px, fix_covariance(view, r.match), r.turn_deg, ground_rise_found_m(view, r), view.altitude_m};
   return true;
@@ -569,10 +573,7 @@ void Localizer::collect_global(const FrameMotion& m, Estimate& e) {
   if (!collected) return;
   e.times.global_ms = collected->waited_ms;
   if (collected->late) count(Reason::global_search_late);
-  if (collected->result.reason != Reason::none) count(collected->result.reason);
-  if (collected->result.fixed && collected->result.match.by_levels_agreeing) {
-    count(Reason::global_peak_vouched_by_matched_level);
-  }
+  count_global(collected->result);
   pending_->result = std::move(collected->result);
 }
 

@@ -241,6 +241,9 @@ class Localizer {
   };
 
   void count(Reason reason);
+  // What a global search's result says, whatever schedule ran it: why it
+  // was refused, or that the matched level vouched for its peak.
+  void count_global(const GlobalSearchResult& r);
   Estimate reject(Estimate e, Reason reason);
   FrameMotion reject_motion(FrameMotion m, Reason reason) const;
 

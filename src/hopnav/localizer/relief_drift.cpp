@@ -7,9 +7,7 @@ namespace hopnav {
 
 void ReliefDrift::add(double rise_m, double height_m) {
   if (!std::isfinite(rise_m) || !std::isfinite(height_m) || height_m <= 0.0) return;
-  const double share = rise_m / height_m;
-  sum_squared_ += share * share;
-  ++found_;
+  add_share(rise_m / height_m, 0.0);  // a height found is no measurement of the fixes' noise
 }
 
 void ReliefDrift::add_share(double share, double noise_variance) {
