@@ -8,6 +8,7 @@
 #include "hopnav/cli/args.hpp"
 #include "hopnav/eval/evaluator.hpp"
 #include "hopnav/eval/plots.hpp"
+#include "hopnav/localizer/reasons.hpp"
 
 namespace {
 
@@ -114,7 +115,14 @@ int run(int argc, char** argv) {
     std::printf("%s: frames per window (px):", r.name.c_str());
     for (const auto& [side, n] : r.windows) std::printf(" %d: %d", side, n);
     std::printf("\n");
-    for (const auto& [reason, count] : r.rejected) std::printf("%s: rejected %d (%s)\n", r.name.c_str(), count, reason.c_str());
+    // Refusals first, then the events counted beside them (heights corrected,
+    // peaks vouched for), which refused nothing.
+    for (const bool notes : {false, true}) {
+      for (const auto& [reason, count] : r.rejected) {
+        if (hopnav::is_note(reason) != notes) continue;
+        std::printf("%s: %s %d (%s)\n", r.name.c_str(), notes ? "counted" : "rejected", count, reason.c_str());
+      }
+    }
   }
   if (args.has("json")) {
     std::ofstream(args.one("json")) << report.dump(2) << "\n";

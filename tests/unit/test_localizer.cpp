@@ -1092,3 +1092,18 @@ TEST(Evaluator, ARejectedFrameIsNotCountedAsAFix) {
   EXPECT_EQ(after.registered, fixes - 1);  // the first fix is not scored
   EXPECT_EQ(after.registered, before.registered - 1);
 }
+
+TEST(Reasons, NotesAreTheCountedEventsThatRefusedNothing) {
+  // hop-eval prints these as "counted", the rest as "rejected".
+  EXPECT_TRUE(hopnav::is_note("registration_height_corrected"));
+  EXPECT_TRUE(hopnav::is_note("first_fix_confirmed_by_second_look"));
+  EXPECT_TRUE(hopnav::is_note("global_peak_vouched_by_matched_level"));
+  EXPECT_FALSE(hopnav::is_note("registration_match_weak"));
+  EXPECT_FALSE(hopnav::is_note("global_peak_not_verified"));
+  EXPECT_FALSE(hopnav::is_note("frame_out_of_order"));
+  EXPECT_FALSE(hopnav::is_note(""));
+  EXPECT_FALSE(hopnav::is_note("no_such_reason"));
+  int notes = 0;
+  for (hopnav::Reason r : hopnav::all_reasons()) notes += hopnav::is_note(hopnav::name_of(r)) ? 1 : 0;
+  EXPECT_EQ(notes, 3);
+}

@@ -40,6 +40,14 @@ const char* name_of(Reason reason) {
   return "";
 }
 
+bool is_note(const std::string& reason_name) {
+  for (Reason r : {Reason::registration_height_corrected, Reason::first_fix_confirmed_by_second_look,
+                   Reason::global_peak_vouched_by_matched_level}) {
+    if (reason_name == name_of(r)) return true;
+  }
+  return false;
+}
+
 const std::array<Reason, kReasonCount - 1>& all_reasons() {
   static const std::array<Reason, kReasonCount - 1> reasons = [] {
     std::array<Reason, kReasonCount - 1> r{};

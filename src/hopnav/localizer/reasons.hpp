@@ -73,6 +73,11 @@ constexpr int kReasonCount = static_cast<int>(Reason::global_peak_vouched_by_mat
 
 // "frame_out_of_order" and so on; "" for Reason::none.
 const char* name_of(Reason reason);
+// Whether a reason is an event worth counting that refused nothing (a height
+// corrected, a first fix confirmed, a global peak vouched for) rather than a
+// rejected sample or frame or a refused match or fix. By name, as the counts
+// are reported; false for a name that is no reason.
+bool is_note(const std::string& reason_name);
 // Every reason but none, in declaration order.
 const std::array<Reason, kReasonCount - 1>& all_reasons();
 
