@@ -12,6 +12,7 @@ target_compile_definitions(test_hop_locate PRIVATE HOP_LOCATE_BIN="$<TARGET_FILE
 add_dependencies(test_hop_locate hop-locate)
 hopnav_unit_test(test_sim test_sim.cpp)
 hopnav_unit_test(test_hop_sim_cli test_hop_sim_cli.cpp)
+hopnav_unit_test(test_summarise_draws test_summarise_draws.cpp)
 target_compile_definitions(test_hop_sim_cli PRIVATE HOP_SIM_BIN="$<TARGET_FILE:hop-sim>")
 add_dependencies(test_hop_sim_cli hop-sim)
 hopnav_unit_test(test_sim_realism test_sim_realism.cpp)
