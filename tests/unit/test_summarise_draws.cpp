@@ -2,14 +2,13 @@
 // several draws side by side, their median and worst, and the draws on which
 // a method ends worse than optical flow alone.
 #include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "support/command_run.hpp"
+#include "support/temporary_folder.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -18,11 +17,7 @@ namespace {
 
 class SummariseDraws : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hopnav_summarise_draws_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  SummariseDraws() { fs::create_directories(dir_.path()); }
   // A hop-eval report of one draw: HOP's and flow alone's headline figures.
   std::string report(const std::string& seed, double hop_rmse, double hop_failures, double hop_wrong,
                      double of_only_rmse) const {
@@ -48,7 +43,7 @@ class SummariseDraws : public ::testing::Test {
     if (at == std::string::npos) return "";
     return out.substr(at, out.find('\n', at) - at);
   }
-  fs::path dir_;
+  const hopnav::test::TemporaryFolder dir_{"hopnav_summarise_draws"};
 };
 
 TEST_F(SummariseDraws, EachDrawSideBySideWithTheMedianAndTheWorst) {
