@@ -14,13 +14,14 @@ import os
 import statistics
 import sys
 
-# (report key, heading, scale, "worst" is the largest value) per figure.
+# (report key, heading, scale, whether the largest value is the worst) per
+# figure; a covariance figure is bad both ways, so it has no worst.
 FIGURES = [
     ("rmse_m", "RMSE m", 1.0, True),
     ("failure_rate", "failures %", 100.0, True),
     ("wrong_fix_rate", "wrong fixes %", 100.0, True),
-    ("covariance.within_95", "within 95 % ellipse %", 100.0, None),
-    ("covariance.nees_mean", "NEES mean", 1.0, None),
+    ("covariance.within_95", "within 95 % ellipse %", 100.0, False),
+    ("covariance.nees_mean", "NEES mean", 1.0, False),
     ("first_fix_s", "first fix s", 1.0, True),
 ]
 
@@ -72,19 +73,18 @@ def summarise(paths):
         lines.append("")
         lines.append(f"{method}:")
         lines.append(f"  {'':<22}" + "".join(f"{n:>{width}}" for n in names) + f"{'median':>{width}}{'worst':>{width}}")
-        for key, heading, scale, largest_worst in FIGURES:
+        for key, heading, scale, largest_is_worst in FIGURES:
             got = [value(m.get(method, {}), key) for _, m in draws]
             cells = "".join(f"{'-' if v is None else f'{v * scale:.2f}':>{width}}" for v in got)
             known = [v * scale for v in got if v is not None]
             median = f"{statistics.median(known):.2f}" if known else "-"
-            worst = f"{(max(known) if largest_worst else min(known)):.2f}" if known and largest_worst is not None else ""
+            worst = f"{max(known):.2f}" if known and largest_is_worst else ""
             lines.append(f"  {heading:<22}{cells}{median:>{width}}{worst:>{width}}")
-        if method != "of_only":
-            worse = [n for n, (_, m) in zip(names, draws)
-                     if value(m.get(method, {}), "rmse_m") is not None and value(m.get("of_only", {}), "rmse_m") is not None
-                     and value(m[method], "rmse_m") > value(m["of_only"], "rmse_m")]
-            if any("of_only" in m for _, m in draws):
-                lines.append(f"  worse than of_only on: {', '.join(worse) if worse else 'none'}")
+        if method != "of_only" and any("of_only" in m for _, m in draws):
+            rmse = [value(m.get(method, {}), "rmse_m") for _, m in draws]
+            flow = [value(m.get("of_only", {}), "rmse_m") for _, m in draws]
+            worse = [n for n, a, b in zip(names, rmse, flow) if a is not None and b is not None and a > b]
+            lines.append(f"  worse than of_only on: {', '.join(worse) if worse else 'none'}")
     return "\n".join(lines)
 
 
