@@ -699,6 +699,9 @@ TEST(LocalizerHeading, GlobalSearchFindsTheHeadingErrorAndCorrectsTheFramesAfter
 constexpr int kBaroFrames = 12;
 constexpr int kBaroRiseAt = 3;
 constexpr double kTrueHeightM = 2000.0, kReadHeightM = 2400.0;
+// Heights up to 30 % off tried: the true one (-17 %) lies between two of
+// them, -10 % and -20 %, as a height found must.
+constexpr double kBaroSearchPercent = 30.0;
 
 struct BaroFlight {
   std::vector<hopnav::Estimate> estimates;
@@ -779,7 +782,7 @@ TEST(LocalizerHeight, FailedLocalSearchFindsTheHeightAboveTheGroundAndCorrectsTh
     }
     return out;
   };
-  const BaroFlight searched = fly_baro_high(f, 20.0, false);
+  const BaroFlight searched = fly_baro_high(f, kBaroSearchPercent, false);
   const BaroFlight unsearched = fly_baro_high(f, 0.0, false);
   const AfterRise with = after_rise(searched), without = after_rise(unsearched);
   std::printf("baro 20 %% high: with the search %d of %d frames registered (largest error %.1f m), %d corrections, "
@@ -798,6 +801,20 @@ TEST(LocalizerHeight, FailedLocalSearchFindsTheHeightAboveTheGroundAndCorrectsTh
             kBaroFrames - kBaroRiseAt - 2);
 }
 
+// The same flight searched only up to 20 %: the true height (-17 %) lies
+// between -20 %, the last height tried, and beyond it, so the best height is
+// at the end of the range, where the minimum may lie further out. That is no
+// measurement, as a peak on a search square's border is no fix: no height is
+// taken (before the rule: -20 % taken, twice).
+TEST(LocalizerHeight, AHeightAtTheEndOfTheRangeTriedIsNoMeasurement) {
+  const Flight f = straight_flight(kBaroFrames, 100, 0.0);
+  const BaroFlight short_reach = fly_baro_high(f, 20.0, false);
+  std::printf("baro 20 %% high, heights tried up to 20 %%: %d corrections, last height %.0f m\n",
+              short_reach.counted("registration_height_corrected"), short_reach.heights_m.back());
+  EXPECT_EQ(short_reach.counted("registration_height_corrected"), 0);
+  EXPECT_DOUBLE_EQ(short_reach.heights_m.back(), kReadHeightM);
+}
+
 // A height found 20 % off says the flow's steps had been scaled as far off:
 // from then on a track the flow carries grows its sigma by that share of its
 // distance from the fix too (in quadrature with the rest), and nothing else
@@ -806,8 +823,8 @@ TEST(LocalizerHeight, FailedLocalSearchFindsTheHeightAboveTheGroundAndCorrectsTh
 // flow carries the track over the frames after it.
 TEST(LocalizerHeight, AHeightFoundGrowsThePredictionsSigmaByTheReliefsShareOfTheDistanceFromTheFix) {
   const Flight f = straight_flight(kBaroFrames, kBaroFrames - 4, 500.0);
-  const BaroFlight with = fly_baro_high(f, 20.0, false, "inline", false, true);
-  const BaroFlight without = fly_baro_high(f, 20.0, false, "inline", false, false);
+  const BaroFlight with = fly_baro_high(f, kBaroSearchPercent, false, "inline", false, true);
+  const BaroFlight without = fly_baro_high(f, kBaroSearchPercent, false, "inline", false, false);
   const int corrected = first_corrected_frame(with);
   ASSERT_GE(corrected, kBaroRiseAt);
   ASSERT_EQ(with.estimates.size(), without.estimates.size());
@@ -843,10 +860,10 @@ TEST(LocalizerHeight, AHeightFoundGrowsThePredictionsSigmaByTheReliefsShareOfThe
 // relief's drift off it changes nothing.
 TEST(LocalizerHeight, TheFlowsScaleAgainstTheFixesMovesNoEstimate) {
   const Flight f = straight_flight(kBaroFrames, kBaroFrames - 4, 500.0);
-  const BaroFlight measured = fly_baro_high(f, 20.0, false, "inline", false, true, 50.0);
-  const BaroFlight unmeasured = fly_baro_high(f, 20.0, false, "inline", false, true, 0.0);
-  const BaroFlight without_drift = fly_baro_high(f, 20.0, false, "inline", false, false, 50.0);
-  const BaroFlight without_either = fly_baro_high(f, 20.0, false, "inline", false, false, 0.0);
+  const BaroFlight measured = fly_baro_high(f, kBaroSearchPercent, false, "inline", false, true, 50.0);
+  const BaroFlight unmeasured = fly_baro_high(f, kBaroSearchPercent, false, "inline", false, true, 0.0);
+  const BaroFlight without_drift = fly_baro_high(f, kBaroSearchPercent, false, "inline", false, false, 50.0);
+  const BaroFlight without_either = fly_baro_high(f, kBaroSearchPercent, false, "inline", false, false, 0.0);
   ASSERT_EQ(measured.estimates.size(), unmeasured.estimates.size());
   int registered = 0, changed = 0;
   for (size_t k = 0; k < measured.estimates.size(); ++k) {
@@ -893,8 +910,8 @@ TEST(LocalizerHeight, TheReliefsDriftIsPublishedButWidensNoGate) {
 // positions are those of the stages in turn.
 TEST(LocalizerHeight, CorrectionsLandOnTheNextFrameWhenTheMotionStageRunsAFrameAhead) {
   const Flight f = straight_flight(kBaroFrames, 100, 0.0);
-  const BaroFlight in_turn = fly_baro_high(f, 20.0, false);
-  const BaroFlight ahead = fly_baro_high(f, 20.0, true);
+  const BaroFlight in_turn = fly_baro_high(f, kBaroSearchPercent, false);
+  const BaroFlight ahead = fly_baro_high(f, kBaroSearchPercent, true);
   ASSERT_GE(in_turn.counted("registration_height_corrected"), 1);
   EXPECT_EQ(ahead.counts, in_turn.counts);
   ASSERT_EQ(ahead.estimates.size(), in_turn.estimates.size());
@@ -910,9 +927,9 @@ TEST(LocalizerHeight, CorrectionsLandOnTheNextFrameWhenTheMotionStageRunsAFrameA
 // thread gives what the deterministic replay does.
 TEST(LocalizerHeight, BesideTheTrackingTheSearchLandsOnTheNextFrameAndItsThreadChangesNothing) {
   const Flight f = straight_flight(kBaroFrames, 100, 0.0);
-  const BaroFlight inline_search = fly_baro_high(f, 20.0, false, "inline");
-  const BaroFlight beside = fly_baro_high(f, 20.0, false, "background");
-  const BaroFlight threaded = fly_baro_high(f, 20.0, false, "background", true);
+  const BaroFlight inline_search = fly_baro_high(f, kBaroSearchPercent, false, "inline");
+  const BaroFlight beside = fly_baro_high(f, kBaroSearchPercent, false, "background");
+  const BaroFlight threaded = fly_baro_high(f, kBaroSearchPercent, false, "background", true);
   ASSERT_GE(beside.counted("registration_height_corrected"), 1);
   ASSERT_GE(first_corrected_frame(inline_search), kBaroRiseAt);
   EXPECT_EQ(first_corrected_frame(beside), first_corrected_frame(inline_search) + 1);

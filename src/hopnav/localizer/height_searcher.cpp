@@ -81,23 +81,31 @@ HeightSearchResult HeightSearcher::search(const HeightSearchRequest& request) {
   // And matching better than the frame at its own height did: a height that
   // passes the test only by its PSR while scoring lower is no evidence that
   // the height is off.
+  // And scoring better than both its neighbours: a minimum between two
+  // heights tried. At the end of the range the best height may lie beyond
+  // it, as the best place may beyond a search square's border, and such a
+  // height is no measurement (clean levir-low, flat ground: both heights
+  // found at +20 % were 19-24 % off; the four found inside the range lay
+  // within 3.3 % of the truth). Nor is one whose neighbour scores better
+  // without passing the test: it lies on the slope towards that neighbour.
+  const auto minimum = [&](const Trial& t) {
+    const Trial* below = neighbour(t, t.scale - step);
+    const Trial* above = neighbour(t, t.scale + step);
+    return below && above && t.match.md < below->match.md && t.match.md < above->match.md;
+  };
   const double as_is_md = trials.front().match.md;
   const Trial* best = nullptr;
   for (const Trial& t : trials) {
-    if (t.scale != 1.0 && t.match.fixed && t.match.md < as_is_md && agreed(t) && predicted(t) &&
+    if (t.scale != 1.0 && t.match.fixed && t.match.md < as_is_md && minimum(t) && agreed(t) && predicted(t) &&
         (!best || t.match.md < best->match.md)) {
       best = &t;
     }
   }
   if (!best) return out;
-  // Between its neighbours' scores, where both were tried and bend up
-  // around it (a minimum between them).
-  double scale = best->scale;
-  const Trial* below = neighbour(*best, best->scale - step);
-  const Trial* above = neighbour(*best, best->scale + step);
-  if (below && above && below->match.md + above->match.md > 2.0 * best->match.md) {
-    scale += step * parabola_vertex_offset(below->match.md, best->match.md, above->match.md);
-  }
+  // Between its neighbours' scores, which bend up around it.
+  const double scale = best->scale + step * parabola_vertex_offset(neighbour(*best, best->scale - step)->match.md,
+                                                                   best->match.md,
+                                                                   neighbour(*best, best->scale + step)->match.md);
   out.fixed = true;
   out.scale = scale;
   out.match = best->match;
