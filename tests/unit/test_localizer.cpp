@@ -962,6 +962,7 @@ TEST(LocalizerHeight, ALostTrackTriesNoHeightsInItsOwnSquare) {
     hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
     config.localizer.search_worker.schedule = schedule;
     config.localizer.height_search_percent = 20.0;
+    config.localizer.lost_track_height_percent = 0.0;  // the re-initialisation's heights: the next test
     hopnav::Localizer loc(demo().map, config);
     std::vector<hopnav::Estimate> estimates;
     std::vector<double> heights_m;
@@ -985,6 +986,52 @@ TEST(LocalizerHeight, ALostTrackTriesNoHeightsInItsOwnSquare) {
     EXPECT_GE(lost, 4) << schedule;
     EXPECT_EQ(loc.rejected().count("registration_height_corrected"), 0u) << schedule;
   }
+}
+
+// The same blind stretch: the track goes lost while the barometer reads 20 %
+// high, and its re-initialisation's global search at that height places
+// nothing. With localizer.lost_track_height_percent it also tries the frame
+// at other heights, finds the track again and rectifies the frames after it
+// at the height found; without, the track stays lost.
+TEST(LocalizerHeight, ALostTracksReinitialisationFindsItAtTheHeightItsGroundHas) {
+  constexpr int kFrames = 14, kBlurredTo = kBaroRiseAt + 2;
+  const Flight f = straight_flight(kFrames, 100, 0.0);
+  struct Run {
+    int found_again = -1;  // the first frame after the blind stretch registered within 50 m
+    double last_height_m = 0.0;
+    int lost_after = 0;  // frames after the blind stretch the track was lost
+  };
+  const auto fly = [&](double lost_track_height_percent) {
+    hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
+    config.localizer.search_worker.schedule = "inline";
+    config.localizer.lost_track_height_percent = lost_track_height_percent;
+    hopnav::Localizer loc(demo().map, config);
+    Run out;
+    for (int k = 0; k < kFrames; ++k) {
+      feed_sensors(loc, k, k >= kBaroRiseAt ? kReadHeightM : kTrueHeightM);
+      cv::Mat frame = f.frames[static_cast<size_t>(k)].clone();
+      if (k >= kBaroRiseAt && k <= kBlurredTo) cv::GaussianBlur(frame, frame, cv::Size(), 25.0);
+      const hopnav::FrameMotion m = loc.motion(k * 2 * kSecond + 50000000, frame);
+      const hopnav::Estimate e = loc.register_motion(m);
+      out.last_height_m = m.altitude_m;
+      if (k <= kBlurredTo) continue;
+      const double error_m = cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
+      std::printf("lost-track heights %.0f %%, frame %d: %s (%s), %.1f m off, rectified at %.0f m\n",
+                  lost_track_height_percent, k, hopnav::to_string(e.state).c_str(),
+                  hopnav::to_string(e.level).c_str(), error_m, m.altitude_m);
+      out.lost_after += e.state == hopnav::TrackState::lost;
+      if (out.found_again < 0 && e.state == hopnav::TrackState::registered && error_m < 50.0) out.found_again = k;
+    }
+    return out;
+  };
+  const Run with = fly(30.0), without = fly(0.0);
+  ASSERT_GE(with.found_again, 0);
+  EXPECT_LE(with.found_again, kBlurredTo + 3);
+  // Rectified within 10 % of the true height from then on.
+  EXPECT_LT(std::abs(with.last_height_m - kTrueHeightM), 0.1 * kTrueHeightM);
+  EXPECT_EQ(without.found_again, -1);
+  EXPECT_DOUBLE_EQ(without.last_height_m, kReadHeightM);
+  EXPECT_GT(without.lost_after, with.lost_after);
 }
 
 namespace {

@@ -309,11 +309,13 @@ GlobalSearchRequest Localizer::global_request(const FrameView& view, const Frame
   }
   // Before the first fix, the heights the ground under an unknown place may
   // put the vehicle at: nearest first, as the turns.
-  if (track_.state == TrackState::initialising) {
-    for (const double scale : height_scales(options_.height_search_step_percent, options_.first_fix_height_percent,
-                                            kMinGlobalHeightScale)) {
-      request.scales.push_back(scale);
-    }
+  // And for a lost track without a DEM, the heights its ground may have
+  // drifted to since it was last fixed.
+  const double reach_percent = track_.state == TrackState::initialising ? options_.first_fix_height_percent
+                               : track_.state == TrackState::lost && !terrain_ ? options_.lost_track_height_percent
+                                                                              : 0.0;
+  for (const double scale : height_scales(options_.height_search_step_percent, reach_percent, kMinGlobalHeightScale)) {
+    request.scales.push_back(scale);
   }
   return request;
 }

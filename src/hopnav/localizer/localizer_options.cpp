@@ -37,6 +37,7 @@ void LocalizerOptions::read(JsonReader& in) {
   height_search_percent = in.number("height_search_percent", height_search_percent, 0.0, 60.0, "a failed local search also tries the frame as seen from up to this many percent more or less height above the ground (relief under a barometric altitude) and corrects the height of the frames after it; a height is taken only between two heights tried, so it measures up to half a step short of this; not for a lost track, nor with map.dem; 0 = off (paper)");
   height_search_step_percent = in.number("height_search_step_percent", height_search_step_percent, 1.0, 60.0, "the step of those heights, percent");
   first_fix_height_percent = in.number("first_fix_height_percent", first_fix_height_percent, 0.0, 50.0, "a first fix's failed global search also tries the frame as seen from up to this many percent more or less height above the ground (take-off ground against the ground below; steps of height_search_step_percent); 0 = off (paper)");
+  lost_track_height_percent = in.number("lost_track_height_percent", lost_track_height_percent, 0.0, 50.0, "a lost track's failed re-initialisation search also tries the frame as seen from up to this many percent more or less height (steps of height_search_step_percent); not with map.dem; 0 = off (paper)");
   height_search_gain = in.number("height_search_gain", height_search_gain, 0.05, 1.0, "the share of the way to the height a search found that the frames after it take (one search's height scatters; several average)");
   confirm_lost_fixes = in.boolean("confirm_lost_fixes", confirm_lost_fixes, "a lost track's local fix is published only once the next frame's local search confirms it");
   height_search_every_failures = in.integer("height_search_every_failures", height_search_every_failures, 1, 1000, "after the first failed local search following a fix, the heights are tried again every this many failures");
@@ -101,6 +102,7 @@ nlohmann::json LocalizerOptions::to_json() const {
           {"height_search_percent", height_search_percent},
           {"height_search_step_percent", height_search_step_percent},
           {"first_fix_height_percent", first_fix_height_percent},
+          {"lost_track_height_percent", lost_track_height_percent},
           {"height_search_every_failures", height_search_every_failures},
           {"confirm_lost_fixes", confirm_lost_fixes},
           {"height_search_gain", height_search_gain},

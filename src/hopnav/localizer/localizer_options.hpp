@@ -84,6 +84,12 @@ struct LocalizerOptions {
   // the frames after it are rectified at the height found (without map.dem).
   // 0: off (the paper).
   double first_fix_height_percent = 0.0;
+  // A lost track's flow carries it at the height it last had, and over
+  // relief the frames' scale drifts off with the ground: its
+  // re-initialisation's global search that fails also tries the frame at
+  // every multiple of height_search_step_percent up to this many percent
+  // (as a first fix's; not with map.dem, whose ground is known). 0: off.
+  double lost_track_height_percent = 0.0;
   int height_search_every_failures = 5;
   double height_search_gain = 0.5;
   // A local fix farther from the flow's prediction than this many combined
