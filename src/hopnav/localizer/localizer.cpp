@@ -311,9 +311,12 @@ GlobalSearchRequest Localizer::global_request(const FrameView& view, const Frame
   // put the vehicle at: nearest first, as the turns.
   // And for a lost track without a DEM, the heights its ground may have
   // drifted to since it was last fixed.
-  const double reach_percent = track_.state == TrackState::initialising ? options_.first_fix_height_percent
-                               : track_.state == TrackState::lost && !terrain_ ? options_.lost_track_height_percent
-                                                                              : 0.0;
+  double reach_percent = 0.0;
+  if (track_.state == TrackState::initialising) {
+    reach_percent = options_.first_fix_height_percent;
+  } else if (track_.state == TrackState::lost && !terrain_) {
+    reach_percent = options_.lost_track_height_percent;
+  }
   for (const double scale : height_scales(options_.height_search_step_percent, reach_percent, kMinGlobalHeightScale)) {
     request.scales.push_back(scale);
   }
