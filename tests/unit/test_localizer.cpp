@@ -948,6 +948,35 @@ TEST(LocalizerHeight, BesideTheTrackingTheSearchLandsOnTheNextFrameAndItsThreadC
   }
 }
 
+// The blind stretch the two tests below fly: the straight flight with frames 3-5
+// blurred and the barometer 20 % high from frame 3 on.
+constexpr int kBlindFrames = 14, kBlindTo = kBaroRiseAt + 2;
+
+const Flight& blind_flight() {
+  static const Flight f = straight_flight(kBlindFrames, 100, 0.0);
+  return f;
+}
+
+BaroFlight fly_blind_baro_high(const hopnav::HopConfig& config, const std::string& label) {
+  const Flight& f = blind_flight();
+  hopnav::Localizer loc(demo().map, config);
+  BaroFlight out;
+  for (int k = 0; k < kBlindFrames; ++k) {
+    feed_sensors(loc, k, k >= kBaroRiseAt ? kReadHeightM : kTrueHeightM);
+    cv::Mat frame = f.frames[static_cast<size_t>(k)].clone();
+    if (k >= kBaroRiseAt && k <= kBlindTo) cv::GaussianBlur(frame, frame, cv::Size(), 25.0);
+    const hopnav::FrameMotion m = loc.motion(k * 2 * kSecond + 50000000, frame);
+    out.estimates.push_back(loc.register_motion(m));
+    out.heights_m.push_back(m.altitude_m);
+    const hopnav::Estimate& e = out.estimates.back();
+    const double error_m = cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
+    std::printf("%s frame %d: %s (%s), %.1f m off, rectified at %.0f m\n", label.c_str(), k,
+                hopnav::to_string(e.state).c_str(), hopnav::to_string(e.level).c_str(), error_m, m.altitude_m);
+  }
+  out.counts = loc.rejected();
+  return out;
+}
+
 // A lost track tries no heights: they would be tried in its own square,
 // which a lost track's may not hold (levir-low seed 2: a lost track 29 m off
 // was "fixed" 40 m off there at a sigma of 1.7 m). Here frames 3-5 are
@@ -956,35 +985,20 @@ TEST(LocalizerHeight, BesideTheTrackingTheSearchLandsOnTheNextFrameAndItsThreadC
 // rectified at the barometer's height, and no lost frame is followed by a
 // height correction.
 TEST(LocalizerHeight, ALostTrackTriesNoHeightsInItsOwnSquare) {
-  constexpr int kFrames = 14, kBlurredTo = kBaroRiseAt + 2;
-  const Flight f = straight_flight(kFrames, 100, 0.0);
   for (const std::string schedule : {"inline", "background"}) {
     hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
     config.localizer.search_worker.schedule = schedule;
     config.localizer.height_search_percent = 20.0;
     config.localizer.lost_track_height_percent = 0.0;  // the re-initialisation's heights: the next test
-    hopnav::Localizer loc(demo().map, config);
-    std::vector<hopnav::Estimate> estimates;
-    std::vector<double> heights_m;
-    for (int k = 0; k < kFrames; ++k) {
-      feed_sensors(loc, k, k >= kBaroRiseAt ? kReadHeightM : kTrueHeightM);
-      cv::Mat frame = f.frames[static_cast<size_t>(k)].clone();
-      if (k >= kBaroRiseAt && k <= kBlurredTo) cv::GaussianBlur(frame, frame, cv::Size(), 25.0);
-      const hopnav::FrameMotion m = loc.motion(k * 2 * kSecond + 50000000, frame);
-      estimates.push_back(loc.register_motion(m));
-      heights_m.push_back(m.altitude_m);
-      std::printf("%s frame %d: %s (%s), rectified at %.0f m\n", schedule.c_str(), k,
-                  hopnav::to_string(estimates.back().state).c_str(), hopnav::to_string(estimates.back().level).c_str(),
-                  m.altitude_m);
-    }
+    const BaroFlight run = fly_blind_baro_high(config, schedule);
     int lost = 0;
-    for (int k = kBaroRiseAt; k + 1 < kFrames; ++k) {
-      if (estimates[static_cast<size_t>(k)].state != hopnav::TrackState::lost) continue;
+    for (int k = kBaroRiseAt; k + 1 < kBlindFrames; ++k) {
+      if (run.estimates[static_cast<size_t>(k)].state != hopnav::TrackState::lost) continue;
       ++lost;
-      EXPECT_EQ(heights_m[static_cast<size_t>(k) + 1], kReadHeightM) << schedule << ": frame " << k + 1;
+      EXPECT_EQ(run.heights_m[static_cast<size_t>(k) + 1], kReadHeightM) << schedule << ": frame " << k + 1;
     }
     EXPECT_GE(lost, 4) << schedule;
-    EXPECT_EQ(loc.rejected().count("registration_height_corrected"), 0u) << schedule;
+    EXPECT_EQ(run.counted("registration_height_corrected"), 0) << schedule;
   }
 }
 
@@ -994,8 +1008,6 @@ TEST(LocalizerHeight, ALostTrackTriesNoHeightsInItsOwnSquare) {
 // at other heights, finds the track again and rectifies the frames after it
 // at the height found; without, the track stays lost.
 TEST(LocalizerHeight, ALostTracksReinitialisationFindsItAtTheHeightItsGroundHas) {
-  constexpr int kFrames = 14, kBlurredTo = kBaroRiseAt + 2;
-  const Flight f = straight_flight(kFrames, 100, 0.0);
   struct Run {
     int found_again = -1;  // the first frame after the blind stretch registered within 50 m
     double last_height_m = 0.0;
@@ -1005,20 +1017,14 @@ TEST(LocalizerHeight, ALostTracksReinitialisationFindsItAtTheHeightItsGroundHas)
     hopnav::HopConfig config = hopnav::HopConfig::from_preset("hopnav");
     config.localizer.search_worker.schedule = "inline";
     config.localizer.lost_track_height_percent = lost_track_height_percent;
-    hopnav::Localizer loc(demo().map, config);
+    const BaroFlight flown =
+        fly_blind_baro_high(config, "lost-track heights " + std::to_string(static_cast<int>(lost_track_height_percent)) + " %");
     Run out;
-    for (int k = 0; k < kFrames; ++k) {
-      feed_sensors(loc, k, k >= kBaroRiseAt ? kReadHeightM : kTrueHeightM);
-      cv::Mat frame = f.frames[static_cast<size_t>(k)].clone();
-      if (k >= kBaroRiseAt && k <= kBlurredTo) cv::GaussianBlur(frame, frame, cv::Size(), 25.0);
-      const hopnav::FrameMotion m = loc.motion(k * 2 * kSecond + 50000000, frame);
-      const hopnav::Estimate e = loc.register_motion(m);
-      out.last_height_m = m.altitude_m;
-      if (k <= kBlurredTo) continue;
-      const double error_m = cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
-      std::printf("lost-track heights %.0f %%, frame %d: %s (%s), %.1f m off, rectified at %.0f m\n",
-                  lost_track_height_percent, k, hopnav::to_string(e.state).c_str(),
-                  hopnav::to_string(e.level).c_str(), error_m, m.altitude_m);
+    out.last_height_m = flown.heights_m.back();
+    for (int k = kBlindTo + 1; k < kBlindFrames; ++k) {
+      const hopnav::Estimate& e = flown.estimates[static_cast<size_t>(k)];
+      const double error_m =
+          cv::norm(e.map_px - blind_flight().truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
       out.lost_after += e.state == hopnav::TrackState::lost;
       if (out.found_again < 0 && e.state == hopnav::TrackState::registered && error_m < 50.0) out.found_again = k;
     }
@@ -1026,7 +1032,7 @@ TEST(LocalizerHeight, ALostTracksReinitialisationFindsItAtTheHeightItsGroundHas)
   };
   const Run with = fly(30.0), without = fly(0.0);
   ASSERT_GE(with.found_again, 0);
-  EXPECT_LE(with.found_again, kBlurredTo + 3);
+  EXPECT_LE(with.found_again, kBlindTo + 3);
   // Rectified within 10 % of the true height from then on.
   EXPECT_LT(std::abs(with.last_height_m - kTrueHeightM), 0.1 * kTrueHeightM);
   EXPECT_EQ(without.found_again, -1);
