@@ -724,6 +724,9 @@ BaroFlight fly_baro_high(const Flight& f, double search_percent, bool ahead, con
   if (flow_scale_baseline_m >= 0.0) config.localizer.flow_scale_baseline_m = flow_scale_baseline_m;
   config.localizer.search_worker.schedule = schedule;
   config.localizer.height_search_percent = search_percent;
+  // The local search's heights alone: a track lost meanwhile tries none in
+  // its re-initialisation (fly_blind_baro_high's flights do).
+  config.localizer.lost_track_height_percent = 0.0;
   hopnav::Localizer loc(demo().map, config);
   if (threaded) loc.start_search_thread();
   auto feed = [&](int k) { feed_sensors(loc, k, k >= kBaroRiseAt ? kReadHeightM : kTrueHeightM); };
@@ -1004,12 +1007,15 @@ TEST(LocalizerHeight, ALostTrackTriesNoHeightsInItsOwnSquare) {
 
 // The same blind stretch: the track goes lost while the barometer reads 20 %
 // high, and its re-initialisation's global search at that height places
-// nothing. With localizer.lost_track_height_percent it also tries the frame
-// at other heights, finds the track again and rectifies the frames after it
-// at the height found; without, the track stays lost.
+// nothing. With localizer.lost_track_height_percent (the preset's) it also
+// tries the frame at other heights and finds the track again; the frames after
+// it are rectified half the way (height_search_gain) to the height found,
+// -20 %, and the local height searches take them the rest. Without, the track
+// stays lost.
 TEST(LocalizerHeight, ALostTracksReinitialisationFindsItAtTheHeightItsGroundHas) {
   struct Run {
     int found_again = -1;  // the first frame after the blind stretch registered within 50 m
+    double first_other_height_m = 0.0;  // the first height after the blind stretch other than the barometer's
     double last_height_m = 0.0;
     int lost_after = 0;  // frames after the blind stretch the track was lost
   };
@@ -1027,12 +1033,20 @@ TEST(LocalizerHeight, ALostTracksReinitialisationFindsItAtTheHeightItsGroundHas)
           cv::norm(e.map_px - blind_flight().truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
       out.lost_after += e.state == hopnav::TrackState::lost;
       if (out.found_again < 0 && e.state == hopnav::TrackState::registered && error_m < 50.0) out.found_again = k;
+      const double height_m = flown.heights_m[static_cast<size_t>(k)];
+      if (out.first_other_height_m == 0.0 && height_m != kReadHeightM) out.first_other_height_m = height_m;
     }
     return out;
   };
-  const Run with = fly(30.0), without = fly(0.0);
+  const hopnav::HopConfig preset = hopnav::HopConfig::from_preset("hopnav");
+  ASSERT_GT(preset.localizer.lost_track_height_percent, 0.0);
+  const Run with = fly(preset.localizer.lost_track_height_percent), without = fly(0.0);
   ASSERT_GE(with.found_again, 0);
   EXPECT_LE(with.found_again, kBlindTo + 3);
+  // Half the way to -20 % (2400 m as seen from 1920 m).
+  const double found_m = 0.8 * kReadHeightM;
+  EXPECT_NEAR(with.first_other_height_m,
+              kReadHeightM - preset.localizer.height_search_gain * (kReadHeightM - found_m), 1.0);
   // Rectified within 10 % of the true height from then on.
   EXPECT_LT(std::abs(with.last_height_m - kTrueHeightM), 0.1 * kTrueHeightM);
   EXPECT_EQ(without.found_again, -1);

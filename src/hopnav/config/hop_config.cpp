@@ -55,6 +55,9 @@ HopConfig HopConfig::from_preset(const std::string& name) {
     // Before a first fix the ground under the vehicle is unknown, DEM or
     // not: 30 % is 30 m of relief since take-off under 100 m.
     c.localizer.first_fix_height_percent = 30.0;
+    // ... and a lost track's ground is where its flow lost the height
+    // (levir-hills seed 4: 32.3 m, as flow alone, without; 9.5 m with).
+    c.localizer.lost_track_height_percent = 30.0;
     // A height found off by 10-30 % says the flow's steps were scaled as far
     // off: a track the flow carries over such ground drifts by that share
     // (levir-hills seed 2: 34 m off at a 6 m sigma from the 3 % alone).

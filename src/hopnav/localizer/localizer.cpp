@@ -325,8 +325,15 @@ GlobalSearchRequest Localizer::global_request(const FrameView& view, const Frame
 
 double Localizer::ground_rise_found_m(const FrameView& view, const GlobalSearchResult& r) const {
   // With map.dem the ground under the fix is known from then on; without it
-  // the frames after it are rectified at the height the search found.
-  return terrain_ ? 0.0 : view.altitude_m * (1.0 - r.scale);
+  // the frames after it are rectified at (or towards) the height it found.
+  if (terrain_) return 0.0;
+  const double rise = view.altitude_m * (1.0 - r.scale);
+  // A first fix's height is the only one there is. A lost track's is one
+  // search's on ground that has already misled it, in whole steps of
+  // height_search_step_percent: the frames after it take the local height
+  // search's share of the way, and that search finds the rest where it is
+  // real (levir-low seed 3, the whole way: 7.4 -> 12.2 m; half: 6.4 m).
+  return track_.state == TrackState::initialising ? rise : options_.height_search_gain * rise;
 }
 
 bool Localizer::global_fix(FrameView& view, const FrameMotion& m, cv::Point2d near, double radius_m, Estimate& e,
@@ -912,9 +919,9 @@ bool Localizer::height_search_due(const FrameView& view, const NearTrack& near) 
   // place (levir-low seed 2: a lost track 29 m off with a 21 m sigma was
   // "fixed" 40 m off at 1.7 m; holding such fixes for the next frame's
   // confirmation instead measured worse, levir-low 4.9 -> 12.7 m, as the
-  // next frame confirms the same wrong place, and so did trying the heights
-  // in the lost track's re-initialisation: levir-low seeds 1-3 4.9, 11.4,
-  // 7.4 m -> 5.1, 10.6, 12.2 m).
+  // next frame confirms the same wrong place). A lost track's heights are
+  // its re-initialisation's, around the place it may be
+  // (lost_track_height_percent).
   if (terrain_ || options_.height_search_percent <= 0.0 || near.fixed || !near.searched || near.lost ||
       view.layout.matcher->absorbs_scale()) {
     return false;

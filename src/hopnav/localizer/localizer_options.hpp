@@ -88,7 +88,9 @@ struct LocalizerOptions {
   // relief the frames' scale drifts off with the ground: its
   // re-initialisation's global search that fails also tries the frame at
   // every multiple of height_search_step_percent up to this many percent
-  // (as a first fix's; not with map.dem, whose ground is known). 0: off.
+  // (as a first fix's; not with map.dem, whose ground is known), and the
+  // frames after a height found so take height_search_gain of the way to it.
+  // 0: off (the paper).
   double lost_track_height_percent = 0.0;
   int height_search_every_failures = 5;
   double height_search_gain = 0.5;
