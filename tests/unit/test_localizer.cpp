@@ -706,9 +706,17 @@ constexpr double kBaroSearchPercent = 30.0;
 struct BaroFlight {
   std::vector<hopnav::Estimate> estimates;
   std::vector<double> heights_m;  // each frame's height above the ground as its motion stage rectified it
+  std::vector<double> error_m;    // each estimate's distance from the truth
   std::map<std::string, int> counts;
   int counted(const char* reason) const { return counts.count(reason) ? counts.at(reason) : 0; }
 };
+
+// Appends a registered frame's estimate, the height it was rectified at and its error.
+void record(BaroFlight& out, const hopnav::Estimate& e, const hopnav::FrameMotion& m, cv::Point2d truth_px) {
+  out.estimates.push_back(e);
+  out.heights_m.push_back(m.altitude_m);
+  out.error_m.push_back(cv::norm(e.map_px - truth_px) / demo().map.px_per_m());
+}
 
 // `ahead`: each frame's motion stage runs before the previous frame is
 // registered, as the pipelined stages run them.
@@ -733,8 +741,7 @@ BaroFlight fly_baro_high(const Flight& f, double search_percent, bool ahead, con
   auto motion = [&](int k) { return loc.motion(k * 2 * kSecond + 50000000, f.frames[static_cast<size_t>(k)]); };
   BaroFlight out;
   auto register_frame = [&](const hopnav::FrameMotion& m) {
-    out.estimates.push_back(loc.register_motion(m));
-    out.heights_m.push_back(m.altitude_m);
+    record(out, loc.register_motion(m), m, f.truth_px[out.estimates.size()]);
   };
   if (ahead) {
     feed(0);
@@ -780,8 +787,7 @@ TEST(LocalizerHeight, FailedLocalSearchFindsTheHeightAboveTheGroundAndCorrectsTh
       const hopnav::Estimate& e = run.estimates[static_cast<size_t>(k)];
       if (e.state != hopnav::TrackState::registered) continue;
       ++out.registered;
-      out.largest_error_m =
-          std::max(out.largest_error_m, cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m());
+      out.largest_error_m = std::max(out.largest_error_m, run.error_m[static_cast<size_t>(k)]);
     }
     return out;
   };
@@ -969,12 +975,11 @@ BaroFlight fly_blind_baro_high(const hopnav::HopConfig& config, const std::strin
     cv::Mat frame = f.frames[static_cast<size_t>(k)].clone();
     if (k >= kBaroRiseAt && k <= kBlindTo) cv::GaussianBlur(frame, frame, cv::Size(), 25.0);
     const hopnav::FrameMotion m = loc.motion(k * 2 * kSecond + 50000000, frame);
-    out.estimates.push_back(loc.register_motion(m));
-    out.heights_m.push_back(m.altitude_m);
+    record(out, loc.register_motion(m), m, f.truth_px[static_cast<size_t>(k)]);
     const hopnav::Estimate& e = out.estimates.back();
-    const double error_m = cv::norm(e.map_px - f.truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
     std::printf("%s frame %d: %s (%s), %.1f m off, rectified at %.0f m\n", label.c_str(), k,
-                hopnav::to_string(e.state).c_str(), hopnav::to_string(e.level).c_str(), error_m, m.altitude_m);
+                hopnav::to_string(e.state).c_str(), hopnav::to_string(e.level).c_str(), out.error_m.back(),
+                m.altitude_m);
   }
   out.counts = loc.rejected();
   return out;
@@ -1029,10 +1034,11 @@ TEST(LocalizerHeight, ALostTracksReinitialisationFindsItAtTheHeightItsGroundHas)
     out.last_height_m = flown.heights_m.back();
     for (int k = kBlindTo + 1; k < kBlindFrames; ++k) {
       const hopnav::Estimate& e = flown.estimates[static_cast<size_t>(k)];
-      const double error_m =
-          cv::norm(e.map_px - blind_flight().truth_px[static_cast<size_t>(k)]) / demo().map.px_per_m();
       out.lost_after += e.state == hopnav::TrackState::lost;
-      if (out.found_again < 0 && e.state == hopnav::TrackState::registered && error_m < 50.0) out.found_again = k;
+      if (out.found_again < 0 && e.state == hopnav::TrackState::registered &&
+          flown.error_m[static_cast<size_t>(k)] < 50.0) {
+        out.found_again = k;
+      }
       const double height_m = flown.heights_m[static_cast<size_t>(k)];
       if (out.first_other_height_m == 0.0 && height_m != kReadHeightM) out.first_other_height_m = height_m;
     }
